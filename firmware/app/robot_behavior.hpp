@@ -18,10 +18,13 @@
 // when the ranger reads closer than kSafetyStopMm. The gap closed so far is compared with
 // the robot's own dead-reckoned travel: an object coming towards it closes the gap faster
 // (a collision: a swap, or two movers into one cell); one standing still does not (a
-// blocked move, no cost). The bumper (INT0) during a move is a collision too; a bump while
-// standing still in the movement phase comes from behind (a forward mover is stopped by its
-// ranger first): a collision as well. The way back replays the same drive for the same time
-// (a first-order motor from rest covers the same distance), so the robot ends in its cell.
+// blocked move, no cost). The bumper (INT0) at any time in the movement phase is a collision:
+// during a move; while standing (it comes from behind: a forward mover is stopped by its
+// ranger first); and while stopped or returning after a ranger stop (a robot backing into
+// this one, which has no rear ranger: the contract's swap). Own travel is dead-reckoned from
+// the drive (drivers/dead_reckoning.hpp, signed), and the way back drives until the
+// displacement, coast included, is zero: the robot ends in its cell also when a bump cut its
+// travel, its coast or its way back short (hit on the way back, it stops, then goes on).
 //
 // Queues (the contract's x = -(q+1) outside the entrance, only the head acts): with more
 // than one robot in a group, every robot broadcasts its state and decision at every level
@@ -38,6 +41,7 @@
 #include "core/experiment_config.hpp"
 #include "core/log.hpp"
 #include "core/node_config.hpp"
+#include "drivers/dead_reckoning.hpp"
 #include "drivers/ir_ranger.hpp"
 #include "drivers/motors.hpp"
 #include "game/decision.hpp"
@@ -56,23 +60,29 @@ public:
     static constexpr uint16_t kSampleGapMs = 2;
     static constexpr uint16_t kDecideDeadlineMs = 700;   // into the 1 s window: leaves time for the decision message
     static constexpr uint16_t kPollMs = 10;              // IR and dead reckoning while moving
-    static constexpr uint16_t kSettleMs = 300;           // coast to rest before the way back
-    static constexpr uint16_t kSettleBumpMs = 50;        // after a bump the body is at rest already
+    // Pause before the way back. The body need not be at rest: odometry is signed, and a
+    // follower stopped late must still get back within the 3 s phase.
+    static constexpr uint16_t kPauseMs = 50;
+    // Stopped by the ranger for an object coming at it, a robot waits while it still comes
+    // (a mate backing has no rear ranger: it stops only at the bump, the contract's swap or
+    // two movers into one cell), up to kWatchMs; "still comes": closer by kStillMm per kPauseMs.
+    static constexpr uint16_t kWatchMs = 700;
+    static constexpr uint8_t kStillMm = 4;
     static constexpr uint16_t kStandMs = 2500;
     static constexpr uint16_t kSendSpacingMs = 5;
     static constexpr uint16_t kFirstSendMs = 100;           // a waiting robot's accounting, into the 3 s phase
-    // Dead reckoning: 102 rpm no-load with the 65 mm wheel, first-order response ~80 ms.
-    static constexpr int32_t kNoLoadSpeedMmS = 347;
-    static constexpr int32_t kMotorTauMs = 80;
-    static constexpr int32_t kLoadSpeedMmS = 7;          // rolling resistance: 2 % of the stall torque
+    static constexpr uint8_t kMaxReturnBumps = 2;           // then it stays where it was stopped
     static constexpr uint8_t kMaxRobots = 16;
 
     explicit RobotBehavior(RadioLink<Board>& radio)
-        : radio_(radio), ranger_(Board::kAdcIrFront), move_(motors_, profile()) {}
+        : radio_(radio), ranger_(Board::kAdcIrFront), move_(motors_, profile()), odo_(motor_model()) {}
 
     static drivers::MoveProfile profile() {
         return drivers::MoveProfile{Board::kCruiseDuty, Board::kRampSteps, ticks_ms(Board::kRampStepMs),
                                     ticks_ms(Board::kCellTravelMs)};
+    }
+    static drivers::MotorModel motor_model() {
+        return drivers::MotorModel{Board::kNoLoadSpeedMmS, Board::kLoadSpeedMmS, Board::kMotorTauMs, kSecond};
     }
 
     // `configured`: the node block is valid and says robot. Unconfigured robots never move.
@@ -180,8 +190,8 @@ public:
         }
         dir_ = move_dir_ > 0 ? drivers::Direction::Forward : drivers::Direction::Backward;
         gap0_mm_ = gap_now_mm();
-        est_speed_ = est_pos_um_ = 0;
-        move_started_ = now;
+        odo_.reset(now);
+        return_bumps_ = 0;
         arm(kDueMove, move_.start(dir_, now));
         arm(kDuePoll, now + ticks_ms(kPollMs));
         phase_ = Phase::Moving;
@@ -192,9 +202,28 @@ public:
         if (phase_ == Phase::Moving) {
             ++bumps_;
             stop_and_return(now, Result::Collision, true);
-        } else if (phase_ == Phase::Standing && result_ == Result::Ok) {
-            ++bumps_;
-            result_ = Result::Collision;   // hit from behind while waiting
+        } else if (phase_ == Phase::Standing || phase_ == Phase::Settling || phase_ == Phase::Returning) {
+            if (result_ != Result::Collision) ++bumps_;
+            result_ = Result::Collision;   // hit while waiting, or by the robot it stopped for
+            if (phase_ == Phase::Standing) return;
+            track(now);
+            odo_.stop_dead();
+            if (phase_ == Phase::Settling) {   // the bump it was waiting for
+                disarm(kDuePoll);
+                arm(kDueWork, now + ticks_ms(kPauseMs));
+            }
+            if (phase_ == Phase::Returning) {
+                if (++return_bumps_ >= kMaxReturnBumps) {
+                    end_return(now);
+                    return;
+                }
+                // Hit on the way back: stop, let the other robot clear, then go on.
+                move_.abort(now);
+                disarm(kDueMove);
+                disarm(kDuePoll);
+                phase_ = Phase::Settling;
+                arm(kDueWork, now + ticks_ms(kPauseMs));
+            }
         }
     }
 
@@ -322,21 +351,33 @@ private:
         } else if (phase_ == Phase::Deciding) {
             try_decide(now, int32_t(now - (window_start_ + ticks_ms(kDecideDeadlineMs))) >= 0);
         } else if (phase_ == Phase::Settling) {
-            // At rest after a stop: replay the same drive backwards for the same time.
+            // Drive back until the displacement, coast included, is zero.
+            disarm(kDuePoll);
+            track(now);
             phase_ = Phase::Returning;
             const drivers::Direction back =
                 dir_ == drivers::Direction::Forward ? drivers::Direction::Backward : drivers::Direction::Forward;
-            return_started_ = now;
             arm(kDueMove, move_.start(back, now));
-            arm(kDueWork, now + driven_);
+            arm(kDuePoll, now + ticks_ms(kPollMs));
         } else if (phase_ == Phase::Standing) {
             finish(now);
         } else if (phase_ == Phase::Returning) {
-            move_.abort(now);
-            disarm(kDueMove);
-            finish(now);
+            track(now);
+            end_return(now);   // the cut-off point computed at the last poll
         }
     }
+
+    // Cuts the drive on the way back; the coast covers the rest.
+    void end_return(uint32_t now) {
+        move_.abort(now);
+        disarm(kDueMove);
+        disarm(kDuePoll);
+        disarm(kDueWork);
+        finish(now);
+    }
+
+    // Integrates own travel up to `now` with the drive applied so far: call before any drive change.
+    void track(uint32_t now) { odo_.advance(now, motors_.duty(), int8_t(motors_.direction())); }
 
     void finish_sensing(uint32_t now) {
         uint8_t d = drivers::cells_ahead(ranger_.range(), Board::kCellMm, Board::kBodyLengthMm);
@@ -485,6 +526,7 @@ private:
 
     void move_step(uint32_t at, uint32_t now) {
         if (!move_.moving()) return;
+        track(now);
         const uint32_t next = move_.step(at);
         if (next) {
             arm(kDueMove, next);
@@ -494,21 +536,43 @@ private:
             disarm(kDuePoll);
             moved_ = true;
             finish(now);
+        } else if (phase_ == Phase::Returning) {
+            end_return(now);
         }
     }
 
     void poll(uint32_t now) {
+        track(now);
+        if (phase_ == Phase::Settling) {   // watching an object that came at it
+            const int16_t gap = int16_t(gap_now_mm());
+            // Under the ranger's 10 cm floor it cannot tell: the object is all but touching.
+            if (watch_gap_mm_ - gap >= int16_t(kStillMm) || gap <= int16_t(drivers::gp2y0a21::kMinMm)) {
+                watch_gap_mm_ = gap;
+                arm(kDuePoll, now + ticks_ms(kPauseMs));
+            } else {
+                arm(kDueWork, now);   // it has stopped: go back now
+            }
+            return;
+        }
+        if (phase_ == Phase::Returning) {
+            // Still to go back, once the coast is counted; cut now, or between two polls.
+            const int32_t s = int8_t(dir_);
+            const int32_t left_um = s * (odo_.travelled_um() + odo_.coast_um());
+            const int32_t speed = -s * odo_.speed_mm_s();
+            if (left_um <= 0) {
+                end_return(now);
+            } else if (speed > 0 && left_um < speed * int32_t(kPollMs)) {
+                arm(kDueWork, now + uint32_t(left_um) * kSecond / (uint32_t(speed) * 1000u));
+            } else {
+                arm(kDuePoll, now + ticks_ms(kPollMs));
+            }
+            return;
+        }
         if (phase_ != Phase::Moving) return;
-        // Dead reckoning of own travel (um) from the drive: first-order motor, 10 ms steps.
-        const int32_t duty = motors_.duty();
-        int32_t target = duty * kNoLoadSpeedMmS / 255 - kLoadSpeedMmS;
-        if (target < 0) target = 0;
-        est_speed_ += (target - est_speed_) * int32_t(kPollMs) / kMotorTauMs;
-        est_pos_um_ += est_speed_ * int32_t(kPollMs);
         if (dir_ == drivers::Direction::Forward) {
             const int32_t gap = gap_now_mm();
             if (gap < int32_t(Board::kSafetyStopMm)) {
-                const int32_t closed = gap0_mm_ - gap, own = est_pos_um_ / 1000;
+                const int32_t closed = gap0_mm_ - gap, own = odo_.travelled_um() / 1000;
                 closed_mm_ = int16_t(closed);
                 own_mm_ = int16_t(own);
                 // Closing at about twice the own speed: the object comes towards us. A queued
@@ -520,17 +584,20 @@ private:
         arm(kDuePoll, now + ticks_ms(kPollMs));
     }
 
-    // `bumped`: stopped dead by the contact, not coasting: the way back leaves out the coast
-    // (a first-order motor cut at speed v coasts v * tau further).
+    // `bumped`: stopped dead by the contact, not coasting.
     void stop_and_return(uint32_t now, Result r, bool bumped = false) {
-        driven_ = now - move_started_;
-        if (bumped) driven_ = driven_ > ticks_ms(kMotorTauMs) ? driven_ - ticks_ms(kMotorTauMs) : 0;
+        track(now);
+        if (bumped) odo_.stop_dead();
         move_.abort(now);
         disarm(kDueMove);
         disarm(kDuePoll);
         result_ = r;
         phase_ = Phase::Settling;
-        arm(kDueWork, now + ticks_ms(bumped ? kSettleBumpMs : kSettleMs));
+        arm(kDueWork, now + ticks_ms(r == Result::Collision && !bumped ? kWatchMs : kPauseMs));
+        if (r == Result::Collision && !bumped) {
+            watch_gap_mm_ = int16_t(gap_now_mm());
+            arm(kDuePoll, now + ticks_ms(kPauseMs));
+        }
     }
 
     void finish(uint32_t now) {
@@ -568,6 +635,7 @@ private:
     drivers::Motors<Board> motors_;
     drivers::IrRanger<Board> ranger_;
     drivers::CellMove<Board> move_;
+    drivers::DeadReckoning odo_;
     core::ExperimentConfig exp_ = core::default_experiment();
     game::Params params_ = game::default_params(game::Policy::kNoComm);
     game::Memory memory_ = game::fresh_memory();
@@ -577,6 +645,7 @@ private:
     bool configured_ = false, escaped_ = false, reported_ = false, radio_off_ = false;
     bool acting_ = false, moved_ = false, decision_sent_ = false, queue_move_ = false;
     int8_t move_dir_ = 0;
+    uint8_t return_bumps_ = 0;
     uint8_t n_ = 2, self_ = 0, d_ = 0, pending_send_ = 0, due_mask_ = 0;
     int16_t x_ = -1;
     int32_t t_e_ = 0;
@@ -587,8 +656,9 @@ private:
     Result result_ = Result::Ok;
     drivers::Direction dir_ = drivers::Direction::Stop;
     uint32_t due_[kDueCount] = {};
-    uint32_t window_start_ = 0, move_started_ = 0, return_started_ = 0, driven_ = 0;
-    int32_t gap0_mm_ = 0, est_speed_ = 0, est_pos_um_ = 0;
+    uint32_t window_start_ = 0;
+    int32_t gap0_mm_ = 0;
+    int16_t watch_gap_mm_ = 0;
     int16_t closed_mm_ = -1, own_mm_ = 0;   // at an IR stop, for the log
 };
 

@@ -18,6 +18,12 @@ struct RobotMechanics {
     static constexpr uint8_t kRampSteps = 8;
     static constexpr uint16_t kRampStepMs = 25;
     static constexpr uint16_t kSafetyStopMm = 120;   // stop if the front ranger reads closer while driving forward
+    // The motor model dead reckoning uses (drivers/dead_reckoning.hpp): 102 rpm no-load
+    // with the 65 mm wheel, rolling resistance 2 % of the stall torque, first-order
+    // response ~80 ms. Measure them on the bench for a real robot.
+    static constexpr int16_t kNoLoadSpeedMmS = 347;
+    static constexpr int16_t kLoadSpeedMmS = 7;
+    static constexpr uint16_t kMotorTauMs = 80;
 };
 
 }  // namespace board

@@ -36,7 +36,9 @@ struct Clock {
         detail::alarm_deadline = deadline;
         detail::alarm_armed = 1;
         OCR3A = uint16_t(deadline);
-        ETIFR = (1 << OCF3A);
+        // No ETIFR = OCF3A here: a stale compare flag only runs on_compare() early, which
+        // re-checks the deadline. simavr 1.6 writes the whole byte on ETIFR writes, so it
+        // would also wipe a pending TOV3 and lose an overflow (the clock a period behind).
         ETIMSK |= (1 << OCIE3A);
         // The compare unit only fires when TCNT3 passes OCR3A: a deadline this
         // close may be passed before OCR3A is written.
