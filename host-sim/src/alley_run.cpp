@@ -47,8 +47,28 @@ struct Row {
 
 }  // namespace
 
-AlleyRunResult run_alley(const Scenario& sc, const AlleyRunOptions& o) {
+namespace {
+
+// One alley of a run: its scenario's robots and assistance node (a contiguous range of the
+// simulation's nodes), its physical world, and what its UART lines report.
+struct Alley {
+    const Scenario* sc = nullptr;
+    size_t first = 0;           // index of its first robot in the simulation; the beacon follows the robots
+    size_t n_robots = 0;
     AlleyRunResult res;
+    std::unique_ptr<world::AlleyWorld> world;
+    std::unique_ptr<world::WorldBinding> binding;
+    std::vector<int> world_index;
+    std::vector<Row> rows;
+    std::vector<int> last_x;
+    int escaped = 0, last_slot = 0;
+    double done_at = -1;
+    fs::path out;               // empty: no files
+};
+
+void add_setups(Alley& a, const AlleyRunOptions& o, std::vector<NodeSetup>& setups) {
+    const Scenario& sc = *a.sc;
+    AlleyRunResult& res = a.res;
     int n_east = 0, n_west = 0;
     for (const auto& r : sc.robots) (r.group == core::Group::East ? n_east : n_west)++;
     if (n_east + n_west > 16) throw SimError("the game numbers at most 16 robots (game::kMaxVehicles)");
@@ -56,9 +76,12 @@ AlleyRunResult run_alley(const Scenario& sc, const AlleyRunOptions& o) {
     const int L = sc.cells, tau2 = 2 * sc.tau_or_default(), w2 = 2 * sc.w_or_default();
 
     std::mt19937_64 rng(sc.seed);   // power-on jitter, as alley-sim's
-    std::vector<NodeSetup> setups;
+    a.first = setups.size();
+    a.n_robots = sc.robots.size();
     for (const auto& r : sc.robots) {
         NodeSetup s;
+        s.runner = o.runner.empty() ? r.runner : o.runner;
+        s.native_role = core::Role::Robot;
         s.elf = o.robot_elf;
         s.node_id = r.id;
         core::NodeConfig cfg = core::default_config(core::Role::Robot);
@@ -98,62 +121,168 @@ AlleyRunResult run_alley(const Scenario& sc, const AlleyRunOptions& o) {
         out.order = r.order;
         out.game_index = e.game_index;
         out.level = core::level_name(cfg.level).p;
+        out.runner = setups.back().runner;
         res.robots.push_back(out);
     }
-    {
-        NodeSetup b;
-        b.elf = o.beacon_elf;
-        b.node_id = sc.beacon_id;
-        core::NodeConfig cfg = core::default_config(core::Role::Beacon);
-        cfg.node_id = sc.beacon_id;
-        cfg.channel = sc.channel;
-        cfg.pan_id = sc.pan_id;
-        b.eeprom_block = config_block(cfg);
-        setups.push_back(std::move(b));
-    }
-    const size_t n_robots = sc.robots.size();
+    NodeSetup b;
+    b.runner = o.runner.empty() ? sc.beacon_runner : o.runner;
+    b.native_role = core::Role::Beacon;
+    b.elf = o.beacon_elf;
+    b.node_id = sc.beacon_id;
+    core::NodeConfig cfg = core::default_config(core::Role::Beacon);
+    cfg.node_id = sc.beacon_id;
+    cfg.channel = sc.channel;
+    cfg.pan_id = sc.pan_id;
+    b.eeprom_block = config_block(cfg);
+    setups.push_back(std::move(b));
 
-    Simulation simulation(setups, std::min<uint32_t>(o.quantum_us, RadioWorld::kMaxQuantumUs));
-    RadioSetup rs;
-    rs.medium.seed = sc.seed;
-    if (sc.radio.ideal) {
-        rs.positions = RadioWorld::grid(setups.size(), 1.0);   // every node a metre or so from the others
-    } else {
-        rs.medium.path_loss_exponent = sc.radio.path_loss_exponent;
-        rs.medium.ref_loss_db = sc.radio.reference_loss_db;
-        rs.medium.extra_loss = sc.radio.extra_loss;
-        rs.positions = RadioWorld::line(setups.size(), 5.0);
-    }
-    if (!o.out_dir.empty()) {
-        fs::create_directories(o.out_dir);
-        rs.pcap_path = (fs::path(o.out_dir) / "radio.pcap").string();
-    }
-    RadioWorld radio(simulation, rs);
-
+    // The world: queues in each group's order.
     world::WorldParams wp;
     wp.cells = L;
     wp.cell_mm = sc.cell_mm;
     wp.body_mm = sc.body_mm;
     wp.ir_noise_mv = sc.ir_noise_mv;
     wp.seed = sc.seed;
-    world::AlleyWorld alley(wp);
-    std::vector<int> world_index(n_robots, -1);
-    {
-        std::vector<size_t> by_order(n_robots);
-        for (size_t i = 0; i < n_robots; ++i) by_order[i] = i;
-        std::stable_sort(by_order.begin(), by_order.end(),
-                         [&](size_t a, size_t b) { return sc.robots[a].order < sc.robots[b].order; });
-        for (size_t i : by_order)
-            world_index[i] = alley.add_robot(sc.robots[i].id, sc.robots[i].group == core::Group::East
+    a.world = std::make_unique<world::AlleyWorld>(wp);
+    a.world_index.assign(a.n_robots, -1);
+    std::vector<size_t> by_order(a.n_robots);
+    for (size_t i = 0; i < a.n_robots; ++i) by_order[i] = i;
+    std::stable_sort(by_order.begin(), by_order.end(),
+                     [&](size_t x, size_t y) { return sc.robots[x].order < sc.robots[y].order; });
+    for (size_t i : by_order)
+        a.world_index[i] = a.world->add_robot(sc.robots[i].id, sc.robots[i].group == core::Group::East
                                                                   ? world::Heading::East
                                                                   : world::Heading::West);
+    a.last_x.resize(a.n_robots);
+    for (size_t i = 0; i < a.n_robots; ++i) {
+        a.last_x[i] = -(sc.robots[i].order + 1);
+        a.rows.push_back(Row{0, res.robots[i].game_index, res.robots[i].group, a.last_x[i], 0, 0, 0});
     }
-    world::WorldBinding binding(alley);
-    for (size_t i = 0; i < n_robots; ++i) binding.attach(world_index[i], simulation.node(i));
+}
+
+// A UART line of one of the alley's nodes: slot records, escapes, the beacon's slot boundaries.
+void on_alley_line(Alley& a, const LogLine& l, const AlleyRunOptions& o, size_t local, bool& stop) {
+    const Scenario& sc = *a.sc;
+    AlleyRunResult& res = a.res;
+    if (local == a.n_robots) {   // the assistance node
+        unsigned bs = 0;
+        if (std::sscanf(l.text.c_str(), "slot %u", &bs) == 1 && l.text.find(' ', 5) == std::string::npos) {
+            // A slot boundary: every robot's world cell must agree with its own x.
+            if (int(bs) >= o.start_slot + 1)
+                for (size_t i = 0; i < a.n_robots; ++i) {
+                    if (res.robots[i].escaped) continue;
+                    const int wx = a.world->passed_distance(a.world_index[i]);
+                    if (wx != a.last_x[i] && !(wx < 0 && a.last_x[i] < 0)) {
+                        ++res.position_mismatches;
+                        std::fprintf(stderr, "alley-sim: %s: beacon slot %u: robot %u thinks x=%d, the world has x=%d\n",
+                                     sc.name.c_str(), bs, sc.robots[i].id, a.last_x[i], wx);
+                    }
+                }
+        }
+        return;
+    }
+    RobotOutcome& r = res.robots[local];
+    int s, x, d, act, te;
+    char what[8] = {};
+    if (std::sscanf(l.text.c_str(), "slot %d x=%d d=%d a=%d res=%7s te=%d", &s, &x, &d, &act, what, &te) == 6) {
+        const bool col = std::string(what) == "col";
+        a.rows.push_back(Row{s, r.game_index, r.group, x, act, col ? 1 : 0, te});
+        a.last_x[local] = x;
+        ++r.slots_logged;
+        r.collisions += col ? 1 : 0;
+        a.last_slot = std::max(a.last_slot, s);
+        if (x >= sc.cells && !r.escaped) {
+            r.escaped = true;
+            r.escape_slot = s;
+            r.elapsed = te;
+            ++a.escaped;
+        }
+        if (r.slots_logged >= sc.slot_cap) stop = true;
+    }
+    unsigned es = 0, ete = 0, ec = 0, sent = 0, heard = 0, stack = 0;
+    const int got = std::sscanf(l.text.c_str(), "escaped slot %u te=%u collisions=%u sent=%u heard=%u stack_unused=%u",
+                                &es, &ete, &ec, &sent, &heard, &stack);
+    if (got >= 5) {
+        r.sent = sent;
+        r.heard = heard;
+        if (got == 6 && r.runner != "native") r.stack_unused = int(stack);   // the stack paint is the AVR's
+    }
+}
+
+// The trace in the model runner's format and order (slot, then vehicle).
+std::string trace_csv(Alley& a, const AlleyRunOptions& o) {
+    const Scenario& sc = *a.sc;
+    int n_east = 0, n_west = 0;
+    for (const auto& r : sc.robots) (r.group == core::Group::East ? n_east : n_west)++;
+    const uint64_t run_seed = model::run_seed(sc.seed, o.run);
+    std::stable_sort(a.rows.begin(), a.rows.end(),
+                     [](const Row& x, const Row& y) { return x.slot != y.slot ? x.slot < y.slot : x.vehicle < y.vehicle; });
+    const core::InfoLevel lvl = o.level ? *o.level : (sc.robots.empty() ? core::InfoLevel::NoComm : sc.robots[0].level);
+    std::string csv = fmt::format(
+        "# alley trace v1: policy={} L={} k={} D={} tau={} w={} east={} west={} seed={} run={} run_seed={} cap={}\n",
+        policy_of(lvl), sc.cells, sc.k, sc.sense_cells, half(2 * sc.tau_or_default()), half(2 * sc.w_or_default()),
+        n_east, n_west, sc.seed, o.run, run_seed, sc.slot_cap);
+    csv += "slot,vehicle,group,x,action,collision,t_e\n";
+    for (const Row& r : a.rows)
+        csv += fmt::format("{},{},{},{},{},{},{}\n", r.slot, r.vehicle, r.group, r.x, r.action, r.collision, r.t_e);
+    return csv;
+}
+
+}  // namespace
+
+AlleyRunResult run_alley(const Scenario& sc, const AlleyRunOptions& o) { return run_alleys({sc}, o).front(); }
+
+std::vector<AlleyRunResult> run_alleys(const std::vector<Scenario>& scenarios, const AlleyRunOptions& o) {
+    if (scenarios.empty()) throw SimError("no alley to run");
+    std::vector<Alley> alleys(scenarios.size());
+    std::vector<NodeSetup> setups;
+    for (size_t k = 0; k < scenarios.size(); ++k) {
+        alleys[k].sc = &scenarios[k];
+        add_setups(alleys[k], o, setups);
+    }
+    // Which alley, and which of its nodes, each simulation node is.
+    std::map<uint16_t, std::pair<size_t, size_t>> owner_of_id;
+    for (size_t k = 0; k < alleys.size(); ++k)
+        for (size_t j = 0; j <= alleys[k].n_robots; ++j) {
+            const uint16_t id = setups[alleys[k].first + j].node_id;
+            if (!owner_of_id.emplace(id, std::make_pair(k, j)).second)
+                throw SimError(fmt::format("node id {} is used in two alleys of one run", id));
+        }
+
+    Simulation simulation(setups, std::min<uint32_t>(o.quantum_us, RadioWorld::kMaxQuantumUs));
+    RadioSetup rs;
+    const Scenario& first = scenarios.front();
+    rs.medium.seed = first.seed;
+    if (!first.radio.ideal) {
+        rs.medium.path_loss_exponent = first.radio.path_loss_exponent;
+        rs.medium.ref_loss_db = first.radio.reference_loss_db;
+        rs.medium.extra_loss = first.radio.extra_loss;
+    }
+    for (size_t k = 0; k < alleys.size(); ++k) {
+        const size_t n = alleys[k].n_robots + 1;
+        // Ideal: every node a metre or so from the others; else 5 m apart in a line. Alleys 1 km apart.
+        auto pos = scenarios[k].radio.ideal ? RadioWorld::grid(n, 1.0) : RadioWorld::line(n, 5.0);
+        for (auto& p : pos) p.y += 1000.0 * double(k);
+        rs.positions.insert(rs.positions.end(), pos.begin(), pos.end());
+    }
+    if (!o.out_dir.empty()) {
+        fs::create_directories(o.out_dir);
+        rs.pcap_path = (fs::path(o.out_dir) / "radio.pcap").string();
+        for (size_t k = 0; k < alleys.size(); ++k) {
+            alleys[k].out = alleys.size() == 1 ? fs::path(o.out_dir) : fs::path(o.out_dir) / fmt::format("alley-{}", k);
+            fs::create_directories(alleys[k].out);
+        }
+    }
+    RadioWorld radio(simulation, rs);
+
+    for (auto& a : alleys) {
+        a.binding = std::make_unique<world::WorldBinding>(*a.world);
+        for (size_t i = 0; i < a.n_robots; ++i) a.binding->attach(a.world_index[i], simulation.base(a.first + i));
+    }
     std::vector<uint64_t> radio_on_quanta(setups.size(), 0);
     uint64_t quanta = 0;
     simulation.on_quantum = [&](double now_s, double dt) {
-        binding.tick(dt);
+        for (auto& a : alleys) a.binding->tick(dt);
         ++quanta;
         const uint64_t ns = uint64_t(now_s * 1e9);
         for (size_t i = 0; i < setups.size(); ++i) radio_on_quanta[i] += radio.radio(i).listening(ns) ? 1 : 0;
@@ -163,139 +292,100 @@ AlleyRunResult run_alley(const Scenario& sc, const AlleyRunOptions& o) {
     std::map<uint16_t, std::unique_ptr<std::ofstream>> per_node;
     if (!o.out_dir.empty()) {
         all = std::make_unique<std::ofstream>(fs::path(o.out_dir) / "uart.log");
-        for (const auto& s : setups)
-            per_node[s.node_id] = std::make_unique<std::ofstream>(fs::path(o.out_dir) / fmt::format("node-{}.log", s.node_id));
+        for (const auto& a : alleys)
+            for (size_t j = 0; j <= a.n_robots; ++j) {
+                const uint16_t id = setups[a.first + j].node_id;
+                per_node[id] = std::make_unique<std::ofstream>(a.out / fmt::format("node-{}.log", id));
+            }
     }
-    std::map<uint16_t, size_t> robot_of_id;
-    for (size_t i = 0; i < n_robots; ++i) robot_of_id[sc.robots[i].id] = i;
-    std::vector<Row> rows;
-    std::vector<int> last_x(n_robots);
-    for (size_t i = 0; i < n_robots; ++i) {
-        last_x[i] = -(sc.robots[i].order + 1);
-        rows.push_back(Row{0, res.robots[i].game_index, res.robots[i].group, last_x[i], 0, 0, 0});
-    }
-    int escaped = 0, last_slot = 0;
     bool stop = false;
     simulation.on_line = [&](const LogLine& l) {
         const std::string text = simulation.format_line(l);
         if (o.print_lines) std::fputs((text + "\n").c_str(), stdout);
         if (all) *all << text << '\n';
         if (auto it = per_node.find(l.node_id); it != per_node.end()) *it->second << text << '\n';
-        if (l.node_id == sc.beacon_id) {
-            unsigned bs = 0;
-            if (std::sscanf(l.text.c_str(), "slot %u", &bs) == 1 && l.text.find(' ', 5) == std::string::npos) {
-                // A slot boundary: every robot's world cell must agree with its own x.
-                if (int(bs) >= o.start_slot + 1)
-                    for (size_t i = 0; i < n_robots; ++i) {
-                        if (res.robots[i].escaped) continue;
-                        const int wx = alley.passed_distance(world_index[i]);
-                        if (wx != last_x[i] && !(wx < 0 && last_x[i] < 0)) {
-                            ++res.position_mismatches;
-                            std::fprintf(stderr, "alley-sim: beacon slot %u: robot %u thinks x=%d, the world has x=%d\n",
-                                         bs, sc.robots[i].id, last_x[i], wx);
-                        }
-                    }
-            }
-            return;
-        }
-        auto it = robot_of_id.find(l.node_id);
-        if (it == robot_of_id.end()) return;
-        RobotOutcome& r = res.robots[it->second];
-        int s, x, d, a, te;
-        char what[8] = {};
-        if (std::sscanf(l.text.c_str(), "slot %d x=%d d=%d a=%d res=%7s te=%d", &s, &x, &d, &a, what, &te) == 6) {
-            const bool col = std::string(what) == "col";
-            rows.push_back(Row{s, r.game_index, r.group, x, a, col ? 1 : 0, te});
-            last_x[it->second] = x;
-            ++r.slots_logged;
-            r.collisions += col ? 1 : 0;
-            last_slot = std::max(last_slot, s);
-            if (x >= L && !r.escaped) {
-                r.escaped = true;
-                r.escape_slot = s;
-                r.elapsed = te;
-                ++escaped;
-            }
-            if (r.slots_logged >= sc.slot_cap) stop = true;
-        }
-        unsigned es = 0, ete = 0, ec = 0, sent = 0, heard = 0, stack = 0;
-        const int got = std::sscanf(l.text.c_str(), "escaped slot %u te=%u collisions=%u sent=%u heard=%u stack_unused=%u",
-                                    &es, &ete, &ec, &sent, &heard, &stack);
-        if (got >= 5) {
-            r.sent = sent;
-            r.heard = heard;
-            if (got == 6) r.stack_unused = int(stack);
-        }
+        if (auto it = owner_of_id.find(l.node_id); it != owner_of_id.end())
+            on_alley_line(alleys[it->second.first], l, o, it->second.second, stop);
     };
 
-    const double limit = o.duration_s > 0 ? o.duration_s : sc.time_limit_s;
+    double limit = 0;
+    size_t total_robots = 0;
+    for (const auto& sc : scenarios) {
+        limit = std::max(limit, o.duration_s > 0 ? o.duration_s : sc.time_limit_s);
+        total_robots += sc.robots.size();
+    }
     const auto t0 = std::chrono::steady_clock::now();
-    double t = 0, done_at = -1;
+    double t = 0;
     double next_progress = 0;
     while (t < limit && !stop) {
         t = std::min(limit, t + 1.0);
         simulation.run(t);
-        if (escaped == int(n_robots) && done_at < 0) done_at = t;
-        if (done_at >= 0 && t >= done_at + kSlotS + 0.5) break;   // the last escape report and radio-off
+        bool finished = true;
+        int escaped = 0, slot = 0;
+        for (auto& a : alleys) {
+            if (a.escaped == int(a.n_robots) && a.done_at < 0) a.done_at = t;
+            // Each alley runs on for its last escape report and radio-off.
+            finished = finished && a.done_at >= 0 && t >= a.done_at + kSlotS + 0.5;
+            escaped += a.escaped;
+            slot = std::max(slot, a.last_slot);
+        }
+        if (finished) break;
         if (o.progress && t >= next_progress) {
             const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             std::fprintf(stderr, "\ralley-sim: %s: %.0f s simulated, slot %d, %d/%zu escaped, %.0fx real time   ",
-                         sc.name.c_str(), t, last_slot, escaped, n_robots, wall > 0 ? t / wall : 0.0);
+                         alleys.size() == 1 ? first.name.c_str() : fmt::format("{} alleys", alleys.size()).c_str(), t,
+                         slot, escaped, total_robots, wall > 0 ? t / wall : 0.0);
             next_progress = t + 10;
         }
     }
-    res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    res.simulated_s = t;
-    res.slots = last_slot;
-    res.all_escaped = escaped == int(n_robots);
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (o.progress) std::fprintf(stderr, "\n");
     radio.flush();
 
-    for (size_t i = 0; i < n_robots; ++i) {
-        auto& n = simulation.base(i);
-        const double ran = double(n.global_cycle() - n.boot_cycle());
-        res.robots[i].cpu_awake = ran > 0 ? 1.0 - double(n.sleep_cycles()) / ran : 0.0;
-        res.robots[i].radio_on = quanta ? double(radio_on_quanta[i]) / double(quanta) : 0.0;
-        if (n.state() != Node::State::Running)
-            std::fprintf(stderr, "alley-sim: robot %u %s\n", sc.robots[i].id, n.stop_reason().c_str());
-    }
-
-    // The trace, in the model runner's format and order (slot, then vehicle).
-    std::stable_sort(rows.begin(), rows.end(),
-                     [](const Row& a, const Row& b) { return a.slot != b.slot ? a.slot < b.slot : a.vehicle < b.vehicle; });
-    const core::InfoLevel lvl = o.level ? *o.level : (sc.robots.empty() ? core::InfoLevel::NoComm : sc.robots[0].level);
-    std::string csv = fmt::format(
-        "# alley trace v1: policy={} L={} k={} D={} tau={} w={} east={} west={} seed={} run={} run_seed={} cap={}\n",
-        policy_of(lvl), L, sc.k, sc.sense_cells, half(tau2), half(w2), n_east, n_west, sc.seed, o.run, run_seed,
-        sc.slot_cap);
-    csv += "slot,vehicle,group,x,action,collision,t_e\n";
-    for (const Row& r : rows)
-        csv += fmt::format("{},{},{},{},{},{},{}\n", r.slot, r.vehicle, r.group, r.x, r.action, r.collision, r.t_e);
-    res.trace_csv = csv;
-
-    if (!o.out_dir.empty()) {
-        std::ofstream(fs::path(o.out_dir) / "trace.csv") << csv;
-        std::string json = fmt::format(
-            "{{\n  \"scenario\": \"{}\",\n  \"seed\": {},\n  \"run\": {},\n  \"run_seed\": {},\n  \"all_escaped\": {},\n"
-            "  \"slots\": {},\n  \"simulated_s\": {:.1f},\n  \"wall_s\": {:.3f},\n  \"speed\": {:.1f},\n"
-            "  \"position_mismatches\": {},\n  \"robots\": [\n",
-            sc.name, sc.seed, o.run, run_seed, res.all_escaped ? "true" : "false", res.slots, res.simulated_s, res.wall_s,
-            res.wall_s > 0 ? res.simulated_s / res.wall_s : 0.0, res.position_mismatches);
-        for (size_t i = 0; i < n_robots; ++i) {
-            const RobotOutcome& r = res.robots[i];
-            json += fmt::format(
-                "    {{\"id\": {}, \"group\": \"{}\", \"order\": {}, \"vehicle\": {}, \"level\": \"{}\", \"escaped\": {}, "
-                "\"escape_slot\": {}, \"elapsed\": {}, \"collisions\": {}, \"states_sent\": {}, \"states_heard\": {}, "
-                "\"cpu_awake\": {:.4f}, \"radio_on\": {:.4f}, \"stack_unused_bytes\": {}, \"radio\": {}}}{}\n",
-                r.id, r.group, r.order, r.game_index, r.level, r.escaped ? "true" : "false", r.escape_slot, r.elapsed,
-                r.collisions, r.sent, r.heard, r.cpu_awake, r.radio_on, r.stack_unused, radio.counters_json(i),
-                i + 1 < n_robots ? "," : "");
+    std::vector<AlleyRunResult> results;
+    for (auto& a : alleys) {
+        const Scenario& sc = *a.sc;
+        AlleyRunResult& res = a.res;
+        res.wall_s = wall_s;
+        res.simulated_s = t;
+        res.slots = a.last_slot;
+        res.all_escaped = a.escaped == int(a.n_robots);
+        for (size_t i = 0; i < a.n_robots; ++i) {
+            auto& n = simulation.base(a.first + i);
+            const double ran = double(n.global_cycle() - n.boot_cycle());
+            res.robots[i].cpu_awake = ran > 0 ? 1.0 - double(n.sleep_cycles()) / ran : 0.0;
+            res.robots[i].radio_on = quanta ? double(radio_on_quanta[a.first + i]) / double(quanta) : 0.0;
+            if (n.state() != Node::State::Running)
+                std::fprintf(stderr, "alley-sim: robot %u %s\n", sc.robots[i].id, n.stop_reason().c_str());
         }
-        json += "  ]\n}\n";
-        std::ofstream(fs::path(o.out_dir) / "summary.json") << json;
-        std::ofstream(fs::path(o.out_dir) / "summary.txt") << format_table(sc, res);
+        res.trace_csv = trace_csv(a, o);
+
+        if (!a.out.empty()) {
+            std::ofstream(a.out / "trace.csv") << res.trace_csv;
+            std::string json = fmt::format(
+                "{{\n  \"scenario\": \"{}\",\n  \"seed\": {},\n  \"run\": {},\n  \"run_seed\": {},\n  \"all_escaped\": {},\n"
+                "  \"slots\": {},\n  \"simulated_s\": {:.1f},\n  \"wall_s\": {:.3f},\n  \"speed\": {:.1f},\n"
+                "  \"position_mismatches\": {},\n  \"robots\": [\n",
+                sc.name, sc.seed, o.run, model::run_seed(sc.seed, o.run), res.all_escaped ? "true" : "false", res.slots,
+                res.simulated_s, res.wall_s, res.wall_s > 0 ? res.simulated_s / res.wall_s : 0.0,
+                res.position_mismatches);
+            for (size_t i = 0; i < a.n_robots; ++i) {
+                const RobotOutcome& r = res.robots[i];
+                json += fmt::format(
+                    "    {{\"id\": {}, \"group\": \"{}\", \"order\": {}, \"vehicle\": {}, \"level\": \"{}\", \"runner\": \"{}\", \"escaped\": {}, "
+                    "\"escape_slot\": {}, \"elapsed\": {}, \"collisions\": {}, \"states_sent\": {}, \"states_heard\": {}, "
+                    "\"cpu_awake\": {:.4f}, \"radio_on\": {:.4f}, \"stack_unused_bytes\": {}, \"radio\": {}}}{}\n",
+                    r.id, r.group, r.order, r.game_index, r.level, r.runner, r.escaped ? "true" : "false", r.escape_slot,
+                    r.elapsed, r.collisions, r.sent, r.heard, r.cpu_awake, r.radio_on, r.stack_unused,
+                    radio.counters_json(a.first + i), i + 1 < a.n_robots ? "," : "");
+            }
+            json += "  ]\n}\n";
+            std::ofstream(a.out / "summary.json") << json;
+            std::ofstream(a.out / "summary.txt") << format_table(sc, res);
+        }
+        results.push_back(std::move(res));
     }
-    return res;
+    return results;
 }
 
 std::string format_table(const Scenario& sc, const AlleyRunResult& r) {
@@ -307,7 +397,8 @@ std::string format_table(const Scenario& sc, const AlleyRunResult& r) {
         s += fmt::format("{:>5} {:>5} {:>5} {:<9} {:>7}  {:>7}  {:>10}  {:>4}  {:>5}  {:>8.2f}%  {:>7.1f}%  {:>10}\n",
                          x.id, x.group, x.order, x.level, x.escaped ? fmt::format("slot {}", x.escape_slot) : "no",
                          x.escaped ? fmt::format("{}", x.elapsed) : "-", x.collisions, x.sent, x.heard,
-                         100 * x.cpu_awake, 100 * x.radio_on, x.escaped ? fmt::format("{} B", x.stack_unused) : "-");
+                         100 * x.cpu_awake, 100 * x.radio_on,
+                         x.escaped && x.stack_unused >= 0 ? fmt::format("{} B", x.stack_unused) : "-");
     if (r.position_mismatches) s += fmt::format("WARNING: {} world/robot position mismatches\n", r.position_mismatches);
     return s;
 }

@@ -1,5 +1,6 @@
 #pragma once
-// One scenario end to end on the real firmware: the robots (AVR ELF under simavr) in the
+// One scenario end to end on the real firmware: the robots (the AVR ELF under simavr, or the
+// same firmware built for the host HAL: each robot's `runner`, mixed fleets allowed) in the
 // physical alley (world/alley_world, bound per quantum), the assistance node, the radio
 // (CC2420 models on one medium; "ideal": every node in range, nothing lost). Writes to one
 // directory: summary.json and summary.txt (per robot: escape time in slots, collisions,
@@ -26,6 +27,7 @@ struct AlleyRunOptions {
     bool print_lines = false;                 // every UART line on stdout
     bool progress = true;                     // progress on stderr
     std::vector<uint16_t> blank_eeprom;       // these robots get erased EEPROM (unconfigured)
+    std::string runner;                       // "simavr" or "native" for every node; empty: as the scenario says
 };
 
 struct RobotOutcome {
@@ -33,6 +35,7 @@ struct RobotOutcome {
     char group = 'E';
     int order = 0, game_index = 0;
     std::string level;
+    std::string runner;        // "simavr" or "native"
     bool escaped = false;
     int escape_slot = 0;       // the slot it escaped in
     int elapsed = 0;           // t_e at escape (slots, collisions priced at k)
@@ -54,6 +57,14 @@ struct AlleyRunResult {
 
 // Throws SimError / ScenarioError on a bad set-up.
 AlleyRunResult run_alley(const Scenario& sc, const AlleyRunOptions& o);
+
+// Several alleys side by side in one simulation: one process, one timeline, one radio medium;
+// each scenario its own robots, assistance node and world (for fleets beyond the game's 16
+// vehicles, and to show that nodes in one process share no state). Node ids must differ across
+// the alleys and their channels should (alleys on one channel hear each other's frames). With
+// out_dir, alley K writes into out_dir/alley-K (one alley: into out_dir); uart.log and
+// radio.pcap are shared. Runs until every alley is done or the longest time limit.
+std::vector<AlleyRunResult> run_alleys(const std::vector<Scenario>& alleys, const AlleyRunOptions& o);
 
 // The per-robot table (what ./alley sim prints).
 std::string format_table(const Scenario& sc, const AlleyRunResult& r);

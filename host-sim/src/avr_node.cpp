@@ -7,6 +7,7 @@
 #include <cstring>
 
 extern "C" {
+#include <avr_adc.h>
 #include <avr_eeprom.h>
 #include <avr_extint.h>
 #include <avr_ioport.h>
@@ -218,6 +219,28 @@ void AvrNode::run_until(uint64_t target_global) {
     }
     avr_cycle_timer_cancel(avr_, stop_timer, this);
     if (avr_->cycle > target) max_overshoot_ = std::max<uint64_t>(max_overshoot_, avr_->cycle - target);
+}
+
+// ATmega128 data-space addresses (iom128.h + 0x20) of the motor outputs.
+namespace {
+constexpr uint16_t kTccr1a = 0x4F, kOcr1al = 0x4A, kOcr1bl = 0x48, kPortc = 0x35, kDdrc = 0x34;
+constexpr uint8_t kCom1a1 = 1u << 7, kCom1b1 = 1u << 5;
+}  // namespace
+
+Node::MotorOutputs AvrNode::motor_outputs() const {
+    const uint8_t* d = avr_->data;
+    MotorOutputs m;
+    // simavr 1.6 implements fast PWM but not every mode; the duty is read from
+    // the compare registers, as on the chip the waveform follows them.
+    m.duty[0] = (d[kTccr1a] & kCom1a1) ? d[kOcr1al] : 0;
+    m.duty[1] = (d[kTccr1a] & kCom1b1) ? d[kOcr1bl] : 0;
+    m.portc = d[kPortc];
+    m.ddrc = d[kDdrc];
+    return m;
+}
+
+void AvrNode::set_adc_millivolts(uint8_t channel, uint16_t mv) {
+    avr_raise_irq(avr_io_getirq(avr_, AVR_IOCTL_ADC_GETIRQ, ADC_IRQ_ADC0 + (channel & 7)), uint32_t(mv));
 }
 
 }  // namespace sim

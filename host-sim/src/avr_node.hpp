@@ -70,6 +70,10 @@ public:
 
     const char* kind() const { return "simavr"; }
 
+    // The robot I/O read from and fed into simavr's registers and IRQs.
+    MotorOutputs motor_outputs() const override;
+    void set_adc_millivolts(uint8_t channel, uint16_t mv) override;
+
     avr_t* avr() { return avr_; }
 
 private:

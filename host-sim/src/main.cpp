@@ -92,7 +92,8 @@ int main(int argc, char** argv) {
     uint32_t run_index = 0;
     cli.add_option("--run", run_index, "scenario: the model's run index (run seed = splitmix64(seed + run), as alley-model)");
     bool native = false;
-    cli.add_flag("--native", native, "run the robots' firmware built for the host HAL instead of under simavr");
+    cli.add_flag("--native", native, "run the firmware built for the host HAL instead of under simavr: "
+                                     "the robots, and with --scenario the assistance node too");
     cli.add_flag("-q,--quiet", quiet, "do not print the log lines");
     cli.add_flag("--speed", speed, "print simulated seconds per wall second on stderr at the end");
     // Attaching to one robot (docs/debugging.md): its UART on a pty, gdb, VCD pin traces.
@@ -153,7 +154,7 @@ int main(int argc, char** argv) {
         channel = scenario->channel;
         scenario->seed = seed;
     }
-    if (scenario && !native) {
+    if (scenario) {
         // The narrow alley end to end: robots in the physical alley, beacon, radio (host-sim/src/alley_run.hpp).
         sim::AlleyRunOptions ao;
         ao.out_dir = out_dir;
@@ -163,6 +164,7 @@ int main(int argc, char** argv) {
         if (cli.count("--level")) ao.level = level;
         ao.duration_s = duration;
         ao.blank_eeprom = blank;
+        if (native) ao.runner = "native";   // every node, robots and the assistance node
         ao.print_lines = !quiet;
         ao.progress = !quiet || isatty(2);
         try {
@@ -191,7 +193,6 @@ int main(int argc, char** argv) {
         cfg.group = group;
         cfg.level = level;
         cfg.channel = uint8_t(channel);
-        if (scenario) cfg.pan_id = scenario->pan_id;
         s.eeprom_block = sim::config_block(cfg);
         if (std::find(corrupt.begin(), corrupt.end(), id) != corrupt.end()) s.eeprom_block[2] ^= 0x5A;
         if (std::find(blank.begin(), blank.end(), id) != blank.end()) s.eeprom_block.assign(core::kConfigSize, 0xFF);
@@ -201,14 +202,8 @@ int main(int argc, char** argv) {
             if (u.id == id) s.uart_input.emplace_back(u.at, u.text);
         setups.push_back(std::move(s));
     };
-    if (scenario) {
-        for (const auto& r : scenario->robots) {
-            level = r.level;
-            add_node(r.id, core::Role::Robot, r.group, robot_elf);
-            setups.back().runner = native ? "native" : r.runner;
-        }
-        add_node(scenario->beacon_id, core::Role::Beacon, core::Group::East, beacon_elf);
-    } else {
+    // (A scenario ran above, in the alley: from here on, plain nodes without a world.)
+    {
         const unsigned east = (nodes + 1) / 2;
         for (unsigned i = 0; i < nodes; ++i)
         {

@@ -13,6 +13,18 @@ NativeNode::NativeNode(core::Role image_role, uint64_t boot_cycle, uint8_t reset
     };
 }
 
+// The host HAL keeps each PWM channel's output duty (0 while disconnected)
+// and port C's latch and direction, as the AVR's registers hold them.
+Node::MotorOutputs NativeNode::motor_outputs() const {
+    MotorOutputs m;
+    m.duty[0] = device_.pwm[0];
+    m.duty[1] = device_.pwm[1];
+    const auto& c = device_.ports[hal::host::Device::port_index('C')];
+    m.portc = c.port;
+    m.ddrc = c.ddr;
+    return m;
+}
+
 void NativeNode::write_eeprom(uint16_t addr, const std::vector<uint8_t>& bytes) {
     for (size_t i = 0; i < bytes.size() && addr + i < device_.eeprom.size(); ++i) device_.eeprom[addr + i] = bytes[i];
 }

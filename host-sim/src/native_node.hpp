@@ -32,6 +32,8 @@ public:
     const std::string& stop_reason() const override { return no_reason_; }
     uint64_t sleep_cycles() const override { return global_cycle() - boot_cycle_; }
     const char* kind() const override { return "native"; }
+    MotorOutputs motor_outputs() const override;
+    void set_adc_millivolts(uint8_t channel, uint16_t mv) override { device_.adc_mv[channel & 7] = mv; }
 
     hal::host::Device& device() { return device_; }
     // An attached device model's next event (device ticks): sleeps stop there

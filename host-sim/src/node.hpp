@@ -33,6 +33,21 @@ public:
     virtual uint64_t sleep_cycles() const = 0;
     virtual const char* kind() const = 0;  // "simavr" or "native"
 
+    // --- the robot board's I/O as the physical world sees it (boards/robot/board.hpp) ---
+    // What drives the motors: per Timer1 channel the duty on its output pin
+    // (OCR1A / OCR1B while COM1A1 / COM1B1 connect it, else 0: OC1A left side,
+    // OC1B right side) and port C's output latch and direction (the H-bridge
+    // inputs IN1/IN2 of each side on PC0-PC3).
+    struct MotorOutputs {
+        uint8_t duty[2] = {0, 0};
+        uint8_t portc = 0, ddrc = 0;
+    };
+    virtual MotorOutputs motor_outputs() const = 0;
+    // The analogue input on ADCn, in millivolts (the IR ranger on ADC0). The
+    // firmware reads it through the 10-bit converter against AVCC, as on the chip.
+    virtual void set_adc_millivolts(uint8_t channel, uint16_t mv) = 0;
+    // (The bumper closes PD0 to ground: drive_pin('D', 0, !pressed).)
+
     // Called for each byte the firmware writes to UART0, with its global cycle.
     std::function<void(uint8_t byte, uint64_t global_cycle)> on_uart_byte;
 };

@@ -116,10 +116,13 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
         r.number(*t, "sensors", "ir_noise_mv", s.ir_noise_mv, 0, 1000);
     }
     if (auto t = r.table(root, "network")) {
-        r.only(*t, "network", {"channel", "pan_id", "beacon_id"});
+        r.only(*t, "network", {"channel", "pan_id", "beacon_id", "beacon_runner"});
         r.number(*t, "network", "channel", s.channel, 11, 26);
         r.number(*t, "network", "pan_id", s.pan_id, 0, 0xFFFE);
         r.number(*t, "network", "beacon_id", s.beacon_id, 1, 0xFFFD);
+        s.beacon_runner = r.string(*t, "network", "beacon_runner", "simavr");
+        if (s.beacon_runner != "simavr" && s.beacon_runner != "native")
+            r.fail(t->get("beacon_runner"), "network.beacon_runner", "must be \"simavr\" or \"native\"");
     }
     if (auto t = r.table(root, "radio")) {
         r.only(*t, "radio", {"ideal", "path_loss_exponent", "reference_loss_db", "tx_power_dbm", "extra_loss"});

@@ -51,6 +51,7 @@ struct Scenario {
     uint8_t channel = core::kDefaultChannel;
     uint16_t pan_id = core::kDefaultPanId;
     uint16_t beacon_id = 254;
+    std::string beacon_runner = "simavr";   // how the assistance node runs, as a robot's runner
     ScenarioRadio radio;
     std::vector<ScenarioRobot> robots;
 

@@ -98,10 +98,44 @@ TEST(HostHal, PinsOutputsInputsAndPullups) {
     EXPECT_TRUE(B::RadioCsn::read());
     B::RadioCsn::toggle();
     EXPECT_FALSE(B::RadioCsn::read());
+    B::RadioFifo::make_input(false);
+    EXPECT_FALSE(B::RadioFifo::read());  // undriven, no pull-up
     B::Bumper::make_input(true);
-    EXPECT_FALSE(B::Bumper::read());  // nothing drives it: the world decides
+    EXPECT_TRUE(B::Bumper::read());   // nothing drives it: the pull-up holds it high
+    d.drive_pin('D', 0, false);
+    EXPECT_FALSE(B::Bumper::read());  // the switch closes to ground
     d.drive_pin('D', 0, true);
     EXPECT_TRUE(B::Bumper::read());
+}
+
+// INT0 on a falling edge of PD0 raises the bumper event, as the AVR's ISR; a
+// disabled line, the other edge or a level that does not change raise nothing.
+TEST(HostHal, ExternalInterruptEdgesRaiseTheirEvents) {
+    Device d;
+    Device::Scope s(d);
+    B::Bumper::make_input(true);
+    d.drive_pin('D', 0, true);
+    d.drive_pin('D', 0, false);
+    EXPECT_EQ(d.take(), 0);  // INT0 not enabled yet
+    d.drive_pin('D', 0, true);
+    B::BumperIrq::enable_falling();
+    EXPECT_EQ(d.take(), 0);  // rising edge
+    d.drive_pin('D', 0, false);
+    EXPECT_EQ(d.take(), hal::kEventBumper);
+    d.drive_pin('D', 0, false);
+    EXPECT_EQ(d.take(), 0);  // no edge
+    B::RadioFifop::make_input(false);
+    B::RadioFifopIrq::enable_rising();
+    d.drive_pin('E', 6, true);
+    EXPECT_EQ(d.take(), hal::kEventRadio);
+    B::BumperIrq::disable();
+    d.drive_pin('D', 0, true);
+    d.drive_pin('D', 0, false);
+    EXPECT_EQ(d.take(), 0);
+    d.reset(hal::kResetPowerOn);   // a reset disables the lines
+    d.drive_pin('E', 6, false);
+    d.drive_pin('E', 6, true);
+    EXPECT_EQ(d.take(), 0);
 }
 
 TEST(HostHal, SpiAdcPwm) {
@@ -111,7 +145,12 @@ TEST(HostHal, SpiAdcPwm) {
     d.spi_slave = [](uint8_t b) { return uint8_t(b + 1); };
     EXPECT_EQ(B::Spi::transfer(0x12), 0x13);
     d.adc_mv[B::kAdcIrFront] = 1234;
-    EXPECT_EQ(B::Adc::read_mv(B::kAdcIrFront), 1234);
+    // Through the 10-bit converter as on the AVR under simavr: 1234 * 1023 / 3300 = 382 -> 1232 mV.
+    EXPECT_EQ(B::Adc::read_raw(B::kAdcIrFront), 382);
+    EXPECT_EQ(B::Adc::read_mv(B::kAdcIrFront), 1232);
+    d.adc_mv[B::kAdcIrFront] = 4000;   // above AVCC: the converter saturates
+    EXPECT_EQ(B::Adc::read_raw(B::kAdcIrFront), 1023);
+    EXPECT_EQ(B::Adc::read_mv(B::kAdcIrFront), 3300);
     B::Pwm::set(B::kPwmRight, 200);
     EXPECT_EQ(d.pwm[1], 200);
 }

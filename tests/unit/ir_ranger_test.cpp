@@ -53,7 +53,7 @@ TEST(IrRanger, MedianRejectsASpike) {
         d.adc_mv[B::kAdcIrFront] = mv;
         ranger.sample();
     }
-    EXPECT_EQ(ranger.median_mv(), 925);
+    EXPECT_EQ(ranger.median_mv(), 923);   // 925 mV through the 10-bit ADC: 286 steps of 3.3 V / 1023
     const Range r = ranger.range();
     ASSERT_EQ(r.status, RangeStatus::Ok);
     EXPECT_NEAR(r.mm, 297, 3);

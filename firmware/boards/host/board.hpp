@@ -22,7 +22,7 @@ struct Host : RobotMechanics {
     using Watchdog = hal::host::Watchdog;
     using Eeprom = hal::host::Eeprom;
     using Spi = hal::host::Spi;
-    using Adc = hal::host::Adc;
+    using Adc = hal::host::Adc<kVccMillivolts>;
     using Pwm = hal::host::Pwm;
     using LogUart = hal::host::LogUart;
 

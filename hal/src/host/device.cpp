@@ -77,7 +77,8 @@ bool Device::read_pin(char port, uint8_t bit) const {
     const Port& p = ports[port_index(port)];
     const uint8_t m = uint8_t(1u << bit);
     if (p.ddr & m) return p.port & m;       // output: reads back its own level
-    return (p.external & m) != 0;           // input: what the outside drives
+    if (p.driven & m) return (p.external & m) != 0;   // input: what the outside drives
+    return (p.port & m) != 0;               // undriven input: the pull-up if it is on
 }
 
 void Device::write_pin(char port, uint8_t bit, bool level) {
@@ -93,10 +94,30 @@ void Device::set_ddr(char port, uint8_t bit, bool output) {
     p.ddr = output ? uint8_t(p.ddr | m) : uint8_t(p.ddr & ~m);
 }
 
+namespace {
+// INTn -> (port, bit) on the mega128, and the event its ISR raises (hal/src/avr/isr.cpp).
+struct ExtIntLine {
+    char port;
+    uint8_t bit;
+    uint8_t event;
+};
+constexpr ExtIntLine kExtInt[8] = {{'D', 0, kEventBumper}, {'D', 1, 0}, {'D', 2, 0}, {'D', 3, 0},
+                                   {'E', 4, 0},            {'E', 5, 0}, {'E', 6, kEventRadio}, {'E', 7, 0}};
+}  // namespace
+
 void Device::drive_pin(char port, uint8_t bit, bool level) {
+    const bool before = read_pin(port, bit);
     Port& p = ports[port_index(port)];
     const uint8_t m = uint8_t(1u << bit);
+    p.driven |= m;
     p.external = level ? uint8_t(p.external | m) : uint8_t(p.external & ~m);
+    const bool after = read_pin(port, bit);
+    if (before == after) return;
+    for (uint8_t n = 0; n < 8; ++n) {
+        if (kExtInt[n].port != port || kExtInt[n].bit != bit) continue;
+        const Edge e = ext_int_[n];
+        if ((e == Edge::Rising && after) || (e == Edge::Falling && !after)) pending_ |= kExtInt[n].event;
+    }
 }
 
 void Device::reset(uint8_t flags) {
@@ -107,6 +128,7 @@ void Device::reset(uint8_t flags) {
     uart_rx_.clear();
     for (auto& p : ports) p.port = p.ddr = 0;
     pwm.fill(0);
+    ext_int_.fill(Edge::Off);
 }
 
 void Eeprom::read(uint16_t addr, uint8_t* dst, uint16_t n) {

@@ -71,23 +71,38 @@ public:
 
     // --- GPIO --------------------------------------------------------------
     struct Port {
-        uint8_t port = 0, ddr = 0, external = 0;
+        uint8_t port = 0, ddr = 0;
+        uint8_t external = 0;   // levels the outside world drives
+        uint8_t driven = 0;     // pins the outside world drives at all
     };
     std::array<Port, 7> ports{};  // A..G
     static size_t port_index(char name) { return size_t(name - 'A'); }
-    // Input level seen by the firmware: external level, or the pull-up.
+    // Input level seen by the firmware: an output reads back its latch; an
+    // input reads what the outside drives, or its pull-up (PORTx bit) when
+    // nothing drives it.
     bool read_pin(char port, uint8_t bit) const;
     void write_pin(char port, uint8_t bit, bool level);
     void set_ddr(char port, uint8_t bit, bool output);
-    void drive_pin(char port, uint8_t bit, bool level);  // from the outside world
+    // From the outside world. An edge on an enabled INTn line raises its event.
+    void drive_pin(char port, uint8_t bit, bool level);
     std::function<void(char port, uint8_t bit, bool level)> on_pin_write;
+
+    // --- external interrupts INT0-INT7 (PD0-PD3, PE4-PE7 on the mega128) ---
+    // The event each line raises is the one its AVR ISR raises (hal/src/avr/isr.cpp).
+    enum class Edge : uint8_t { Off, Rising, Falling };
+    void ext_int_enable(uint8_t n, Edge e) { ext_int_[n & 7] = e; }
+    Edge ext_int_edge(uint8_t n) const { return ext_int_[n & 7]; }
 
     // --- SPI master --------------------------------------------------------
     std::function<uint8_t(uint8_t)> spi_slave;  // none: reads 0xFF (floating MISO)
     uint8_t spi_transfer(uint8_t out) { return spi_slave ? spi_slave(out) : 0xFF; }
 
-    // --- ADC (millivolts per channel) and PWM -----------------------------
+    // --- ADC and PWM --------------------------------------------------------
+    // The analogue input of each ADC channel in millivolts; the firmware reads
+    // it through a 10-bit conversion (hal::host::Adc), as on the AVR.
     std::array<uint16_t, 8> adc_mv{};
+    // Timer1's two outputs: the duty each drives (0: output disconnected, as
+    // the AVR's Pwm::set(ch, 0) clears COM1x1).
     std::array<uint8_t, 2> pwm{};
 
     // --- watchdog and reset ------------------------------------------------
@@ -122,6 +137,7 @@ private:
     bool wdt_enabled_ = false;
     uint64_t wdt_deadline_ = 0;
     std::deque<uint8_t> uart_rx_;
+    std::array<Edge, 8> ext_int_{};
 };
 
 }  // namespace host

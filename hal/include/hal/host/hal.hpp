@@ -71,9 +71,19 @@ struct Spi {
     static uint8_t transfer(uint8_t out) { return Device::active().spi_transfer(out); }
 };
 
+// The AVR's converter against a reference of VrefMillivolts: a 10-bit result
+// truncated as simavr converts (mV * 1023 / Vref, at most 1023), read back in
+// millivolts as hal/avr/adc.hpp does, so the firmware sees the same values.
+template <uint16_t VrefMillivolts>
 struct Adc {
     static void init() {}
-    static uint16_t read_mv(uint8_t channel) { return Device::active().adc_mv[channel & 7]; }
+    static uint16_t read_raw(uint8_t channel) {
+        const uint32_t raw = uint32_t(Device::active().adc_mv[channel & 7]) * 1023u / VrefMillivolts;
+        return uint16_t(raw > 1023u ? 1023u : raw);
+    }
+    static uint16_t read_mv(uint8_t channel) {
+        return uint16_t((uint32_t(read_raw(channel)) * VrefMillivolts + 511) / 1023);
+    }
 };
 
 struct Pwm {
@@ -83,12 +93,13 @@ struct Pwm {
     static uint8_t get(uint8_t channel) { return Device::active().pwm[channel & 1]; }
 };
 
-// External interrupt line: on the host the device model raises the event itself.
+// External interrupt line: an edge the outside world drives (Device::drive_pin) raises its event.
 template <uint8_t N>
 struct ExtInt {
-    static void enable_rising() {}
-    static void enable_falling() {}
-    static void disable() {}
+    static_assert(N < 8, "the ATmega128 has INT0-INT7");
+    static void enable_rising() { Device::active().ext_int_enable(N, Device::Edge::Rising); }
+    static void enable_falling() { Device::active().ext_int_enable(N, Device::Edge::Falling); }
+    static void disable() { Device::active().ext_int_enable(N, Device::Edge::Off); }
 };
 
 template <char PortName, uint8_t Bit>
