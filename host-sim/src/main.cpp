@@ -85,6 +85,9 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"RANDOM", "RANDOM-C", "NOCOMM", "TYPES", "STATE"}));
     cli.add_option("--channel", channel, "radio channel written to EEPROM")->check(CLI::Range(11u, 26u));
     std::string scenario_path;
+    std::vector<std::string> scenario_sets;
+    cli.add_option("--set", scenario_sets,
+                   "scenario: change a key before the run, KEY=VALUE (game.k=5, radio.ideal=false, robot.*.runner=native)");
     cli.add_option("--scenario", scenario_path,
                    "scenario TOML (scenarios/*.toml): robots, groups, levels, seed, time limit, network; "
                    "replaces --nodes/--level/--channel and adds the assistance node")
@@ -144,7 +147,7 @@ int main(int argc, char** argv) {
     std::optional<sim::Scenario> scenario;
     if (!scenario_path.empty()) {
         try {
-            scenario = sim::load_scenario(scenario_path);
+            scenario = sim::load_scenario(scenario_path, scenario_sets);
         } catch (const sim::ScenarioError& e) {
             std::fprintf(stderr, "alley-sim: %s\n", e.what());
             return 2;

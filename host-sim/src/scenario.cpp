@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstdlib>
+#include <functional>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -17,6 +19,9 @@ public:
     Reader(const toml::table& root, std::string source) : root_(root), source_(std::move(source)) {}
 
     [[noreturn]] void fail(const toml::node* at, const std::string& key, const std::string& what) const {
+        // A value given on the command line (--set) has no line in the file.
+        if (at && !at->source().begin.line && overridden)
+            throw ScenarioError(fmt::format("{}: {}: {} (a --set value)", source_, key, what));
         if (at && at->source().begin.line)
             throw ScenarioError(fmt::format("{}:{}: {}: {}", source_, at->source().begin.line, key, what));
         throw ScenarioError(fmt::format("{}: {}: {}", source_, key, what));
@@ -67,6 +72,7 @@ public:
 
     const toml::table& root_;
     std::string source_;
+    bool overridden = false;   // --set values were applied
 };
 
 core::InfoLevel parse_level(const Reader& r, const toml::node* n, const std::string& key, const std::string& s) {
@@ -78,16 +84,72 @@ core::InfoLevel parse_level(const Reader& r, const toml::node* n, const std::str
     r.fail(n, key, "'" + s + "' is not one of RANDOM, RANDOM-C, NOCOMM, TYPES, STATE");
 }
 
+// One --set KEY=VALUE into the parsed file: KEY is dotted (game.k, radio.ideal), an array
+// element by index or every element by * (robot.0.level, robot.*.runner); VALUE is TOML (5,
+// 0.5, true, "E") or, if it does not parse as TOML, a bare string (STATE). Tables on the way
+// are created; an index past the end or a step into a value is an error.
+void apply_override(toml::table& root, const std::string& assignment) {
+    const std::string where = "--set " + assignment;
+    const auto eq = assignment.find('=');
+    if (eq == std::string::npos || eq == 0) throw ScenarioError(where + ": expected KEY=VALUE");
+    const std::string key = assignment.substr(0, eq), text = assignment.substr(eq + 1);
+    toml::table value_doc;
+    try {
+        value_doc = toml::parse("v = " + text, where);
+    } catch (const toml::parse_error&) {
+        value_doc = toml::parse("v = \"\"", where);
+        value_doc.insert_or_assign("v", text);
+    }
+    std::vector<std::string> parts;
+    for (size_t at = 0;;) {
+        const size_t dot = key.find('.', at);
+        parts.push_back(key.substr(at, dot == std::string::npos ? std::string::npos : dot - at));
+        if (dot == std::string::npos) break;
+        at = dot + 1;
+    }
+    for (const auto& p : parts)
+        if (p.empty()) throw ScenarioError(where + ": empty part in the key");
+    // Walks the path from `node`, assigning at the end; '*' fans out over an array.
+    std::function<void(toml::node&, size_t)> walk = [&](toml::node& node, size_t i) {
+        const std::string& part = parts[i];
+        const bool last = i + 1 == parts.size();
+        if (auto* t = node.as_table()) {
+            if (last) {
+                t->insert_or_assign(part, *value_doc.get("v"));
+                return;
+            }
+            if (!t->get(part)) t->insert_or_assign(part, toml::table{});
+            walk(*t->get(part), i + 1);
+        } else if (auto* a = node.as_array()) {
+            if (last) throw ScenarioError(where + ": '" + part + "' would replace an element of an array");
+            if (part == "*") {
+                for (auto& e : *a) walk(e, i + 1);
+                return;
+            }
+            char* end = nullptr;
+            const unsigned long idx = std::strtoul(part.c_str(), &end, 10);
+            if (*end || idx >= a->size())
+                throw ScenarioError(fmt::format("{}: '{}': no such element (the array has {})", where, part, a->size()));
+            walk(*a->get(idx), i + 1);
+        } else {
+            throw ScenarioError(where + ": '" + parts[i - 1] + "' is a value, not a table");
+        }
+    };
+    walk(root, 0);
+}
+
 }  // namespace
 
-Scenario parse_scenario(const std::string& text, const std::string& source) {
+Scenario parse_scenario(const std::string& text, const std::string& source, const std::vector<std::string>& overrides) {
     toml::table root;
     try {
         root = toml::parse(text, source);
     } catch (const toml::parse_error& e) {
         throw ScenarioError(fmt::format("{}:{}: not valid TOML: {}", source, e.source().begin.line, e.description()));
     }
+    for (const auto& o : overrides) apply_override(root, o);
     Reader r(root, source);
+    r.overridden = !overrides.empty();
     Scenario s;
     s.source = source;
     r.only(root, "", {"name", "seed", "time_limit_s", "slot_cap", "alley", "game", "sensors", "radio", "network",
@@ -185,12 +247,12 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
     return s;
 }
 
-Scenario load_scenario(const std::string& path) {
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
     std::ifstream in(path);
     if (!in) throw ScenarioError(fmt::format("{}: cannot read the scenario file", path));
     std::stringstream ss;
     ss << in.rdbuf();
-    return parse_scenario(ss.str(), path);
+    return parse_scenario(ss.str(), path, overrides);
 }
 
 }  // namespace sim

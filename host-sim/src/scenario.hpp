@@ -59,7 +59,10 @@ struct Scenario {
     int w_or_default() const { return w >= 0 ? w : 2 * cells; }
 };
 
-Scenario load_scenario(const std::string& path);
-Scenario parse_scenario(const std::string& toml_text, const std::string& source_name);
+// `overrides`: KEY=VALUE assignments applied to the file before it is checked (alley-sim
+// --set, ./alley sweep --set): game.k=5, radio.ideal=false, robot.*.runner=native.
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
+Scenario parse_scenario(const std::string& toml_text, const std::string& source_name,
+                        const std::vector<std::string>& overrides = {});
 
 }  // namespace sim

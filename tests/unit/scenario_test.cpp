@@ -70,3 +70,32 @@ TEST(Scenario, BrokenTomlAndMissingFile) {
     EXPECT_NE(e.find("not valid TOML"), std::string::npos) << e;
     EXPECT_THROW(sim::load_scenario("/nonexistent/x.toml"), ScenarioError);
 }
+
+// --set KEY=VALUE (alley-sim, ./alley sweep): dotted keys, array elements, every element.
+TEST(Scenario, OverridesChangeKeysBeforeTheChecks) {
+    const auto s = parse_scenario(kTwo, "t.toml",
+                                  {"game.k=5", "radio.ideal=false", "robot.*.level=STATE", "robot.1.runner=native",
+                                   "network.beacon_runner=native", "name=\"x\""});
+    EXPECT_EQ(s.k, 5);
+    EXPECT_FALSE(s.radio.ideal);
+    EXPECT_EQ(s.robots[0].level, core::InfoLevel::State);
+    EXPECT_EQ(s.robots[1].level, core::InfoLevel::State);
+    EXPECT_EQ(s.robots[0].runner, "simavr");
+    EXPECT_EQ(s.robots[1].runner, "native");
+    EXPECT_EQ(s.beacon_runner, "native");
+    EXPECT_EQ(s.name, "x");
+    auto error = [](const std::vector<std::string>& sets) {
+        try {
+            parse_scenario(kTwo, "t.toml", sets);
+            return std::string();
+        } catch (const ScenarioError& e) {
+            return std::string(e.what());
+        }
+    };
+    EXPECT_EQ(error({"game.k=2000"}), "t.toml: game.k: 2000 is out of range [0, 1000] (a --set value)");
+    EXPECT_EQ(error({"game.kk=1"}), "t.toml: game.kk: unknown key (a --set value)");
+    EXPECT_EQ(error({"robot.2.level=STATE"}), "--set robot.2.level=STATE: '2': no such element (the array has 2)");
+    EXPECT_EQ(error({"k"}), "--set k: expected KEY=VALUE");
+    EXPECT_EQ(error({"network.beacon_runner=qemu"}),
+              "t.toml: network.beacon_runner: must be \"simavr\" or \"native\" (a --set value)");
+}

@@ -1,0 +1,171 @@
+#!/usr/bin/env python3
+"""alley compare-native: the same firmware under simavr and built for the host HAL (native
+nodes), in the same simulated alley, slot by slot.
+
+Each case runs alley-sim --scenario with every node under simavr (the reference), then with
+every node native (--native) and/or a mixed fleet (every other robot native, the first under
+simavr, and the assistance node native), same level, seed and run, and compares the
+trace.csv files row by row (docs/trace-format.md). On a difference it prints the first
+differing row and, for the robot of that row, its log lines of that game slot in both runs
+(node-ID.log). Prints one line per fleet and case; exits 1 if any differs."""
+import argparse
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import tomllib
+
+LEVELS = ["RANDOM", "RANDOM-C", "NOCOMM", "TYPES", "STATE"]
+
+
+def mixed_scenario(path, out_path):
+    """The scenario with every other robot native (robots 1, 3, ...: 0-based odd ones) and the
+    assistance node native too, written as a new TOML file."""
+    text = open(path).read()
+    with open(path, "rb") as f:
+        s = tomllib.load(f)
+    if any("runner" in r for r in s.get("robot", [])) or "beacon_runner" in s.get("network", {}):
+        raise SystemExit(f"{path}: sets runners already; the mixed fleet is made from an all-simavr scenario")
+    lines, n = [], 0
+    for line in text.splitlines():
+        lines.append(line)
+        if line.strip() == "[[robot]]":
+            lines.append(f'runner = "{"native" if n % 2 else "simavr"}"')
+            n += 1
+    if "network" in s:
+        out = []
+        for line in lines:
+            out.append(line)
+            if line.strip() == "[network]":
+                out.append('beacon_runner = "native"')
+        lines = out
+    else:
+        lines += ["", "[network]", 'beacon_runner = "native"']
+    with open(out_path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    return out_path
+
+
+def run(a, scenario, level, seed, out, extra):
+    cap = 2000
+    with open(scenario, "rb") as f:
+        cap = tomllib.load(f).get("slot_cap", 2000)
+    cmd = [a.sim, "--scenario", scenario, "--level", level, "--seed", str(seed), "--run", str(a.run), "-q",
+           "--out", out, "--duration", str(4 * (cap + 4))] + extra
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode != 0:
+        return None, f"alley-sim failed ({r.returncode}): {r.stderr.strip()[-400:]}"
+    return open(os.path.join(out, "trace.csv")).read().splitlines(), None
+
+
+def vehicle_ids(out):
+    """vehicle index -> node id, from the run's summary.json."""
+    import json
+    with open(os.path.join(out, "summary.json")) as f:
+        return {r["vehicle"]: r["id"] for r in json.load(f)["robots"]}
+
+
+def slot_lines(out, node_id, slot):
+    """The robot's log lines from its slot record before `slot` to its record of `slot`."""
+    path = os.path.join(out, f"node-{node_id}.log")
+    if not os.path.exists(path):
+        return []
+    lines = open(path).read().splitlines()
+    pat = re.compile(r" slot (\d+) x=")
+    end = next((i for i, l in enumerate(lines) if (m := pat.search(l)) and int(m.group(1)) == slot), None)
+    if end is None:
+        end = len(lines) - 1
+    start = max((i for i, l in enumerate(lines[:end]) if pat.search(l)), default=max(0, end - 40))
+    return [l for l in lines[start:end + 1] if " hb " not in l]
+
+
+def explain(ref_out, out, row_ref, row_other):
+    fields = (row_ref if "," in row_ref else row_other).split(",")
+    try:
+        slot, vehicle = int(fields[0]), int(fields[1])
+    except ValueError:
+        return ""
+    node = vehicle_ids(ref_out).get(vehicle)
+    if node is None:
+        return ""
+    text = f"    robot {node} (vehicle {vehicle}) in game slot {slot}:\n"
+    for name, d in (("simavr", ref_out), ("other", out)):
+        text += f"    -- {name}: {d}/node-{node}.log\n"
+        text += "".join(f"      {l}\n" for l in slot_lines(d, node, slot)[-25:])
+    return text
+
+
+def compare(ref, other):
+    for i in range(max(len(ref), len(other))):
+        lr = ref[i] if i < len(ref) else "(end)"
+        lo = other[i] if i < len(other) else "(end)"
+        if lr != lo:
+            return i, lr, lo
+    return None
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--sim", required=True, help="alley-sim binary")
+    ap.add_argument("--scenario", action="append", required=True, help="scenario TOML (repeatable)")
+    ap.add_argument("--levels", default=",".join(LEVELS))
+    ap.add_argument("--seeds", default="1,2")
+    ap.add_argument("--run", type=int, default=0)
+    ap.add_argument("--fleets", default="native,mixed", help="compared against all-simavr: native, mixed")
+    ap.add_argument("--work", help="keep the runs in this directory (default: a temporary one)")
+    ap.add_argument("--quiet-diff", action="store_true", help="no log excerpts on a difference")
+    a = ap.parse_args()
+    work = a.work or tempfile.mkdtemp(prefix="alley-native-")
+    os.makedirs(work, exist_ok=True)
+    fleets = [f for f in a.fleets.split(",") if f]
+    for f in fleets:
+        if f not in ("native", "mixed"):
+            ap.error(f"--fleets: unknown fleet '{f}'")
+    bad = total = 0
+    for scen in a.scenario:
+        with open(scen, "rb") as f:
+            s = tomllib.load(f)
+        if not s.get("radio", {}).get("ideal", True) or s.get("sensors", {}).get("ir_noise_mv", 0):
+            print(f"{scen}: not an ideal-radio, noise-free scenario: the slot-by-slot match does not apply")
+            bad += 1
+            continue
+        base = os.path.basename(scen)[:-5]
+        mixed = mixed_scenario(scen, os.path.join(work, f"{base}-mixed.toml")) if "mixed" in fleets else None
+        for level in a.levels.split(","):
+            for seed in a.seeds.split(","):
+                tag = f"{base}-{level}-s{seed}"
+                ref_out = os.path.join(work, f"{tag}-simavr")
+                ref, err = run(a, scen, level, seed, ref_out, [])
+                for fleet in fleets:
+                    total += 1
+                    label = f"{os.path.basename(scen):14} {level:9} seed {seed:>3} {fleet:6}"
+                    if err:
+                        print(f"{label}: FAILED  simavr run: {err}", flush=True)
+                        bad += 1
+                        continue
+                    out = os.path.join(work, f"{tag}-{fleet}")
+                    if fleet == "native":
+                        other, err2 = run(a, scen, level, seed, out, ["--native"])
+                    else:
+                        other, err2 = run(a, mixed, level, seed, out, [])
+                    if err2:
+                        print(f"{label}: FAILED  {err2}", flush=True)
+                        bad += 1
+                        continue
+                    d = compare(ref, other)
+                    slots = max((int(l.split(",")[0]) for l in ref[2:]), default=0)
+                    if d is None:
+                        print(f"{label}: MATCH    {slots} slots, {len(ref) - 2} rows identical", flush=True)
+                    else:
+                        bad += 1
+                        i, lr, lo = d
+                        print(f"{label}: DIFFERS  at line {i + 1}: simavr '{lr}' {fleet} '{lo}' ({out})", flush=True)
+                        if not a.quiet_diff:
+                            print(explain(ref_out, out, lr, lo), end="", flush=True)
+    print(f"{total - bad}/{total} cases give the simavr trace slot by slot (runs in {work})")
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
