@@ -33,3 +33,6 @@ echo "== game decision on the ATmega128 under simavr (alley-game-avr-bench)"
 
 # Radio figures (issue 4): flood delivery/latency, frames per message, speed with the radio, driver size.
 python3 "$(dirname "$0")/radio_bench.py" "$build"
+
+# Robots at scale (issue 7): native against simavr at 3, 20 and 100 robots; sweep throughput.
+python3 "$(dirname "$0")/robots_bench.py" "$build"

@@ -388,6 +388,28 @@ std::vector<AlleyRunResult> run_alleys(const std::vector<Scenario>& scenarios, c
     return results;
 }
 
+std::vector<Scenario> side_by_side(const Scenario& sc, int n) {
+    if (n < 1 || n > 16) throw SimError(fmt::format("{} copies of an alley: 1 to 16 (one radio channel each)", n));
+    std::vector<Scenario> out;
+    for (int k = 0; k < n; ++k) {
+        Scenario c = sc;
+        if (k) {
+            const uint32_t shift = 1000u * uint32_t(k);
+            for (auto& r : c.robots) {
+                if (r.id + shift > 0xFFFDu) throw SimError(fmt::format("robot id {} + {} is out of range", r.id, shift));
+                r.id = uint16_t(r.id + shift);
+            }
+            if (c.beacon_id + shift > 0xFFFDu) throw SimError("the assistance node's id is out of range for the copies");
+            c.beacon_id = uint16_t(c.beacon_id + shift);
+            c.seed = sc.seed + uint64_t(k);
+            c.channel = uint8_t(11 + (sc.channel - 11 + k) % 16);
+            c.name = fmt::format("{}#{}", sc.name, k);
+        }
+        out.push_back(std::move(c));
+    }
+    return out;
+}
+
 std::string format_table(const Scenario& sc, const AlleyRunResult& r) {
     std::string s = fmt::format("{}: {} robots, {}, {} slots, {:.0f} simulated s in {:.1f} wall s ({:.0f}x real time)\n",
                                 sc.name, r.robots.size(), r.all_escaped ? "all escaped" : "NOT all escaped", r.slots,

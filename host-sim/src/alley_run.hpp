@@ -66,6 +66,11 @@ AlleyRunResult run_alley(const Scenario& sc, const AlleyRunOptions& o);
 // radio.pcap are shared. Runs until every alley is done or the longest time limit.
 std::vector<AlleyRunResult> run_alleys(const std::vector<Scenario>& alleys, const AlleyRunOptions& o);
 
+// `n` copies of a scenario for run_alleys: copy k (0 = the scenario itself) has its node ids
+// (robots and the assistance node) + 1000 k, seed + k, name "NAME#k" and the k-th radio channel
+// after the scenario's (of 11-26), so no two of at most 16 copies share a channel.
+std::vector<Scenario> side_by_side(const Scenario& sc, int n);
+
 // The per-robot table (what ./alley sim prints).
 std::string format_table(const Scenario& sc, const AlleyRunResult& r);
 

@@ -86,6 +86,11 @@ int main(int argc, char** argv) {
     cli.add_option("--channel", channel, "radio channel written to EEPROM")->check(CLI::Range(11u, 26u));
     std::string scenario_path;
     std::vector<std::string> scenario_sets;
+    int alley_copies = 1;
+    cli.add_option("--alleys", alley_copies,
+                   "scenario: run N copies side by side in one simulation, each on its own channel (ids + 1000 k, "
+                   "seed + k): fleets beyond the game's 16 robots")
+        ->check(CLI::Range(1, 16));
     cli.add_option("--set", scenario_sets,
                    "scenario: change a key before the run, KEY=VALUE (game.k=5, radio.ideal=false, robot.*.runner=native)");
     cli.add_option("--scenario", scenario_path,
@@ -171,11 +176,17 @@ int main(int argc, char** argv) {
         ao.print_lines = !quiet;
         ao.progress = !quiet || isatty(2);
         try {
-            const sim::AlleyRunResult r = sim::run_alley(*scenario, ao);
-            std::fputs(sim::format_table(*scenario, r).c_str(), stdout);
+            const std::vector<sim::Scenario> alleys = sim::side_by_side(*scenario, alley_copies);
+            const std::vector<sim::AlleyRunResult> rs = sim::run_alleys(alleys, ao);
+            size_t nodes = 0;
+            for (size_t k = 0; k < alleys.size(); ++k) {
+                std::fputs(sim::format_table(alleys[k], rs[k]).c_str(), stdout);
+                nodes += alleys[k].robots.size() + 1;
+            }
+            const sim::AlleyRunResult& r = rs.front();
             if (speed)
                 std::fprintf(stderr, "speed: %zu nodes, %.1f simulated s in %.3f wall s = %.1f simulated s per wall s\n",
-                             scenario->robots.size() + 1, r.simulated_s, r.wall_s, r.simulated_s / r.wall_s);
+                             nodes, r.simulated_s, r.wall_s, r.simulated_s / r.wall_s);
             return 0;
         } catch (const std::exception& e) {
             std::fprintf(stderr, "alley-sim: %s\n", e.what());
