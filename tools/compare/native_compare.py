@@ -48,11 +48,12 @@ def mixed_scenario(path, out_path):
 
 
 def run(a, scenario, level, seed, out, extra):
-    cap = 2000
     with open(scenario, "rb") as f:
         cap = tomllib.load(f).get("slot_cap", 2000)
+    # --slots N: both runs stop after game slot N (+ the start slots and the last record).
+    duration = 4 * (min(cap, a.slots) + 4) if a.slots else 4 * (cap + 4)
     cmd = [a.sim, "--scenario", scenario, "--level", level, "--seed", str(seed), "--run", str(a.run), "-q",
-           "--out", out, "--duration", str(4 * (cap + 4))] + extra
+           "--out", out, "--duration", str(duration)] + extra
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode != 0:
         return None, f"alley-sim failed ({r.returncode}): {r.stderr.strip()[-400:]}"
@@ -81,7 +82,7 @@ def slot_lines(out, node_id, slot):
 
 
 def explain(ref_out, out, row_ref, row_other):
-    fields = (row_ref if "," in row_ref else row_other).split(",")
+    fields = (row_ref if row_ref[:1].isdigit() else row_other).split(",")
     try:
         slot, vehicle = int(fields[0]), int(fields[1])
     except ValueError:
@@ -96,13 +97,29 @@ def explain(ref_out, out, row_ref, row_other):
     return text
 
 
+def rows_by_key(lines):
+    """(slot, vehicle) -> row, for the trace's data rows."""
+    out = {}
+    for l in lines:
+        p = l.split(",")
+        if len(p) == 7 and p[0].isdigit():
+            out[(int(p[0]), int(p[1]))] = l
+    return out
+
+
 def compare(ref, other):
-    for i in range(max(len(ref), len(other))):
-        lr = ref[i] if i < len(ref) else "(end)"
-        lo = other[i] if i < len(other) else "(end)"
-        if lr != lo:
-            return i, lr, lo
-    return None
+    """None if identical, else (line, simavr row, other row) of the first (slot, vehicle) whose rows
+    differ (a row one trace lacks shows as '(none)')."""
+    if ref == other:
+        return None
+    if ref[:2] != other[:2]:
+        return 1, " / ".join(ref[:2]), " / ".join(other[:2])
+    a, b = rows_by_key(ref), rows_by_key(other)
+    for i, key in enumerate(sorted(set(a) | set(b))):
+        if a.get(key) != b.get(key):
+            return i + 3, a.get(key, f"(none for slot {key[0]} vehicle {key[1]})"), \
+                b.get(key, f"(none for slot {key[0]} vehicle {key[1]})")
+    return 0, "(same rows)", "(different line order)"
 
 
 def main():
@@ -113,6 +130,7 @@ def main():
     ap.add_argument("--seeds", default="1,2")
     ap.add_argument("--run", type=int, default=0)
     ap.add_argument("--fleets", default="native,mixed", help="compared against all-simavr: native, mixed")
+    ap.add_argument("--slots", type=int, default=0, help="compare the first N game slots only (default: to the end)")
     ap.add_argument("--work", help="keep the runs in this directory (default: a temporary one)")
     ap.add_argument("--quiet-diff", action="store_true", help="no log excerpts on a difference")
     a = ap.parse_args()
@@ -160,7 +178,7 @@ def main():
                     else:
                         bad += 1
                         i, lr, lo = d
-                        print(f"{label}: DIFFERS  at line {i + 1}: simavr '{lr}' {fleet} '{lo}' ({out})", flush=True)
+                        print(f"{label}: DIFFERS  from row {i}: simavr '{lr}' {fleet} '{lo}' ({out})", flush=True)
                         if not a.quiet_diff:
                             print(explain(ref_out, out, lr, lo), end="", flush=True)
     print(f"{total - bad}/{total} cases give the simavr trace slot by slot (runs in {work})")

@@ -3,7 +3,7 @@
 // in a line (west end at 0 mm), robot bodies of a given length, a waiting bay
 // outside each entrance for the queues, a DC-motor model per robot side, the
 // front IR ranger's output voltage and the bumper contacts. Pure model: it knows
-// nothing of simavr; world_binding connects it to the simulated AVRs.
+// nothing of simavr; world_binding connects it to the simulated robots (any sim::Node).
 //
 // Conventions follow the game contract (../shared/spec/game-model.md): group E
 // enters at cell 0 heading east, W at cell L-1 heading west; the queue head
