@@ -36,6 +36,9 @@ uint64_t NativeCc2420::now_ns() const {
 }
 
 void NativeCc2420::on_time() {
+    // Runs at every tick the node's time moves: a tick short of the wake-up (rounded up to
+    // ticks) is surely before it, without the exact 128-bit conversion.
+    if (wake_ns_ == UINT64_MAX || node_.device().now() + 1 < node_.wake_hint_tick) return;
     if (now_ns() < wake_ns_) return;
     wake_ns_ = UINT64_MAX;
     node_.wake_hint_tick = UINT64_MAX;

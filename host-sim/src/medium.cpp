@@ -3,6 +3,7 @@
 #include <pcap/pcap.h>
 
 #include <algorithm>
+#include <iterator>
 #include <cmath>
 
 #include "cc2420_model.hpp"
@@ -113,7 +114,19 @@ void Medium::truncate(uint64_t frame, uint64_t now) {
 double Medium::energy_dbm(int node, uint64_t t) const {
     const uint8_t ch = nodes_[size_t(node)].radio->channel();
     double total = mw(p_.noise_dbm);
-    for (const auto& [id, f] : frames_) {
+    // Newest first (ids follow the announcements): frames are announced at most a quantum and
+    // a native node's busy-wait (~1 ms) out of time order and last at most 4.3 ms, so once a
+    // frame ended 10 ms before t no older one can be on air. The radio asks this at every
+    // pin update; with many nodes the frames of the last 20 ms are many.
+    constexpr uint64_t kOlderAllOverNs = 10000000;
+    auto it = frames_.end();
+    while (it != frames_.begin()) {
+        auto prev = std::prev(it);
+        if (prev->second.end + kOlderAllOverNs < t) break;
+        it = prev;
+    }
+    for (; it != frames_.end(); ++it) {   // summed oldest first, as over the whole map
+        const Frame& f = it->second;
         if (f.src == node || f.channel != ch || t < f.start || t >= f.end) continue;
         total += mw(rx_power_dbm(f.src, node, f.tx_dbm));
     }

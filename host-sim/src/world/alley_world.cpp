@@ -66,10 +66,12 @@ int AlleyWorld::passed_distance(int i) const {
 bool AlleyWorld::on_track(int i) const {
     const Robot& r = robot(i);
     if (r.place == Place::InAlley) return true;
-    if (r.place != Place::Queued || passed_distance(i) != -1) return false;
+    if (r.place != Place::Queued) return false;
     const bool driving_in = r.drive.dir_left > 0 || r.drive.dir_right > 0;
     const double out_of_bay = int(r.heading) * (r.x_mm - bay_mm(r.heading, 0));
-    return driving_in || out_of_bay > 60.0;
+    // The queue head only; its place in the queue (a pass over the robots) last, as the
+    // cheap tests settle most calls (this runs for every pair of robots at every physics tick).
+    return (driving_in || out_of_bay > 60.0) && passed_distance(i) == -1;
 }
 
 double AlleyWorld::gap_ahead_mm(int i) const {
@@ -81,11 +83,13 @@ double AlleyWorld::gap_ahead_mm(int i) const {
         const Robot& o = robot(j);
         // Robots on the track; in a waiting bay also the queued robot ahead in the same bay.
         // Other queued robots and escaped ones are out of view.
-        const bool bay_mate = me.place == Place::Queued && o.place == Place::Queued && o.heading == me.heading;
-        if (j == i || !(on_track(j) || bay_mate)) continue;
+        if (j == i) continue;
         const double near_face = o.x_mm - int(me.heading) * p_.body_mm / 2;
         const double gap = int(me.heading) * (near_face - front);
-        if (gap >= -p_.body_mm && gap < best) best = std::max(0.0, gap);
+        if (!(gap >= -p_.body_mm && gap < best)) continue;   // the cheap test first: most robots are not nearer
+        const bool bay_mate = me.place == Place::Queued && o.place == Place::Queued && o.heading == me.heading;
+        if (!(on_track(j) || bay_mate)) continue;
+        best = std::max(0.0, gap);
     }
     return std::isinf(best) ? -1.0 : best;
 }
@@ -131,10 +135,10 @@ void AlleyWorld::resolve_contacts() {
         for (int j = i + 1; j < size(); ++j) {
             Robot& a = robots_[size_t(i)];
             Robot& b = robots_[size_t(j)];
+            const double overlap = p_.body_mm - std::fabs(a.x_mm - b.x_mm);
+            if (overlap < 0) continue;   // the cheap test first: most pairs are apart
             const bool same_bay = a.place == Place::Queued && b.place == Place::Queued && a.heading == b.heading;
             if (!(on_track(i) && on_track(j)) && !same_bay) continue;
-            const double overlap = p_.body_mm - std::fabs(a.x_mm - b.x_mm);
-            if (overlap < 0) continue;
             const double dir = a.x_mm < b.x_mm ? -1.0 : 1.0;
             a.x_mm += dir * overlap / 2;
             b.x_mm -= dir * overlap / 2;
