@@ -36,3 +36,32 @@ add_test(NAME robots.match-model-queues
                  --scenario ${CMAKE_SOURCE_DIR}/scenarios/3v3.toml --levels TYPES,STATE --seeds 1,2
                  --work ${CMAKE_CURRENT_BINARY_DIR}/robots-compare-queues)
 set_tests_properties(robots.match-model-queues PROPERTIES LABELS integration TIMEOUT 600)
+
+# Issue 7: the same firmware native (host HAL) and under simavr in the same alley (ideal radio,
+# noise-free sensors) give the same trace slot by slot: every node native, and a mixed fleet
+# (every other robot and the assistance node native). 1v1 and 2v1 (the test-bed) at every level;
+# 3v3 at the cases that match today: elsewhere the firmware's outcome hangs on milliseconds
+# (decision frames colliding on air, the collision/blocked threshold), docs/native.md.
+set(native_compare python3 ${CMAKE_SOURCE_DIR}/tools/compare/native_compare.py --sim $<TARGET_FILE:alley-sim>
+    --quiet-diff)
+add_test(NAME native.match-simavr-1v1
+         COMMAND ${native_compare} --scenario ${CMAKE_SOURCE_DIR}/scenarios/1v1.toml --seeds 2
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/native-1v1)
+add_test(NAME native.match-simavr-2v1
+         COMMAND ${native_compare} --scenario ${CMAKE_SOURCE_DIR}/scenarios/testbed-3.toml
+                 --levels RANDOM-C,NOCOMM,TYPES,STATE --seeds 1 --work ${CMAKE_CURRENT_BINARY_DIR}/native-2v1)
+add_test(NAME native.match-simavr-3v3-native
+         COMMAND ${native_compare} --scenario ${CMAKE_SOURCE_DIR}/scenarios/3v3.toml --fleets native
+                 --levels RANDOM-C,NOCOMM --seeds 4 --slots 60 --work ${CMAKE_CURRENT_BINARY_DIR}/native-3v3)
+add_test(NAME native.match-simavr-3v3-mixed
+         COMMAND ${native_compare} --scenario ${CMAKE_SOURCE_DIR}/scenarios/3v3.toml --fleets mixed
+                 --levels TYPES --seeds 2 --slots 60 --work ${CMAKE_CURRENT_BINARY_DIR}/native-3v3-mixed)
+set_tests_properties(native.match-simavr-1v1 native.match-simavr-2v1 native.match-simavr-3v3-native
+                     native.match-simavr-3v3-mixed PROPERTIES LABELS integration TIMEOUT 900)
+
+# ./alley sweep: plan, local runs, merged tables; the same jobs through GNU parallel.
+add_test(NAME sweep.local-and-parallel
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:alley-sim>
+                 ${CMAKE_SOURCE_DIR}/tools/sweep/alley_sweep.py ${CMAKE_SOURCE_DIR}/scenarios/1v1.toml
+                 ${CMAKE_CURRENT_BINARY_DIR}/sweep-test)
+set_tests_properties(sweep.local-and-parallel PROPERTIES LABELS integration TIMEOUT 300)
