@@ -56,8 +56,12 @@ add_test(NAME native.match-simavr-3v3-native
 add_test(NAME native.match-simavr-3v3-mixed
          COMMAND ${native_compare} --scenario ${CMAKE_SOURCE_DIR}/scenarios/3v3.toml --fleets mixed
                  --levels TYPES --seeds 2 --slots 60 --work ${CMAKE_CURRENT_BINARY_DIR}/native-3v3-mixed)
+add_test(NAME native.match-simavr-3v3-radio-levels
+         COMMAND ${native_compare} --scenario ${CMAKE_SOURCE_DIR}/scenarios/3v3.toml
+                 --levels TYPES,STATE --seeds 5 --slots 60 --work ${CMAKE_CURRENT_BINARY_DIR}/native-3v3-types)
 set_tests_properties(native.match-simavr-1v1 native.match-simavr-2v1 native.match-simavr-3v3-native
-                     native.match-simavr-3v3-mixed PROPERTIES LABELS integration TIMEOUT 900)
+                     native.match-simavr-3v3-mixed native.match-simavr-3v3-radio-levels
+                     PROPERTIES LABELS integration TIMEOUT 900)
 
 # ./alley sweep: plan, local runs, merged tables; the same jobs through GNU parallel.
 add_test(NAME sweep.local-and-parallel
