@@ -38,6 +38,7 @@ std::vector<uint8_t> NativeNode::read_eeprom(uint16_t addr, uint16_t n) const {
 // A fresh application object on reset: the firmware's state starts over, as
 // on the chip; the Device keeps its EEPROM and its place on the timeline.
 void NativeNode::boot(uint8_t reset_flags) {
+    settled_ = false;
     device_.reset(reset_flags);
     app_ = std::make_unique<App>(role_);
     ++boots_;
@@ -59,11 +60,30 @@ void NativeNode::deliver_uart_input() {
     }
 }
 
+// The device tick of the next UART input (rounded up: never early), UINT64_MAX if none.
+uint64_t NativeNode::uart_input_tick() const {
+    if (uart_input_.empty()) return UINT64_MAX;
+    const uint64_t first = uart_input_.front().first;
+    return first > boot_cycle_ ? (first - boot_cycle_ + kCyclesPerTick - 1) / kCyclesPerTick : 0;
+}
+
 void NativeNode::run_until(uint64_t target_global) {
     if (target_global <= boot_cycle_) return;
     const uint64_t target = (target_global - boot_cycle_) / kCyclesPerTick;
     if (!app_) boot(first_reset_flags_);
     hal::host::Device::Scope scope(device_);
+    // Asleep through the whole quantum: the last pass ended asleep, nothing is pending, and the
+    // alarm (armed for the earliest firmware timer), the radio model's next event and the next
+    // UART input all lie at or past the quantum's end. A pass of the loop would find nothing to
+    // dispatch (the event loop only re-arms the same alarm), so only the watchdog kick and the
+    // time step are left, as the loop does them. Most nodes are in this state most of the time.
+    if (settled_ && !device_.pending() && device_.now() < target && device_.alarm_armed() &&
+        device_.alarm_at() >= target && wake_hint_tick >= target && uart_input_tick() >= target) {
+        device_.watchdog_kick();
+        device_.advance_to(target);   // cannot expire the watchdog just kicked: a quantum is < 1.9 s
+        if (!device_.pending()) return;
+    }
+    settled_ = false;
     for (;;) {
         try {
             deliver_uart_input();
@@ -74,14 +94,13 @@ void NativeNode::run_until(uint64_t target_global) {
             uint64_t wake = target;
             if (device_.alarm_armed() && device_.alarm_at() < wake) wake = device_.alarm_at();
             if (wake_hint_tick < wake) wake = std::max<uint64_t>(wake_hint_tick, device_.now());
-            if (!uart_input_.empty()) {
-                const uint64_t at = uart_input_.front().first > boot_cycle_
-                                        ? (uart_input_.front().first - boot_cycle_ + kCyclesPerTick - 1) / kCyclesPerTick
-                                        : 0;
-                if (at < wake) wake = std::max<uint64_t>(at, device_.now());
-            }
+            const uint64_t at = uart_input_tick();
+            if (at < wake) wake = std::max<uint64_t>(at, device_.now());
             device_.advance_to(wake);
-            if (wake >= target && !device_.pending()) return;
+            if (wake >= target && !device_.pending()) {
+                settled_ = true;
+                return;
+            }
         } catch (const hal::host::ResetRequest& r) {
             boot(r.flags);
         }

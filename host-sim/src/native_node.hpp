@@ -45,6 +45,7 @@ private:
     using App = app::NodeApp<board::Host>;
     void boot(uint8_t reset_flags);
     void deliver_uart_input();
+    uint64_t uart_input_tick() const;
 
     core::Role role_;
     uint64_t boot_cycle_;
@@ -52,6 +53,7 @@ private:
     std::unique_ptr<App> app_;
     uint8_t first_reset_flags_;
     unsigned boots_ = 0;
+    bool settled_ = false;   // the last run ended asleep, with nothing pending (run_until's fast path)
     std::deque<std::pair<uint64_t, std::string>> uart_input_;
     std::string no_reason_;
 };

@@ -26,7 +26,19 @@ void WorldBinding::attach(int robot_index, sim::Node& node) { links_.push_back(L
 void WorldBinding::tick(double dt) {
     for (auto& l : links_) world_.robot(l.robot).drive = read_drive(*l.node);
     world_.step(dt);
+    // What the rangers see follows from every robot's position, place and drive direction
+    // alone: with noise-free sensors and none of them changed since the last tick, the
+    // readings are the ones already fed (robots at rest: the comm window, between moves).
+    bool still = world_.params().ir_noise_mv <= 0 && int(seen_.size()) == world_.size();
+    seen_.resize(size_t(world_.size()));
+    for (int i = 0; i < world_.size(); ++i) {
+        const Robot& r = world_.robot(i);
+        const Seen now{r.x_mm, r.place, r.drive.dir_left, r.drive.dir_right};
+        still = still && seen_[size_t(i)] == now;
+        seen_[size_t(i)] = now;
+    }
     for (auto& l : links_) {
+        if (still && l.last_mv >= 0 && l.last_bumper >= 0 && world_.robot(l.robot).bumper == (l.last_bumper != 0)) continue;
         const int mv = world_.ir_millivolts(l.robot);
         if (mv != l.last_mv) {
             l.node->set_adc_millivolts(0, uint16_t(mv));   // ADC0: the front IR ranger

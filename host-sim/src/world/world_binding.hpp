@@ -34,8 +34,17 @@ private:
         int last_mv = -1;
         int last_bumper = -1;
     };
+    struct Seen {   // what the rangers' view depends on, per robot of the world
+        double x_mm;
+        Place place;
+        int8_t dir_left, dir_right;
+        bool operator==(const Seen& o) const {
+            return x_mm == o.x_mm && place == o.place && dir_left == o.dir_left && dir_right == o.dir_right;
+        }
+    };
     AlleyWorld& world_;
     std::vector<Link> links_;
+    std::vector<Seen> seen_;   // at the last tick
 };
 
 }  // namespace world
