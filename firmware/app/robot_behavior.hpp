@@ -66,7 +66,7 @@ public:
     // Stopped by the ranger for an object coming at it, a robot waits while it still comes
     // (a mate backing has no rear ranger: it stops only at the bump, the contract's swap or
     // two movers into one cell), up to kWatchMs; "still comes": closer by kStillMm per kPauseMs.
-    static constexpr uint16_t kWatchMs = 700;
+    static constexpr uint16_t kWatchMs = 500;
     static constexpr uint8_t kStillMm = 1;   // a mate still ramping up backs slowly
     static constexpr uint16_t kStandMs = 2500;
     static constexpr uint16_t kSendSpacingMs = 5;
@@ -357,7 +357,7 @@ private:
             phase_ = Phase::Returning;
             const drivers::Direction back =
                 dir_ == drivers::Direction::Forward ? drivers::Direction::Backward : drivers::Direction::Forward;
-            arm(kDueMove, move_.start(back, now));
+            arm(kDueMove, move_.start_for(back, now, ticks_ms(Board::kCellTravelMs), Board::kReturnDuty));
             arm(kDuePoll, now + ticks_ms(kPollMs));
         } else if (phase_ == Phase::Standing) {
             finish(now);

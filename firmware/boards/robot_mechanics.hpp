@@ -14,6 +14,7 @@ struct RobotMechanics {
     static constexpr uint16_t kBodyLengthMm = 300;
     static constexpr uint16_t kWheelDiameterMm = 65;
     static constexpr uint8_t kCruiseDuty = 200;
+    static constexpr uint8_t kReturnDuty = 255;   // the way back after a failed move: full speed, to end within the phase
     static constexpr uint16_t kCellTravelMs = 1876;   // 450.0 mm in host-sim's motor model (1900 gave 456)
     static constexpr uint8_t kRampSteps = 8;
     static constexpr uint16_t kRampStepMs = 25;

@@ -88,8 +88,10 @@ public:
 
     uint32_t start(Direction d, uint32_t now) { return start_for(d, now, p_.travel_ticks); }
 
-    // The same move, lasting `travel` ticks (e.g. the way back after a bump).
-    uint32_t start_for(Direction d, uint32_t now, uint32_t travel) {
+    // The same move, lasting `travel` ticks, cruising at `duty` (0: the profile's): e.g. the
+    // way back after a bump, which the caller cuts where its dead reckoning says.
+    uint32_t start_for(Direction d, uint32_t now, uint32_t travel, uint8_t duty = 0) {
+        cruise_ = duty ? duty : p_.cruise_duty;
         dir_ = d;
         started_ = now;
         travel_ = travel;
@@ -110,7 +112,7 @@ public:
             case Phase::RampUp:
                 if (step_ < p_.ramp_steps) {
                     ++step_;
-                    motors_.drive(dir_, uint8_t(uint16_t(p_.cruise_duty) * step_ / p_.ramp_steps));
+                    motors_.drive(dir_, uint8_t(uint16_t(cruise_) * step_ / p_.ramp_steps));
                     return now + step_ticks_;
                 }
                 phase_ = Phase::Cruise;
@@ -122,7 +124,7 @@ public:
             case Phase::RampDown:
                 if (step_ > 0) {
                     --step_;
-                    motors_.drive(dir_, uint8_t(uint16_t(p_.cruise_duty) * step_ / p_.ramp_steps));
+                    motors_.drive(dir_, uint8_t(uint16_t(cruise_) * step_ / p_.ramp_steps));
                     if (step_ > 0) return now + step_ticks_;
                 }
                 motors_.coast();
@@ -151,7 +153,7 @@ private:
     MoveProfile p_;
     Direction dir_ = Direction::Stop;
     Phase phase_ = Phase::Idle;
-    uint8_t step_ = 0;
+    uint8_t step_ = 0, cruise_ = 0;
     uint32_t started_ = 0, ended_ = 0, travel_ = 0, step_ticks_ = 0;
 };
 
