@@ -69,7 +69,9 @@ public:
     static constexpr uint16_t kWatchMs = 500;
     static constexpr uint8_t kStillMm = 1;   // a mate still ramping up backs slowly
     static constexpr uint16_t kStandMs = 2500;
-    static constexpr uint16_t kSendSpacingMs = 5;
+    // Each robot's turn on air: room for its state and its decision back to back (two ~1.5 ms
+    // frames with CSMA); 5 ms let a queued robot's decision collide with the next robot's state.
+    static constexpr uint16_t kSendSpacingMs = 10;
     static constexpr uint16_t kFirstSendMs = 100;           // a waiting robot's accounting, into the 3 s phase
     static constexpr uint8_t kMaxReturnBumps = 2;           // then it stays where it was stopped
     static constexpr uint8_t kMaxRobots = 16;
