@@ -9,7 +9,8 @@ target_link_libraries(alley_radio PUBLIC PkgConfig::LIBPCAP alley_fw_host)
 
 add_library(alley_sim STATIC src/avr_node.cpp src/simulation.cpp src/world/alley_world.cpp
   src/world/world_binding.cpp src/scenario.cpp src/native_node.cpp src/uart_pty.cpp src/node_debug.cpp
-  src/cc2420_avr.cpp src/radio_world.cpp src/cc2420_native.cpp src/alley_run.cpp)
+  src/cc2420_avr.cpp src/radio_world.cpp src/cc2420_native.cpp src/alley_run.cpp
+  src/space_time.cpp)
 target_include_directories(alley_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(alley_sim PUBLIC PkgConfig::SIMAVR PkgConfig::LIBELF PkgConfig::TOMLPP fmt::fmt alley_fw_host
   alley_radio alley_model)
@@ -27,3 +28,7 @@ target_link_libraries(alley_stk500 PUBLIC alley_sim)
 
 add_executable(alley-programmer src/stk500_main.cpp)
 target_link_libraries(alley-programmer PRIVATE alley_stk500 CLI11::CLI11)
+
+# The space-time diagram of any trace (alley-model --trace or a run's trace.csv): ./alley plot.
+add_executable(alley-plot src/plot_main.cpp)
+target_link_libraries(alley-plot PRIVATE alley_sim CLI11::CLI11)

@@ -15,6 +15,7 @@
 #include "monte_carlo.hpp"
 #include "radio_world.hpp"
 #include "simulation.hpp"
+#include "space_time.hpp"
 #include "world/alley_world.hpp"
 #include "world/world_binding.hpp"
 
@@ -150,10 +151,12 @@ AlleyRunResult run_alley(const Scenario& sc, const AlleyRunOptions& o) {
     }
     world::WorldBinding binding(alley);
     for (size_t i = 0; i < n_robots; ++i) binding.attach(world_index[i], simulation.node(i));
+    PositionRecorder positions(alley);   // positions.svg: the bodies in mm against time
     std::vector<uint64_t> radio_on_quanta(setups.size(), 0);
     uint64_t quanta = 0;
     simulation.on_quantum = [&](double now_s, double dt) {
         binding.tick(dt);
+        positions.on_quantum(now_s);
         ++quanta;
         const uint64_t ns = uint64_t(now_s * 1e9);
         for (size_t i = 0; i < setups.size(); ++i) radio_on_quanta[i] += radio.radio(i).listening(ns) ? 1 : 0;
@@ -184,6 +187,8 @@ AlleyRunResult run_alley(const Scenario& sc, const AlleyRunOptions& o) {
         if (l.node_id == sc.beacon_id) {
             unsigned bs = 0;
             if (std::sscanf(l.text.c_str(), "slot %u", &bs) == 1 && l.text.find(' ', 5) == std::string::npos) {
+                if (int(bs) >= o.start_slot)
+                    positions.on_slot(int(bs) - o.start_slot + 1, double(l.cycle) / Simulation::kTimelineHz);
                 // A slot boundary: every robot's world cell must agree with its own x.
                 if (int(bs) >= o.start_slot + 1)
                     for (size_t i = 0; i < n_robots; ++i) {
@@ -275,6 +280,9 @@ AlleyRunResult run_alley(const Scenario& sc, const AlleyRunOptions& o) {
 
     if (!o.out_dir.empty()) {
         std::ofstream(fs::path(o.out_dir) / "trace.csv") << csv;
+        std::ofstream(fs::path(o.out_dir) / "space-time.svg") << space_time_svg(parse_trace(csv, "trace.csv"));
+        std::ofstream(fs::path(o.out_dir) / "positions.svg")
+            << positions.svg(fmt::format("body positions: {}, seed {} run {} (x = bumper contact)", sc.name, sc.seed, o.run));
         std::string json = fmt::format(
             "{{\n  \"scenario\": \"{}\",\n  \"seed\": {},\n  \"run\": {},\n  \"run_seed\": {},\n  \"all_escaped\": {},\n"
             "  \"slots\": {},\n  \"simulated_s\": {:.1f},\n  \"wall_s\": {:.3f},\n  \"speed\": {:.1f},\n"

@@ -4,7 +4,8 @@
 // (CC2420 models on one medium; "ideal": every node in range, nothing lost). Writes to one
 // directory: summary.json and summary.txt (per robot: escape time in slots, collisions,
 // messages sent and heard, CPU awake and radio-on fractions), trace.csv in the model
-// runner's trace format (docs/trace-format.md), radio.pcap, uart.log and node-ID.log.
+// runner's trace format (docs/trace-format.md), radio.pcap, uart.log and node-ID.log, and the
+// space-time diagrams space-time.svg (from trace.csv) and positions.svg (bodies in mm; space_time.hpp).
 #include <cstdint>
 #include <optional>
 #include <string>

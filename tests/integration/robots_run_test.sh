@@ -6,7 +6,7 @@ sim="$1"; scen="$2"; work="$3"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 rm -rf "$work"; mkdir -p "$work"
 "$sim" --scenario "$scen/1v1.toml" --level STATE --seed 3 -q --out "$work/run" > "$work/table.txt"
-for f in summary.json summary.txt trace.csv radio.pcap uart.log node-1.log node-2.log node-254.log; do
+for f in summary.json summary.txt trace.csv space-time.svg positions.svg radio.pcap uart.log node-1.log node-2.log node-254.log; do
   [[ -s "$work/run/$f" ]] || fail "missing or empty $f"
 done
 grep -q "all escaped" "$work/table.txt" || fail "not every robot escaped: $(cat "$work/table.txt")"
@@ -17,6 +17,14 @@ for id in 1 2; do
   [[ $(grep -c "escaped slot" "$work/run/node-$id.log") == 1 ]] || fail "robot $id escape line"
   grep -q "radio off for good" "$work/run/node-$id.log" || fail "robot $id radio not powered down"
 done
+# The space-time diagrams: one track per robot (E and W), a cross per collision in the trace.
+[[ $(grep -c 'class="track E" data-vehicle="0"' "$work/run/space-time.svg") == 1 ]] || fail "space-time.svg: E track"
+[[ $(grep -c 'class="track W" data-vehicle="1"' "$work/run/space-time.svg") == 1 ]] || fail "space-time.svg: W track"
+cols=$(awk -F, 'NR > 2 && $6 > 0' "$work/run/trace.csv" | wc -l)
+[[ $(grep -c 'class="collision"' "$work/run/space-time.svg") == "$cols" ]] || fail "space-time.svg: collision marks"
+[[ $(grep -c 'class="track [EW]" data-robot="[12]"' "$work/run/positions.svg") == 2 ]] || fail "positions.svg: tracks"
+slots=$(awk -F, 'NR > 2 {print $1}' "$work/run/trace.csv" | sort -n | tail -1)
+[[ $(grep -c 'class="slot"' "$work/run/positions.svg") -ge "$slots" ]] || fail "positions.svg: slot boundaries"
 grep -q '"position_mismatches": 0' "$work/run/summary.json" || fail "world and robots disagree on positions"
 # An unconfigured robot never moves: a blank node block.
 "$sim" --scenario "$scen/1v1.toml" --blank-eeprom 1 -d 30 -q --out "$work/blank" > /dev/null || true

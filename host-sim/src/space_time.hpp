@@ -1,0 +1,71 @@
+#pragma once
+// Space-time diagrams of one run, as SVG written directly (no plotting library, so every
+// alley-sim run has them and the bytes depend only on the run):
+//  - the slot diagram, from a trace in docs/trace-format.md (the firmware's trace.csv or
+//    alley-model --trace): slots across, cells up, one step line per vehicle (E solid blue,
+//    W dashed red), a cross at every slot with a collision, queues outside the shaded alley;
+//  - the physical diagram, from the world's body positions sampled while the run goes
+//    (PositionRecorder): simulated seconds across, millimetres along the alley up, the
+//    slot boundaries the assistance node announced, a cross at every bumper contact.
+// Both SVGs carry their series as <path class="track E|W" data-vehicle|data-robot=...> and
+// markers as <path class="collision"|"bump" ...>, so tests and scripts can read them back.
+#include <cstdint>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace world {
+class AlleyWorld;
+}
+
+namespace sim {
+
+class TraceError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+struct TraceRow {
+    int slot = 0, vehicle = 0;
+    char group = 'E';
+    int x = 0, action = 0, collision = 0, t_e = 0;
+};
+
+struct Trace {
+    std::map<std::string, std::string> meta;   // the "# alley trace v1:" key=value pairs
+    std::vector<TraceRow> rows;
+    int L = 0;
+};
+
+// Throws TraceError naming the source and the line on a malformed trace.
+Trace parse_trace(const std::string& csv, const std::string& source);
+
+// The slot-by-slot space-time diagram. `title` empty: one made from the trace's parameters.
+std::string space_time_svg(const Trace& t, const std::string& title = {});
+
+// Samples every robot's body position in the world every `interval_s` of simulated time
+// (bumper contacts are collected every quantum in between, so none is missed).
+class PositionRecorder {
+public:
+    explicit PositionRecorder(const world::AlleyWorld& w, double interval_s = 0.05);
+    void on_quantum(double now_s);           // after the world stepped
+    void on_slot(int slot, double now_s);    // a slot boundary (the game's slot numbering)
+    std::string svg(const std::string& title) const;
+    size_t samples() const { return t_.size(); }
+
+private:
+    struct Sample {
+        float x_mm;
+        uint8_t place;   // world::Place
+        bool bump;       // a contact began since the previous sample
+    };
+    const world::AlleyWorld& w_;
+    double interval_s_, next_s_ = 0;
+    std::vector<double> t_;
+    std::vector<std::vector<Sample>> per_robot_;
+    std::vector<unsigned> contacts_seen_;
+    std::vector<std::pair<int, double>> slots_;
+};
+
+}  // namespace sim

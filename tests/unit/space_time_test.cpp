@@ -1,0 +1,109 @@
+// host-sim's space-time diagrams: traces read back, one series per vehicle/robot, markers.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "space_time.hpp"
+#include "world/alley_world.hpp"
+
+namespace {
+
+// 1 vs 1 in L = 3: W backs out after a collision in slot 2, E escapes in slot 3; W never does.
+const char* kTrace =
+    "# alley trace v1: policy=nocomm L=3 k=10 D=2 tau=9 w=6 east=1 west=1 seed=7 run=0 run_seed=1 cap=50\n"
+    "slot,vehicle,group,x,action,collision,t_e\n"
+    "0,0,E,-1,0,0,0\n"
+    "0,1,W,-1,0,0,0\n"
+    "1,0,E,0,1,0,1\n"
+    "1,1,W,0,1,0,1\n"
+    "2,0,E,0,1,1,12\n"
+    "2,1,W,0,1,1,12\n"
+    "3,0,E,1,1,0,13\n"
+    "3,1,W,-1,-1,0,13\n"
+    "4,0,E,3,1,0,14\n"
+    "4,1,W,-1,0,0,14\n";
+
+size_t count(const std::string& hay, const std::string& needle) {
+    size_t n = 0;
+    for (size_t p = hay.find(needle); p != std::string::npos; p = hay.find(needle, p + 1)) ++n;
+    return n;
+}
+
+}  // namespace
+
+TEST(SpaceTime, ParsesTheTraceFormat) {
+    const sim::Trace t = sim::parse_trace(kTrace, "t.csv");
+    EXPECT_EQ(t.L, 3);
+    EXPECT_EQ(t.meta.at("policy"), "nocomm");
+    ASSERT_EQ(t.rows.size(), 10u);
+    EXPECT_EQ(t.rows[5].slot, 2);
+    EXPECT_EQ(t.rows[5].group, 'W');
+    EXPECT_EQ(t.rows[5].collision, 1);
+    EXPECT_EQ(t.rows[5].t_e, 12);
+}
+
+TEST(SpaceTime, MalformedTracesNameTheLine) {
+    auto err = [](const std::string& text) {
+        try {
+            sim::parse_trace(text, "bad.csv");
+        } catch (const sim::TraceError& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    const std::string meta = "# alley trace v1: L=3\n";
+    const std::string hdr = "slot,vehicle,group,x,action,collision,t_e\n";
+    EXPECT_EQ(err(meta + "slot,x\n"), "bad.csv:2: expected the header 'slot,vehicle,group,x,action,collision,t_e'");
+    EXPECT_EQ(err(meta + hdr + "0,0,E,-1,0,0\n"), "bad.csv:3: 6 fields, a trace row has 7");
+    EXPECT_EQ(err(meta + hdr + "0,0,E,minus,0,0,0\n"), "bad.csv:3: 'minus' is not an integer");
+    EXPECT_EQ(err(meta + hdr + "0,0,N,-1,0,0,0\n"), "bad.csv:3: group must be E or W");
+    EXPECT_EQ(err(hdr + "0,0,E,-1,0,0,0\n"), "bad.csv: the '# alley trace v1:' line has no L=");
+    EXPECT_EQ(err(""), "bad.csv: no trace header (docs/trace-format.md)");
+}
+
+TEST(SpaceTime, OneTrackPerVehicleAndACrossPerCollision) {
+    const std::string svg = sim::space_time_svg(sim::parse_trace(kTrace, "t.csv"));
+    EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
+    EXPECT_NE(svg.find("</svg>\n"), std::string::npos);
+    EXPECT_EQ(count(svg, "class=\"track "), 2u);
+    EXPECT_EQ(count(svg, "class=\"track E\" data-vehicle=\"0\""), 1u);
+    EXPECT_EQ(count(svg, "class=\"track W\" data-vehicle=\"1\""), 1u);
+    EXPECT_EQ(count(svg, "stroke-dasharray"), 2u) << "W's track and its legend line are dashed, E's are not";
+    EXPECT_EQ(count(svg, "class=\"collision\""), 2u);
+    EXPECT_EQ(count(svg, "class=\"collision\" data-vehicle=\"1\" data-slot=\"2\""), 1u);
+    EXPECT_NE(svg.find("vehicle 0 (E, t_e 14)"), std::string::npos);
+    EXPECT_NE(svg.find("vehicle 1 (W, not escaped)"), std::string::npos);
+    EXPECT_NE(svg.find("nocomm 1 vs 1, L=3"), std::string::npos);
+    EXPECT_EQ(svg, sim::space_time_svg(sim::parse_trace(kTrace, "t.csv"))) << "deterministic";
+}
+
+TEST(SpaceTime, PositionDiagramHasEveryRobotSlotLinesAndBumps) {
+    world::WorldParams p;
+    p.cells = 4;
+    world::AlleyWorld w(p);
+    const int e = w.add_robot(5, world::Heading::East);
+    const int wst = w.add_robot(9, world::Heading::West);
+    sim::PositionRecorder rec(w, 0.05);
+    for (int i : {e, wst}) {
+        auto& d = w.robot(i).drive;
+        d.dir_left = d.dir_right = 1;
+        d.duty_left = d.duty_right = 200;
+    }
+    // Both drive at each other: they meet in the alley and their bumpers close.
+    double t = 0;
+    for (int k = 0; k < 8000; ++k) {
+        w.step(0.001);
+        t += 0.001;
+        rec.on_quantum(t);
+        if (k % 4000 == 0) rec.on_slot(1 + k / 4000, t);
+    }
+    ASSERT_GT(w.robot(e).contacts, 0u);
+    EXPECT_EQ(rec.samples(), 160u);
+    const std::string svg = rec.svg("test");
+    EXPECT_EQ(count(svg, "class=\"track "), 2u);
+    EXPECT_EQ(count(svg, "class=\"track E\" data-robot=\"5\""), 1u);
+    EXPECT_EQ(count(svg, "class=\"track W\" data-robot=\"9\""), 1u);
+    EXPECT_EQ(count(svg, "class=\"slot\""), 2u);
+    EXPECT_GE(count(svg, "class=\"bump\" data-robot=\"5\""), 1u);
+    EXPECT_GE(count(svg, "class=\"bump\" data-robot=\"9\""), 1u);
+}
