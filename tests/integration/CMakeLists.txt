@@ -35,3 +35,9 @@ add_test(NAME robots.match-model-queues
                  --scenario ${CMAKE_SOURCE_DIR}/scenarios/3v3.toml --levels TYPES,STATE --seeds 1,2
                  --work ${CMAKE_CURRENT_BINARY_DIR}/robots-compare-queues)
 set_tests_properties(robots.match-model-queues PROPERTIES LABELS integration TIMEOUT 600)
+
+# With noise and loss: ./alley compare --stat runs and reports per level (a few seeds in CI).
+add_test(NAME robots.stat-compare
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stat_compare_test.sh $<TARGET_FILE:alley-sim>
+                 $<TARGET_FILE:alley-model> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/stat-compare)
+set_tests_properties(robots.stat-compare PROPERTIES LABELS integration TIMEOUT 600)

@@ -5,14 +5,22 @@
 Each case runs alley-sim on a scenario with an ideal radio and noise-free sensors, writes its
 trace.csv (the model runner's format, docs/trace-format.md), runs alley-model --trace with the
 same L, k, D, tau, w, group sizes, seed and run, and compares the two files row by row. Prints
-one line per case and the first differing row; exits 1 if any case differs."""
+one line per case and the first differing row; exits 1 if any case differs.
+
+With --stat (one scenario, with sensor noise and/or radio loss): the firmware's mean elapsed time
+over many seeds against the model's confidence interval, per level (alley_stat.py)."""
 import argparse
 import os
 import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import alley_stat  # noqa: E402
+
 LEVELS = ["RANDOM", "RANDOM-C", "NOCOMM", "TYPES", "STATE"]
+# RANDOM is left out of --stat by default: its runs last ~750 slots (50 min simulated) each.
+STAT_LEVELS = ["RANDOM-C", "NOCOMM", "TYPES", "STATE"]
 
 
 def scenario_params(path):
@@ -25,7 +33,8 @@ def scenario_params(path):
     east = sum(1 for r in robots if r.get("group") == "E")
     return dict(L=L, k=g.get("k", 10), D=g.get("D", 2), tau=g.get("tau", 3 * L), w=g.get("w", 2 * L),
                 east=east, west=len(robots) - east, seed=s.get("seed", 1), cap=s.get("slot_cap", 2000),
-                ideal=s.get("radio", {}).get("ideal", True), noise=s.get("sensors", {}).get("ir_noise_mv", 0))
+                ideal=s.get("radio", {}).get("ideal", True), noise=s.get("sensors", {}).get("ir_noise_mv", 0),
+                extra_loss=s.get("radio", {}).get("extra_loss", 0))
 
 
 def run_case(a, scenario, level, seed, work):
@@ -67,13 +76,37 @@ def main():
     ap.add_argument("--sim", required=True, help="alley-sim binary")
     ap.add_argument("--model", required=True, help="alley-model binary")
     ap.add_argument("--scenario", action="append", help="scenario TOML (repeatable)")
-    ap.add_argument("--levels", default=",".join(LEVELS))
-    ap.add_argument("--seeds", default="1,2,3")
+    ap.add_argument("--levels", help=f"comma list (default {','.join(LEVELS)}; with --stat {','.join(STAT_LEVELS)})")
+    ap.add_argument("--seeds", default=None, help="seeds: 1,2,3 or a range 1-30 (default 1,2,3; with --stat 1-30)")
     ap.add_argument("--run", type=int, default=0)
     ap.add_argument("--work", help="keep the runs in this directory (default: a temporary one)")
+    st = ap.add_argument_group("--stat: noise and loss against the model's confidence intervals")
+    st.add_argument("--stat", action="store_true", help="firmware means over the seeds against the model's CI")
+    st.add_argument("--jobs", type=int, default=2, help="simulations in parallel (default 2)")
+    st.add_argument("--model-runs", type=int, default=10000, help="the model's Monte Carlo runs per level")
+    st.add_argument("--model-seed", type=int, default=20260101, help="the model's base seed")
+    st.add_argument("--quiet", action="store_true", help="no progress on stderr")
     a = ap.parse_args()
+    if not a.scenario:
+        ap.error("give at least one --scenario")
     work = a.work or tempfile.mkdtemp(prefix="alley-compare-")
     os.makedirs(work, exist_ok=True)
+    try:
+        seeds = alley_stat.parse_seeds(a.seeds or ("1-30" if a.stat else "1,2,3"))
+    except ValueError as e:
+        ap.error(f"--seeds: {e}")
+    if a.stat:
+        if len(a.scenario) != 1:
+            ap.error("--stat takes one --scenario")
+        a.scenario = a.scenario[0]
+        a.levels = a.levels or ",".join(STAT_LEVELS)
+        a.seeds = ",".join(map(str, seeds))
+        a.work = work
+        for lv in a.levels.split(","):
+            if lv.strip().upper() not in LEVELS:
+                ap.error(f"--levels: unknown level '{lv}' (one of {', '.join(LEVELS)})")
+        return alley_stat.run_stat(a, scenario_params)
+    a.levels = a.levels or ",".join(LEVELS)
     bad = 0
     total = 0
     for scen in a.scenario:
@@ -83,7 +116,7 @@ def main():
             bad += 1
             continue
         for level in a.levels.split(","):
-            for seed in a.seeds.split(","):
+            for seed in seeds:
                 total += 1
                 ok, msg, _ = run_case(a, scen, level, int(seed), work)
                 print(f"{os.path.basename(scen):14} {level:9} seed {seed:>3}: {'MATCH' if ok else 'DIFFERS'}  {msg}",
