@@ -129,6 +129,35 @@ def firmware_run(a, p, level, seed, work):
     r2 = subprocess.run(m, capture_output=True, text=True)
     if r2.returncode != 0:
         raise RuntimeError(f"alley-model {level} seed {seed} failed: {r2.stderr.strip()}")
+    return analyse_run(out, p, seed, model_trace)
+
+
+def first_divergence(fw_rows, mo_rows, misread_at):
+    """Why a run left the same-seed ideal model's course, from its first differing row:
+    'misread' (the firmware sensed another distance than the bodies' positions give),
+    'collision' (same move, other collision accounting: one robot counted a bump as a collision,
+    the other as blocked: the known col/blk fragility of robot_behavior.hpp), 'decision' (another
+    action from the same state: a state message or slot message missing, at the radio levels),
+    'slot' (the robot's game slot count left the assistance node's: a slot skipped, its row
+    missing), 'move' (same action, another position). None if the runs are identical."""
+    for i in range(max(len(fw_rows), len(mo_rows))):
+        f = fw_rows[i] if i < len(fw_rows) else None
+        m = mo_rows[i] if i < len(mo_rows) else None
+        if f == m:
+            continue
+        if f is None or m is None or f[:2] != m[:2]:
+            return "slot", f or m
+        if (f[0], f[1]) in misread_at:
+            return "misread", f
+        if f[4] != m[4]:
+            return "decision", f
+        if f[5] != m[5]:
+            return "collision", f
+        return "move", f
+    return None, None
+
+
+def analyse_run(out, p, seed, model_trace):
     fw_rows = read_trace(os.path.join(out, "trace.csv"))
     mo_rows = read_trace(model_trace)
     with open(os.path.join(out, "summary.json")) as f:
@@ -136,7 +165,8 @@ def firmware_run(a, p, level, seed, work):
     vehicle_of = {r["id"]: r["vehicle"] for r in summary["robots"]}
     # Sensed distances the firmware logged against what a noise-free ranger would have read.
     truth = true_distances(fw_rows, p["L"], p["D"])
-    decisions = misread = slot_missed = 0
+    decisions = slot_missed = 0
+    misread_at = set()
     for rid, v in vehicle_of.items():
         with open(os.path.join(out, f"node-{rid}.log")) as f:
             for line in f:
@@ -145,7 +175,8 @@ def firmware_run(a, p, level, seed, work):
                     key = (int(m_.group(1)), v)
                     if key in truth:
                         decisions += 1
-                        misread += int(m_.group(3)) != truth[key]
+                        if int(m_.group(3)) != truth[key]:
+                            misread_at.add(key)
                 elif "sync lost" in line:
                     slot_missed += 1
     rx_ok = sum(r["radio"]["rx_ok"] for r in summary["robots"])
@@ -154,11 +185,13 @@ def firmware_run(a, p, level, seed, work):
     fw_el = per_vehicle_elapsed(fw_rows)
     mo_el = per_vehicle_elapsed(mo_rows)
     n_v = max(1, len(fw_el))
+    cause, row = first_divergence(fw_rows, mo_rows, misread_at)
     return dict(seed=seed, dir=out, all_escaped=summary["all_escaped"],
                 fw_mean=sum(fw_el) / n_v, model_mean=sum(mo_el) / max(1, len(mo_el)),
-                same_course=fw_rows == mo_rows,
+                same_course=fw_rows == mo_rows, divergence=cause,
+                first_differing_row=",".join(map(str, row)) if row else None,
                 fw_collisions=sum(r[5] for r in fw_rows) / n_v, model_collisions=sum(r[5] for r in mo_rows) / n_v,
-                decisions=decisions, misread=misread, slot_missed=slot_missed, rx_ok=rx_ok, frames_lost=lost)
+                decisions=decisions, misread=len(misread_at), slot_missed=slot_missed, rx_ok=rx_ok, frames_lost=lost)
 
 
 def model_batch(a, p, level, work):
@@ -192,6 +225,12 @@ def explain(level, fw, model, overlap, paired, runs, noise):
     missed = sum(r["slot_missed"] for r in runs)
     unfinished = sum(not r["all_escaped"] for r in runs)
     causes = [f"{differ}/{n} runs took another course than the same-seed ideal model"]
+    if differ:
+        tally = {}
+        for r in runs:
+            if r["divergence"]:
+                tally[r["divergence"]] = tally.get(r["divergence"], 0) + 1
+        causes[0] += " (first difference: " + ", ".join(f"{k} {v}" for k, v in sorted(tally.items())) + ")"
     if noise["ir_noise_mv"] > 0:
         causes.append(f"d misread in {mis} of {dec} decisions")
     if not noise["radio_ideal"] or noise["extra_loss"] > 0:
@@ -259,8 +298,9 @@ def run_stat(a, scenario_params):
             frames_lost=sum(r["frames_lost"] for r in rs), frames_received=sum(r["rx_ok"] for r in rs),
             slot_messages_missed=sum(r["slot_missed"] for r in rs),
             explanation=explain(lv, fw, mo, overlap, paired, rs, noise),
-            runs=[{k: r[k] for k in ("seed", "fw_mean", "model_mean", "same_course", "all_escaped", "misread",
-                                     "frames_lost", "slot_missed")} for r in rs]))
+            first_divergence={c: sum(r["divergence"] == c for r in rs) for c in ("misread", "collision", "decision", "slot", "move")},
+            runs=[{k: r[k] for k in ("seed", "fw_mean", "model_mean", "same_course", "divergence", "first_differing_row",
+                                     "all_escaped", "misread", "frames_lost", "slot_missed")} for r in rs]))
     md = markdown(report)
     with open(os.path.join(work, "report.json"), "w") as f:
         json.dump(report, f, indent=1)
