@@ -10,7 +10,7 @@ rm -rf "$work"; mkdir -p "$work"
 cmp=(python3 "$src/tools/compare/alley_compare.py" --sim "$sim" --model "$model" --quiet)
 
 "${cmp[@]}" --stat --scenario "$src/scenarios/1v1-noisy.toml" --seeds 1-2 --levels NOCOMM,STATE \
-  --model-runs 200 --work "$work/noisy" > "$work/noisy.out"
+  --model-runs 200 --cap 300 --work "$work/noisy" > "$work/noisy.out"
 for f in report.md report.json NOCOMM-s1/trace.csv NOCOMM-s1/space-time.svg STATE-s2/model-trace.csv \
          model-STATE/summary.json; do
   [[ -s "$work/noisy/$f" ]] || fail "missing $f"
@@ -20,7 +20,7 @@ grep -q '^| level | firmware | model (ideal) | overlap |' "$work/noisy.out" || f
 python3 - "$work/noisy/report.json" <<'PY' || fail "report.json malformed"
 import json, sys
 r = json.load(open(sys.argv[1]))
-assert r["seeds"] == [1, 2] and r["model_runs"] == 200, r["seeds"]
+assert r["seeds"] == [1, 2] and r["model_runs"] == 200 and r["params"]["cap"] == 300, r["params"]
 assert r["noise"] == {"ir_noise_mv": 40, "radio_ideal": False, "extra_loss": 0.1}, r["noise"]
 assert [l["level"] for l in r["levels"]] == ["NOCOMM", "STATE"]
 for l in r["levels"]:

@@ -85,6 +85,8 @@ def main():
     st.add_argument("--jobs", type=int, default=2, help="simulations in parallel (default 2)")
     st.add_argument("--model-runs", type=int, default=10000, help="the model's Monte Carlo runs per level")
     st.add_argument("--model-seed", type=int, default=20260101, help="the model's base seed")
+    st.add_argument("--cap", type=int, default=0,
+                    help="slot cap for both the firmware (run time 4 s a slot) and the model (default: the scenario's)")
     st.add_argument("--quiet", action="store_true", help="no progress on stderr")
     a = ap.parse_args()
     if not a.scenario:

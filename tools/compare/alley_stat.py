@@ -187,6 +187,7 @@ def analyse_run(out, p, seed, model_trace):
     n_v = max(1, len(fw_el))
     cause, row = first_divergence(fw_rows, mo_rows, misread_at)
     return dict(seed=seed, dir=out, all_escaped=summary["all_escaped"],
+                position_mismatches=summary.get("position_mismatches", 0),
                 fw_mean=sum(fw_el) / n_v, model_mean=sum(mo_el) / max(1, len(mo_el)),
                 same_course=fw_rows == mo_rows, divergence=cause,
                 first_differing_row=",".join(map(str, row)) if row else None,
@@ -237,8 +238,13 @@ def explain(level, fw, model, overlap, paired, runs, noise):
         causes.append(f"{100 * lost / max(1, lost + rx):.1f} % of frames lost, {missed} slot messages missed")
     if level in ("RANDOM", "RANDOM-C", "NOCOMM"):
         causes.append("no state messages at this level: only the ranger and the slot clock matter")
+    lost_track = sum(r["position_mismatches"] > 0 for r in runs)
+    if lost_track:
+        causes.append(f"in {lost_track} runs a robot's own x left the world's")
     if unfinished:
-        causes.append(f"{unfinished} runs did not finish (t_e at the end counted)")
+        causes.append(f"{unfinished} firmware runs did not finish (t_e at the end counted)")
+    if model.get("deadlocks"):
+        causes.append(f"{model['deadlocks']} model runs reached the cap")
     if overlap:
         head = "CIs overlap"
     elif fw["mean"] is None or model["mean"] is None:
@@ -254,6 +260,8 @@ def explain(level, fw, model, overlap, paired, runs, noise):
 
 def run_stat(a, scenario_params):
     p = scenario_params(a.scenario)
+    if a.cap:
+        p["cap"] = a.cap   # both sides: the firmware's run time (4 s a slot) and the model's slot cap
     seeds = parse_seeds(a.seeds)
     levels = [l.strip().upper() for l in a.levels.split(",") if l.strip()]
     work = a.work
@@ -297,10 +305,12 @@ def run_stat(a, scenario_params):
             decisions=sum(r["decisions"] for r in rs), d_misread=sum(r["misread"] for r in rs),
             frames_lost=sum(r["frames_lost"] for r in rs), frames_received=sum(r["rx_ok"] for r in rs),
             slot_messages_missed=sum(r["slot_missed"] for r in rs),
+            runs_position_mismatch=sum(r["position_mismatches"] > 0 for r in rs),
             explanation=explain(lv, fw, mo, overlap, paired, rs, noise),
             first_divergence={c: sum(r["divergence"] == c for r in rs) for c in ("misread", "collision", "decision", "slot", "move")},
             runs=[{k: r[k] for k in ("seed", "fw_mean", "model_mean", "same_course", "divergence", "first_differing_row",
-                                     "all_escaped", "misread", "frames_lost", "slot_missed")} for r in rs]))
+                                     "all_escaped", "position_mismatches", "misread", "frames_lost", "slot_missed")}
+                  for r in rs]))
     md = markdown(report)
     with open(os.path.join(work, "report.json"), "w") as f:
         json.dump(report, f, indent=1)
