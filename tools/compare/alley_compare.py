@@ -87,10 +87,13 @@ def main():
     st.add_argument("--model-seed", type=int, default=20260101, help="the model's base seed")
     st.add_argument("--cap", type=int, default=0,
                     help="slot cap for both the firmware (run time 4 s a slot) and the model (default: the scenario's)")
+    st.add_argument("--report-only", action="store_true",
+                    help="make the report again from the runs already in --work (no simulation)")
     st.add_argument("--quiet", action="store_true", help="no progress on stderr")
     a = ap.parse_args()
     if not a.scenario:
         ap.error("give at least one --scenario")
+    a.work_given = bool(a.work)
     work = a.work or tempfile.mkdtemp(prefix="alley-compare-")
     os.makedirs(work, exist_ok=True)
     try:
@@ -104,10 +107,16 @@ def main():
         a.levels = a.levels or ",".join(STAT_LEVELS)
         a.seeds = ",".join(map(str, seeds))
         a.work = work
+        if a.report_only and not a.work_given:
+            ap.error("--report-only needs --work DIR (the runs of an earlier --stat)")
         for lv in a.levels.split(","):
             if lv.strip().upper() not in LEVELS:
                 ap.error(f"--levels: unknown level '{lv}' (one of {', '.join(LEVELS)})")
-        return alley_stat.run_stat(a, scenario_params)
+        try:
+            return alley_stat.run_stat(a, scenario_params)
+        except (RuntimeError, OSError, ValueError, KeyError) as e:
+            print(f"alley compare --stat: {e}", file=sys.stderr)
+            return 1
     a.levels = a.levels or ",".join(LEVELS)
     bad = 0
     total = 0

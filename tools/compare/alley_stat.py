@@ -117,12 +117,17 @@ LOG_SLOT = re.compile(r"\bslot (\d+) x=(-?\d+) d=(\d+) a=(-?\d+) res=(\w+) te=(\
 
 def firmware_run(a, p, level, seed, work):
     out = os.path.join(work, f"{level}-s{seed}")
+    model_trace = os.path.join(out, "model-trace.csv")
+    if a.report_only:   # the report again from the runs already in the work directory
+        for f in ("trace.csv", "summary.json", "model-trace.csv"):
+            if not os.path.isfile(os.path.join(out, f)):
+                raise RuntimeError(f"--report-only: {out}/{f} is missing: run without --report-only first")
+        return analyse_run(out, p, seed, model_trace)
     sim = [a.sim, "--scenario", a.scenario, "--level", level, "--seed", str(seed), "--run", "0", "-q",
            "--out", out, "--duration", str(4 * (p["cap"] + 4))]
     r = subprocess.run(sim, capture_output=True, text=True)
     if r.returncode != 0:
         raise RuntimeError(f"alley-sim {level} seed {seed} failed ({r.returncode}): {r.stderr.strip()[-300:]}")
-    model_trace = os.path.join(out, "model-trace.csv")
     m = [a.model, "-q", "-L", str(p["L"]), "-k", str(p["k"]), "-D", str(p["D"]), "--tau", str(p["tau"]),
          "--w", str(p["w"]), "-e", str(p["east"]), "-w", str(p["west"]), "-s", str(seed), "-r", "1",
          "--cap", str(p["cap"]), "-p", level.lower(), "--trace", model_trace, "--trace-run", "0"]
@@ -180,29 +185,48 @@ def analyse_run(out, p, seed, model_trace):
                 elif "sync lost" in line:
                     slot_missed += 1
     rx_ok = sum(r["radio"]["rx_ok"] for r in summary["robots"])
+    air = sum(r["radio"]["collisions"] for r in summary["robots"])   # frames lost to interference
     lost = sum(r["radio"]["link_losses"] + r["radio"]["below_sensitivity"] + r["radio"]["rx_crc_bad"]
                for r in summary["robots"])
     fw_el = per_vehicle_elapsed(fw_rows)
     mo_el = per_vehicle_elapsed(mo_rows)
     n_v = max(1, len(fw_el))
     cause, row = first_divergence(fw_rows, mo_rows, misread_at)
+    # The true distances come from the robots' own x: once a robot's x left the world's
+    # (position_mismatches), they are not the world's and the misread count means nothing.
+    lost_track = summary.get("position_mismatches", 0) > 0
     return dict(seed=seed, dir=out, all_escaped=summary["all_escaped"],
                 position_mismatches=summary.get("position_mismatches", 0),
                 fw_mean=sum(fw_el) / n_v, model_mean=sum(mo_el) / max(1, len(mo_el)),
                 same_course=fw_rows == mo_rows, divergence=cause,
                 first_differing_row=",".join(map(str, row)) if row else None,
                 fw_collisions=sum(r[5] for r in fw_rows) / n_v, model_collisions=sum(r[5] for r in mo_rows) / n_v,
-                decisions=decisions, misread=len(misread_at), slot_missed=slot_missed, rx_ok=rx_ok, frames_lost=lost)
+                decisions=0 if lost_track else decisions, misread=0 if lost_track else len(misread_at), slot_missed=slot_missed, rx_ok=rx_ok, frames_lost=lost,
+                air_collisions=air)
 
 
 def model_batch(a, p, level, work):
     out = os.path.join(work, f"model-{level}")
+    if a.report_only:
+        if not os.path.isfile(os.path.join(out, "summary.json")):
+            raise RuntimeError(f"--report-only: {out}/summary.json is missing")
+        with open(os.path.join(out, "summary.json")) as f:
+            got = json.load(f)["params"]
+        want = dict(runs=a.model_runs, seed=a.model_seed, cap=p["cap"])
+        if any(got[k] != v for k, v in want.items()):
+            raise RuntimeError(f"--report-only: {out} was run with runs={got['runs']} seed={got['seed']} "
+                               f"cap={got['cap']}, not {want}: give the same --model-runs/--model-seed/--cap")
+        return read_batch(out)
     m = [a.model, "-q", "-L", str(p["L"]), "-k", str(p["k"]), "-D", str(p["D"]), "--tau", str(p["tau"]),
          "--w", str(p["w"]), "-e", str(p["east"]), "-w", str(p["west"]), "-s", str(a.model_seed),
          "-r", str(a.model_runs), "--cap", str(p["cap"]), "-p", level.lower(), "-o", out, "-j", "1"]
     r = subprocess.run(m, capture_output=True, text=True)
     if r.returncode != 0:
         raise RuntimeError(f"alley-model batch {level} failed: {r.stderr.strip()}")
+    return read_batch(out)
+
+
+def read_batch(out):
     with open(os.path.join(out, "summary.json")) as f:
         pol = json.load(f)["policies"][0]
     return dict(runs=pol["runs"], mean=pol["mean_elapsed"]["mean"], ci95=pol["mean_elapsed"]["ci95"],
@@ -222,6 +246,7 @@ def explain(level, fw, model, overlap, paired, runs, noise):
     dec = sum(r["decisions"] for r in runs)
     mis = sum(r["misread"] for r in runs)
     lost = sum(r["frames_lost"] for r in runs)
+    air = sum(r["air_collisions"] for r in runs)
     rx = sum(r["rx_ok"] for r in runs)
     missed = sum(r["slot_missed"] for r in runs)
     unfinished = sum(not r["all_escaped"] for r in runs)
@@ -233,9 +258,11 @@ def explain(level, fw, model, overlap, paired, runs, noise):
                 tally[r["divergence"]] = tally.get(r["divergence"], 0) + 1
         causes[0] += " (first difference: " + ", ".join(f"{k} {v}" for k, v in sorted(tally.items())) + ")"
     if noise["ir_noise_mv"] > 0:
-        causes.append(f"d misread in {mis} of {dec} decisions")
+        causes.append(f"d misread in {mis} of {dec} decisions"
+                      + (" (runs that kept their positions)" if any(r["position_mismatches"] for r in runs) else ""))
     if not noise["radio_ideal"] or noise["extra_loss"] > 0:
-        causes.append(f"{100 * lost / max(1, lost + rx):.1f} % of frames lost, {missed} slot messages missed")
+        causes.append(f"{100 * lost / max(1, lost + rx + air):.1f} % of frames lost on the links and "
+                      f"{100 * air / max(1, lost + rx + air):.1f} % to collisions on air, {missed} slot messages missed")
     if level in ("RANDOM", "RANDOM-C", "NOCOMM"):
         causes.append("no state messages at this level: only the ranger and the slot clock matter")
     lost_track = sum(r["position_mismatches"] > 0 for r in runs)
@@ -304,6 +331,7 @@ def run_stat(a, scenario_params):
                                         same_seed_model=sum(r["model_collisions"] for r in rs) / len(rs)),
             decisions=sum(r["decisions"] for r in rs), d_misread=sum(r["misread"] for r in rs),
             frames_lost=sum(r["frames_lost"] for r in rs), frames_received=sum(r["rx_ok"] for r in rs),
+            frames_lost_to_collisions=sum(r["air_collisions"] for r in rs),
             slot_messages_missed=sum(r["slot_missed"] for r in rs),
             runs_position_mismatch=sum(r["position_mismatches"] > 0 for r in rs),
             explanation=explain(lv, fw, mo, overlap, paired, rs, noise),
@@ -325,9 +353,9 @@ def markdown(rep):
     n = rep["noise"]
     lines = [f"Scenario {os.path.basename(rep['scenario'])}: L={rep['params']['L']}, k={rep['params']['k']}, "
              f"{rep['params']['east']} E vs {rep['params']['west']} W; IR noise {n['ir_noise_mv']:g} mV, radio "
-             f"{'ideal' if n['radio_ideal'] else 'lossy'} (extra loss {n['extra_loss']:g}); firmware seeds "
+             f"{'ideal' if n['radio_ideal'] else 'non-ideal: a line of nodes, flooding'} (extra loss {n['extra_loss']:g}); firmware seeds "
              f"{rep['seeds'][0]}..{rep['seeds'][-1]} ({len(rep['seeds'])}), model {rep['model_runs']} runs "
-             f"(seed {rep['model_seed']}). Mean elapsed time per vehicle (slots) ± 95 % CI.",
+             f"(seed {rep['model_seed']}), cap {rep['params']['cap']} slots. Mean elapsed time per vehicle (slots) ± 95 % CI.",
              "",
              "| level | firmware | model (ideal) | overlap | same-seed ideal model | firmware − same-seed | "
              "collisions/vehicle fw / model | explanation |",
