@@ -35,6 +35,17 @@ for l in r["levels"]:
     assert abs(fw - l["firmware"]["mean"]) < 1e-9
 PY
 
+# The report again from the same runs (no simulation): the same bytes; other model settings refused.
+cp "$work/noisy/report.json" "$work/report-first.json"
+"${cmp[@]}" --stat --scenario "$src/scenarios/1v1-noisy.toml" --seeds 1-2 --levels NOCOMM,STATE \
+  --model-runs 200 --cap 300 --work "$work/noisy" --report-only > /dev/null
+cmp -s "$work/report-first.json" "$work/noisy/report.json" || fail "--report-only gave another report"
+if "${cmp[@]}" --stat --scenario "$src/scenarios/1v1-noisy.toml" --seeds 1-2 --levels NOCOMM,STATE \
+  --model-runs 200 --work "$work/noisy" --report-only > /dev/null 2> "$work/err"; then
+  fail "--report-only accepted another cap than the runs had"
+fi
+grep -q "give the same --model-runs/--model-seed/--cap" "$work/err" || fail "report-only message: $(cat "$work/err")"
+
 # The ideal radio and noise-free sensors: the firmware is the model, run for run.
 "${cmp[@]}" --stat --scenario "$src/scenarios/1v1.toml" --seeds 3 --levels TYPES --model-runs 100 \
   --work "$work/ideal" > /dev/null
