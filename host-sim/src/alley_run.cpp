@@ -16,6 +16,7 @@
 #include "monte_carlo.hpp"
 #include "radio_world.hpp"
 #include "simulation.hpp"
+#include "space_time.hpp"
 #include "world/alley_world.hpp"
 #include "world/world_binding.hpp"
 
@@ -59,6 +60,7 @@ struct Alley {
     AlleyRunResult res;
     std::unique_ptr<world::AlleyWorld> world;
     std::unique_ptr<world::WorldBinding> binding;
+    std::unique_ptr<PositionRecorder> positions;   // positions.svg: the bodies in mm against time
     std::vector<int> world_index;
     std::vector<Row> rows;
     std::vector<int> last_x;
@@ -168,6 +170,8 @@ void on_alley_line(Alley& a, const LogLine& l, const AlleyRunOptions& o, size_t 
     if (local == a.n_robots) {   // the assistance node
         unsigned bs = 0;
         if (std::sscanf(l.text.c_str(), "slot %u", &bs) == 1 && l.text.find(' ', 5) == std::string::npos) {
+            if (int(bs) >= o.start_slot && a.positions)
+                a.positions->on_slot(int(bs) - o.start_slot + 1, double(l.cycle) / Simulation::kTimelineHz);
             // A slot boundary: every robot's world cell must agree with its own x.
             if (int(bs) >= o.start_slot + 1)
                 for (size_t i = 0; i < a.n_robots; ++i) {
@@ -284,12 +288,16 @@ std::vector<AlleyRunResult> run_alleys(const std::vector<Scenario>& scenarios, c
 
     for (auto& a : alleys) {
         a.binding = std::make_unique<world::WorldBinding>(*a.world);
+        a.positions = std::make_unique<PositionRecorder>(*a.world);
         for (size_t i = 0; i < a.n_robots; ++i) a.binding->attach(a.world_index[i], simulation.base(a.first + i));
     }
     std::vector<uint64_t> radio_on_quanta(setups.size(), 0);
     uint64_t quanta = 0;
     simulation.on_quantum = [&](double now_s, double dt) {
-        for (auto& a : alleys) a.binding->tick(dt);
+        for (auto& a : alleys) {
+            a.binding->tick(dt);
+            a.positions->on_quantum(now_s);
+        }
         ++quanta;
         const uint64_t ns = uint64_t(now_s * 1e9);
         for (size_t i = 0; i < setups.size(); ++i) radio_on_quanta[i] += radio.radio(i).listening(ns) ? 1 : 0;
@@ -369,6 +377,9 @@ std::vector<AlleyRunResult> run_alleys(const std::vector<Scenario>& scenarios, c
 
         if (!a.out.empty()) {
             std::ofstream(a.out / "trace.csv") << res.trace_csv;
+            std::ofstream(a.out / "space-time.svg") << space_time_svg(parse_trace(res.trace_csv, "trace.csv"));
+            std::ofstream(a.out / "positions.svg") << a.positions->svg(
+                fmt::format("body positions: {}, seed {} run {} (x = bumper contact)", sc.name, sc.seed, o.run));
             std::string json = fmt::format(
                 "{{\n  \"scenario\": \"{}\",\n  \"seed\": {},\n  \"run\": {},\n  \"run_seed\": {},\n  \"all_escaped\": {},\n"
                 "  \"slots\": {},\n  \"simulated_s\": {:.1f},\n  \"wall_s\": {:.3f},\n  \"speed\": {:.1f},\n"

@@ -42,6 +42,12 @@ add_test(NAME robots.match-model-queues
                  --work ${CMAKE_CURRENT_BINARY_DIR}/robots-compare-queues)
 set_tests_properties(robots.match-model-queues PROPERTIES LABELS integration TIMEOUT 600)
 
+# With noise and loss: ./alley compare --stat runs and reports per level (a few seeds in CI).
+add_test(NAME robots.stat-compare
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stat_compare_test.sh $<TARGET_FILE:alley-sim>
+                 $<TARGET_FILE:alley-model> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/stat-compare)
+set_tests_properties(robots.stat-compare PROPERTIES LABELS integration TIMEOUT 600)
+
 # Issue 7: the same firmware native (host HAL) and under simavr in the same alley (ideal radio,
 # noise-free sensors) give the same trace slot by slot: every node native, and a mixed fleet
 # (every other robot and the assistance node native), at the cases that match today: 1v1 and 2v1
