@@ -258,6 +258,7 @@ TEST(AvrHal, AdcPwmEepromAndAlarmOnTheChip) {
     constexpr uint16_t kTccr1a = 0x4F, kTccr1b = 0x4E, kOcr1al = 0x4A, kOcr1bl = 0x48, kPortc = 0x35;
     EXPECT_EQ(d[kTccr1a] & 0xF3, 0xA1);  // COM1A1 | COM1B1 | WGM10
     EXPECT_EQ(d[kTccr1b] & 0x18, 0x08);  // WGM12
+    EXPECT_EQ(d[kTccr1b] & 0x07, 0x02);  // clk/8 while an output is connected (stopped otherwise)
     EXPECT_EQ(d[kOcr1al], 64);
     EXPECT_EQ(d[kOcr1bl], 200);
     // Now an object 30 cm ahead: the ranger reads 920 mV.
