@@ -18,6 +18,7 @@
 // Frames go out one at a time: originated messages first, then due forwards.
 #include <stdint.h>
 
+#include "core/experiment_config.hpp"
 #include "core/log.hpp"
 #include "core/node_config.hpp"
 #include "drivers/cc2420.hpp"
@@ -40,7 +41,7 @@ class RadioLink {
 public:
     using Clock = typename Board::Clock;
     using Radio = cc2420::Radio<Board, 4, 40>;
-    using Flood = net::Flooder<12, 4>;
+    using Flood = net::Flooder<core::kMaxGameRobots + 1, 4>;   // every robot of a game and the beacon: no evictions
     static constexpr uint32_t kSecond = Clock::kTicksPerSecond;
     static constexpr uint8_t kHopLimit = 32;                   // a line of 30 nodes needs 29 hops
     static constexpr uint32_t kBeaconDelay = kSecond / 20;     // slot message 50 ms into the window

@@ -12,6 +12,7 @@
 #include <random>
 
 #include "core/experiment_config.hpp"
+#include "game/world.hpp"
 #include "monte_carlo.hpp"
 #include "radio_world.hpp"
 #include "simulation.hpp"
@@ -51,7 +52,9 @@ AlleyRunResult run_alley(const Scenario& sc, const AlleyRunOptions& o) {
     AlleyRunResult res;
     int n_east = 0, n_west = 0;
     for (const auto& r : sc.robots) (r.group == core::Group::East ? n_east : n_west)++;
-    if (n_east + n_west > 16) throw SimError("the game numbers at most 16 robots (game::kMaxVehicles)");
+    static_assert(game::kMaxVehicles == core::kMaxGameRobots, "the game and the robot image number robots alike");
+    if (n_east + n_west > core::kMaxGameRobots)
+        throw SimError(fmt::format("the game numbers at most {} robots (core::kMaxGameRobots)", core::kMaxGameRobots));
     const uint64_t run_seed = model::run_seed(sc.seed, o.run);
     const int L = sc.cells, tau2 = 2 * sc.tau_or_default(), w2 = 2 * sc.w_or_default();
 

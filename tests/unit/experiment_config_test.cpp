@@ -66,3 +66,15 @@ TEST(ExperimentConfig, BrokenBlocksGiveThePapersDefaults) {
     core::encode_experiment(c, b);
     EXPECT_EQ(core::decode_experiment(b, out), core::ExperimentStatus::BadField);
 }
+
+TEST(ExperimentConfig, AGameNumbersUpToKMaxGameRobots) {
+    // 10 vs 10 and more: one place for the limit, which the game and the robot's peer table follow.
+    core::ExperimentConfig c = sample();
+    c.n_east = core::kMaxGameRobots / 2;
+    c.n_west = core::kMaxGameRobots - c.n_east;
+    c.game_index = uint8_t(core::kMaxGameRobots - 1);
+    EXPECT_TRUE(core::experiment_fields_valid(c));
+    c.n_west = uint8_t(c.n_west + 1);
+    EXPECT_FALSE(core::experiment_fields_valid(c));
+    EXPECT_GE(core::kMaxGameRobots, 20);
+}

@@ -37,7 +37,8 @@ TEST(GameWorld, ResetQueuesEveryone) {
     EXPECT_EQ(w.vehicle(3).x, -1);
     EXPECT_EQ(w.cell_of(w.vehicle(3)), 20);  // a west queue head sits at virtual cell L
     EXPECT_FALSE(w.reset(default_params(Policy::kNoComm), 0, 0, 5));
-    EXPECT_FALSE(w.reset(default_params(Policy::kNoComm), 10, 7, 5));
+    EXPECT_TRUE(w.reset(default_params(Policy::kNoComm), kMaxVehicles / 2, kMaxVehicles - kMaxVehicles / 2, 5));
+    EXPECT_FALSE(w.reset(default_params(Policy::kNoComm), kMaxVehicles / 2 + 1, kMaxVehicles - kMaxVehicles / 2, 5));
     Params bad = default_params(Policy::kNoComm);
     bad.w2 = 0;
     EXPECT_FALSE(w.reset(bad, 1, 1, 5));

@@ -4,6 +4,8 @@
 #include "app/node_app.hpp"
 #include "board.hpp"
 #include "core/event_loop.hpp"
+#include "core/experiment_config.hpp"
+#include "game/world.hpp"
 
 using hal::host::Device;
 using B = board::Host;
@@ -126,3 +128,8 @@ TEST_F(BootedRobot, UnknownCommandIsAnswered) {
     Loop::dispatch(app);
     EXPECT_NE(d.uart_tx_log.find("? unknown command\n? unknown command\n"), std::string::npos);
 }
+
+// Every robot of the largest game has its place in the robot application's peer table
+// and in the game's vehicle arrays.
+static_assert(app::RobotBehavior<B>::kMaxRobots == core::kMaxGameRobots, "peer table sized for the game limit");
+static_assert(game::kMaxVehicles == core::kMaxGameRobots, "game arrays sized for the game limit");
