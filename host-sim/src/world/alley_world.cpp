@@ -72,7 +72,23 @@ bool AlleyWorld::on_track(int i) const {
     return driving_in || out_of_bay > 60.0;
 }
 
+void AlleyWorld::track_flags(std::vector<uint8_t>& out) const {
+    out.resize(robots_.size());
+    for (int i = 0; i < size(); ++i) out[size_t(i)] = on_track(i) ? 1 : 0;
+}
+
 double AlleyWorld::gap_ahead_mm(int i) const {
+    track_flags(track_);
+    return gap_ahead_mm(i, track_);
+}
+
+void AlleyWorld::gaps_ahead_mm(std::vector<double>& out) const {
+    track_flags(track_);
+    out.resize(robots_.size());
+    for (int i = 0; i < size(); ++i) out[size_t(i)] = gap_ahead_mm(i, track_);
+}
+
+double AlleyWorld::gap_ahead_mm(int i, const std::vector<uint8_t>& track) const {
     const Robot& me = robot(i);
     if (me.place == Place::Escaped) return -1.0;
     const double front = me.x_mm + int(me.heading) * p_.body_mm / 2;
@@ -82,7 +98,7 @@ double AlleyWorld::gap_ahead_mm(int i) const {
         // Robots on the track; in a waiting bay also the queued robot ahead in the same bay.
         // Other queued robots and escaped ones are out of view.
         const bool bay_mate = me.place == Place::Queued && o.place == Place::Queued && o.heading == me.heading;
-        if (j == i || !(on_track(j) || bay_mate)) continue;
+        if (j == i || !(track[size_t(j)] || bay_mate)) continue;
         const double near_face = o.x_mm - int(me.heading) * p_.body_mm / 2;
         const double gap = int(me.heading) * (near_face - front);
         if (gap >= -p_.body_mm && gap < best) best = std::max(0.0, gap);
@@ -90,8 +106,9 @@ double AlleyWorld::gap_ahead_mm(int i) const {
     return std::isinf(best) ? -1.0 : best;
 }
 
-uint16_t AlleyWorld::ir_millivolts(int i) {
-    const double gap = gap_ahead_mm(i);
+uint16_t AlleyWorld::ir_millivolts(int i) { return ir_millivolts_for_gap(gap_ahead_mm(i)); }
+
+uint16_t AlleyWorld::ir_millivolts_for_gap(double gap) {
     double mv;
     if (gap < 0 || gap > kSensorReachMm) {
         mv = drivers::gp2y0a21::millivolts_at(800) - 60;  // nothing in range: below the 80 cm level
@@ -127,12 +144,14 @@ void AlleyWorld::resolve_contacts() {
     // and is pushed back to touching; both bumpers close. The waiting bays lie
     // beside the track: queued robots touch only each other, never the robots
     // on the track (an escaping robot passes its opponents' bay).
+    // on_track() depends on the positions: the flags are taken again after every push.
+    track_flags(track_);
     for (int i = 0; i < size(); ++i) {
         for (int j = i + 1; j < size(); ++j) {
             Robot& a = robots_[size_t(i)];
             Robot& b = robots_[size_t(j)];
             const bool same_bay = a.place == Place::Queued && b.place == Place::Queued && a.heading == b.heading;
-            if (!(on_track(i) && on_track(j)) && !same_bay) continue;
+            if (!(track_[size_t(i)] && track_[size_t(j)]) && !same_bay) continue;
             const double overlap = p_.body_mm - std::fabs(a.x_mm - b.x_mm);
             if (overlap < 0) continue;
             const double dir = a.x_mm < b.x_mm ? -1.0 : 1.0;
@@ -142,6 +161,7 @@ void AlleyWorld::resolve_contacts() {
             if (!a.bumper) ++a.contacts;
             if (!b.bumper) ++b.contacts;
             a.bumper = b.bumper = true;
+            track_flags(track_);
         }
     }
 }

@@ -65,8 +65,12 @@ public:
 
     // The ranger's output (mV) for robot i: the nearest body ahead in the alley.
     uint16_t ir_millivolts(int i);
+    // The same for a gap gap_ahead_mm() gave (noise drawn here, one draw per call).
+    uint16_t ir_millivolts_for_gap(double gap_mm);
     // Gap (mm) from robot i's front to the nearest body ahead, or a negative value if none.
     double gap_ahead_mm(int i) const;
+    // gap_ahead_mm() of every robot at once (O(n^2), where one by one is O(n^3)).
+    void gaps_ahead_mm(std::vector<double>& out) const;
 
     // On the track: in the alley, or the head of a queue that is driving out of its bay
     // towards the entrance (the contract's queue head entering: it can meet the robot
@@ -92,11 +96,15 @@ private:
     double bay_mm(Heading h, int q) const;   // centre of the q-th waiting position
     void update_queues();
     void resolve_contacts();
+    // on_track() of every robot (the per-step cache of it).
+    void track_flags(std::vector<uint8_t>& out) const;
+    double gap_ahead_mm(int i, const std::vector<uint8_t>& track) const;
 
     WorldParams p_;
     std::vector<Robot> robots_;
     std::mt19937_64 rng_;
     std::normal_distribution<double> noise_{0.0, 1.0};
+    mutable std::vector<uint8_t> track_;   // scratch for track_flags(), kept to avoid a per-step allocation
 };
 
 }  // namespace world

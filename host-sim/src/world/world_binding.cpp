@@ -39,8 +39,9 @@ void WorldBinding::attach(int robot_index, sim::AvrNode& node) {
 void WorldBinding::tick(double dt) {
     for (auto& l : links_) world_.robot(l.robot).drive = read_drive(*l.node);
     world_.step(dt);
+    world_.gaps_ahead_mm(gaps_);
     for (auto& l : links_) {
-        const int mv = world_.ir_millivolts(l.robot);
+        const int mv = world_.ir_millivolts_for_gap(gaps_[size_t(l.robot)]);
         if (mv != l.last_mv) {
             avr_raise_irq(avr_io_getirq(l.node->avr(), AVR_IOCTL_ADC_GETIRQ, ADC_IRQ_ADC0), uint32_t(mv));
             l.last_mv = mv;

@@ -33,6 +33,7 @@ private:
     };
     AlleyWorld& world_;
     std::vector<Link> links_;
+    std::vector<double> gaps_;   // per world robot, this tick
 };
 
 }  // namespace world
