@@ -42,14 +42,19 @@ struct EventLoop {
         return handled;
     }
 
-    // The firmware's main loop. The watchdog is fed once per pass: a handler
-    // that never returns lets it expire.
+    // The firmware's main loop. The watchdog is fed on every wake-up: a handler
+    // that never returns lets it expire. Only an event leads to a dispatch: the
+    // interrupts that raise none (a UART byte gone out, the clock's overflow)
+    // send the CPU back to sleep at once. Every timer deadline comes as the
+    // alarm event (set_alarm raises it at once for a deadline already due).
     template <class App>
     [[noreturn]] static void run_forever(App& app) {
         for (;;) {
             dispatch(app);
-            Board::Watchdog::kick();
-            Board::Power::idle();
+            do {
+                Board::Watchdog::kick();
+                Board::Power::idle();
+            } while (!Board::Events::pending());
         }
     }
 };

@@ -22,11 +22,14 @@ public:
     uint32_t deadline(uint8_t id) const { return deadline_[id]; }
 
     // The earliest armed deadline, if any.
+    // (The loops walk the armed set with a moving bit: the AVR shifts by a variable
+    // count one bit per instruction, and these run on every wake-up.)
     bool earliest(uint32_t now, uint32_t& out) const {
         bool found = false;
         int32_t best = 0;
-        for (uint8_t i = 0; i < N; ++i) {
-            if (!armed(i)) continue;
+        uint8_t left = armed_;
+        for (uint8_t i = 0; left; ++i, left = uint8_t(left >> 1)) {
+            if (!(left & 1)) continue;
             const int32_t d = int32_t(deadline_[i] - now);
             if (!found || d < best) {
                 best = d;
@@ -39,17 +42,19 @@ public:
 
     // Disarms and returns the most overdue expired timer (lowest id on ties), or kNone.
     uint8_t pop_expired(uint32_t now) {
-        uint8_t pick = kNone;
+        uint8_t pick = kNone, pick_bit = 0;
         int32_t most = 0;
-        for (uint8_t i = 0; i < N; ++i) {
-            if (!armed(i)) continue;
+        uint8_t left = armed_, bit = 1;
+        for (uint8_t i = 0; left; ++i, left = uint8_t(left >> 1), bit = uint8_t(bit << 1)) {
+            if (!(left & 1)) continue;
             const int32_t late = int32_t(now - deadline_[i]);
             if (late >= 0 && (pick == kNone || late > most)) {
                 pick = i;
+                pick_bit = bit;
                 most = late;
             }
         }
-        if (pick != kNone) cancel(pick);
+        armed_ = uint8_t(armed_ & ~pick_bit);
         return pick;
     }
 

@@ -7,7 +7,8 @@
 //
 //   Board::Clock     kTicksPerSecond; init(); now() -> uint32_t ticks (wraps);
 //                    set_alarm(deadline); cancel_alarm()   one-shot compare wake-up
-//   Board::Events    take() -> uint8_t  (hal::EventBit set since the last take)
+//   Board::Events    take() -> uint8_t  (hal::EventBit set since the last take);
+//                    raise(bits); pending() -> bool (any event not yet taken)
 //   Board::Power     idle();  sleep until an interrupt unless an event is pending
 //   Board::Irq       enable(); disable();  Board::Irq::Critical  RAII section
 //   Board::LogUart   init(); write(byte) -> bool; read(byte&) -> bool; flush()
@@ -31,7 +32,8 @@ struct HasClock<B, typename Void<decltype(B::Clock::now()), decltype(B::Clock::s
 };
 template <class B, class = void> struct HasEvents { static constexpr bool value = false; };
 template <class B>
-struct HasEvents<B, typename Void<decltype(B::Events::take()), decltype(B::Power::idle())>::type> {
+struct HasEvents<B, typename Void<decltype(B::Events::take()), decltype(B::Events::pending()),
+                                  decltype(B::Power::idle())>::type> {
     static constexpr bool value = true;
 };
 template <class B, class = void> struct HasStorage { static constexpr bool value = false; };
@@ -57,6 +59,6 @@ template <class B> constexpr bool HasLog() { return detail::HasLog<B>::value; }
 
 #define ALLEY_CHECK_BOARD(B)                                                              \
     static_assert(::hal::HasClock<B>(), "board lacks Clock::now/set_alarm/cancel_alarm");  \
-    static_assert(::hal::HasEvents<B>(), "board lacks Events::take or Power::idle");       \
+    static_assert(::hal::HasEvents<B>(), "board lacks Events::take/pending or Power::idle"); \
     static_assert(::hal::HasStorage<B>(), "board lacks Eeprom, Reset or Watchdog");        \
     static_assert(::hal::HasLog<B>(), "board lacks LogUart::write/read")

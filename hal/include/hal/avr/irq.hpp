@@ -41,6 +41,8 @@ struct Events {
         Irq::Critical cs;
         detail::pending_events |= bits;
     }
+    // Any event raised and not yet taken (one byte read: no critical section needed).
+    static bool pending() { return detail::pending_events != 0; }
 };
 
 }  // namespace avr

@@ -19,6 +19,7 @@ struct Clock {
 struct Events {
     static uint8_t take() { return Device::active().take(); }
     static void raise(uint8_t bits) { Device::active().raise(bits); }
+    static bool pending() { return Device::active().pending() != 0; }
 };
 
 struct Power {
