@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "board.hpp"
+#include "hal/adc_scale.hpp"
 #include "hal/host/device.hpp"
 
 using hal::host::Device;
@@ -146,4 +147,13 @@ TEST(HostHal, DevicesAreIndependent) {
     EXPECT_TRUE(a.alarm_armed());
     EXPECT_EQ(a.uart_tx_log, "a");
     EXPECT_EQ(b.uart_tx_log, "b");
+}
+
+// The AVR ADC's millivolt scaling (hal/adc_scale.hpp) without a division: the same
+// rounded value as (raw * vref + 511) / 1023 for every reading and reference.
+TEST(AdcScale, SameAsTheRoundedDivisionForEveryReading) {
+    for (uint32_t vref = 1; vref <= 5500; ++vref)
+        for (uint32_t raw = 0; raw <= 1023; ++raw)
+            ASSERT_EQ(hal::adc_millivolts(uint16_t(raw), uint16_t(vref)), (raw * vref + 511) / 1023)
+                << "raw " << raw << " vref " << vref;
 }

@@ -36,6 +36,9 @@ extern "C" void alley_capture_reset_flags(void) {
     wdt_disable();
 }
 
+// ADC conversion complete: it only wakes the CPU that sleeps in Adc::read_raw.
+EMPTY_INTERRUPT(ADC_vect)
+
 ISR(TIMER3_OVF_vect) { hal::avr::detail::clock_overflows = hal::avr::detail::clock_overflows + 1; }
 
 ISR(TIMER3_COMPA_vect) { hal::avr::Clock::on_compare(); }
