@@ -175,6 +175,7 @@ void AvrNode::inject_uart(uint64_t at, const std::string& bytes) {
 }
 
 void AvrNode::deliver_uart_input() {
+    if (uart_input_.empty() || uart_input_.front().first > global_cycle()) return;   // every quantum: keep it cheap
     avr_irq_t* in = avr_io_getirq(avr_, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_INPUT);
     while (!uart_input_.empty() && uart_input_.front().first <= global_cycle()) {
         for (char c : uart_input_.front().second) avr_raise_irq(in, uint8_t(c));

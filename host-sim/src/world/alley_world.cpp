@@ -124,7 +124,11 @@ uint16_t AlleyWorld::ir_millivolts_for_gap(double gap) {
 
 void AlleyWorld::step(double dt) {
     const MotorParams& m = p_.motor;
-    const double a = 1.0 - std::exp(-dt / m.time_constant_s);
+    if (dt != response_dt_) {   // the same quantum every step: exp() once
+        response_dt_ = dt;
+        response_ = 1.0 - std::exp(-dt / m.time_constant_s);
+    }
+    const double a = response_;
     for (int i = 0; i < size(); ++i) {
         Robot& r = robots_[size_t(i)];
         r.bumper = false;

@@ -104,7 +104,8 @@ private:
     std::vector<Robot> robots_;
     std::mt19937_64 rng_;
     std::normal_distribution<double> noise_{0.0, 1.0};
-    mutable std::vector<uint8_t> track_;   // scratch for track_flags(), kept to avoid a per-step allocation
+    mutable std::vector<uint8_t> track_;
+    double response_dt_ = -1.0, response_ = 0.0;   // the motors' first-order step for the last dt   // scratch for track_flags(), kept to avoid a per-step allocation
 };
 
 }  // namespace world
