@@ -204,8 +204,12 @@ void AvrNode::run_until(uint64_t target_global) {
     while (avr_->cycle < target) {
         const avr_cycle_count_t before = avr_->cycle;
         const bool was_sleeping = avr_->state == cpu_Sleeping;
+        const bool at_sleep = !was_sleeping && avr_->flash[avr_->pc] == 0x88 && avr_->flash[avr_->pc + 1] == 0x95;
         const int st = avr_run(avr_);
         if (was_sleeping) sleep_cycles_ += avr_->cycle - before;
+        // simavr makes the jump to the next timer in the same avr_run() as the SLEEP
+        // instruction (0x9588): all but the instruction's own cycle is asleep.
+        else if (at_sleep && avr_->cycle > before + 1) sleep_cycles_ += avr_->cycle - before - 1;
         if (st == cpu_Done) {
             state_ = State::Stopped;
             stop_reason_ = "stopped (sleep with interrupts off)";
