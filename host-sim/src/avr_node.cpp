@@ -12,6 +12,7 @@ extern "C" {
 #include <avr_ioport.h>
 #include <avr_uart.h>
 #include <sim_avr.h>
+#include <sim_core.h>
 #include <sim_elf.h>
 #include <sim_interrupts.h>
 #include <sim_io.h>
@@ -34,6 +35,39 @@ void quiet_logger(avr_t*, const int level, const char* format, va_list ap) {
 // gone before simavr computes the sleep, and the node would jump to its next
 // timer, far past the quantum (seen as radio frames delivered 0.4 s late).
 avr_cycle_count_t stop_timer(avr_t*, avr_cycle_count_t when, void*) { return when + 1; }
+
+// One step of simavr 1.6's avr_callback_run_raw (sim_avr.c), the same operations
+// in the same order, without the two calls per instruction and with the cycle
+// timer pass left out while the CPU runs and no timer is due (the pass would
+// only compute the sleep time and run_cycle_count, done here the same way).
+// An awake robot spends most of the simulator's time in this loop.
+// Returns the cycles the CPU slept in this step (the jump of a SLEEP).
+inline avr_cycle_count_t run_one_step(avr_t* avr) {
+    avr_flashaddr_t new_pc = avr->pc;
+    if (avr->state == cpu_Running) new_pc = avr_run_one(avr);
+    avr_cycle_count_t sleep;
+    const avr_cycle_timer_slot_t* head = avr->cycle_timers.timer;
+    if (avr->state == cpu_Running && head && head->when > avr->cycle) {
+        sleep = head->when - avr->cycle;
+        avr_cycle_count_t run = sleep <= avr->run_cycle_limit ? sleep : avr->run_cycle_limit;
+        avr->run_cycle_count = run ? run : 1;
+    } else {
+        sleep = avr_cycle_timer_process(avr);
+    }
+    avr->pc = new_pc;
+    if (avr->state == cpu_Sleeping) {
+        if (!avr->sreg[S_I]) {
+            avr->state = cpu_Done;
+            return 0;
+        }
+        avr->sleep(avr, sleep);
+        avr->cycle += 1 + sleep;
+        if (avr->interrupt_state) avr_service_interrupts(avr);
+        return 1 + sleep;
+    }
+    if (avr->state == cpu_Running && avr->interrupt_state) avr_service_interrupts(avr);
+    return 0;
+}
 }  // namespace
 
 std::shared_ptr<const Firmware> Firmware::load(const std::string& path) {
@@ -201,25 +235,27 @@ void AvrNode::run_until(uint64_t target_global) {
     }
     // A cycle timer at the quantum's end caps how far a SLEEP may jump.
     avr_cycle_timer_register(avr_, target - avr_->cycle, stop_timer, this);
-    while (avr_->cycle < target) {
-        const avr_cycle_count_t before = avr_->cycle;
-        const bool was_sleeping = avr_->state == cpu_Sleeping;
-        const bool at_sleep = !was_sleeping && avr_->flash[avr_->pc] == 0x88 && avr_->flash[avr_->pc + 1] == 0x95;
-        const int st = avr_run(avr_);
-        if (was_sleeping) sleep_cycles_ += avr_->cycle - before;
-        // simavr makes the jump to the next timer in the same avr_run() as the SLEEP
-        // instruction (0x9588): all but the instruction's own cycle is asleep.
-        else if (at_sleep && avr_->cycle > before + 1) sleep_cycles_ += avr_->cycle - before - 1;
-        if (st == cpu_Done) {
-            state_ = State::Stopped;
-            stop_reason_ = "stopped (sleep with interrupts off)";
-            break;
+    if (avr_->run == avr_callback_run_raw) {   // not under gdb (avr_callback_run_gdb)
+        avr_t* const avr = avr_;
+        while (avr->cycle < target) {
+            sleep_cycles_ += run_one_step(avr);
+            if (avr->state == cpu_Done || avr->state == cpu_Crashed) break;
         }
-        if (st == cpu_Crashed) {
-            state_ = State::Crashed;
-            stop_reason_ = fmt::format("crashed at pc=0x{:05x}", avr_->pc);
-            break;
+    } else {
+        while (avr_->cycle < target) {
+            const avr_cycle_count_t before = avr_->cycle;
+            const bool was_sleeping = avr_->state == cpu_Sleeping;
+            avr_run(avr_);
+            if (was_sleeping) sleep_cycles_ += avr_->cycle - before;
+            if (avr_->state == cpu_Done || avr_->state == cpu_Crashed) break;
         }
+    }
+    if (avr_->state == cpu_Done) {
+        state_ = State::Stopped;
+        stop_reason_ = "stopped (sleep with interrupts off)";
+    } else if (avr_->state == cpu_Crashed) {
+        state_ = State::Crashed;
+        stop_reason_ = fmt::format("crashed at pc=0x{:05x}", avr_->pc);
     }
     avr_cycle_timer_cancel(avr_, stop_timer, this);
     if (avr_->cycle > target) max_overshoot_ = std::max<uint64_t>(max_overshoot_, avr_->cycle - target);
