@@ -18,7 +18,6 @@
 // Frames go out one at a time: originated messages first, then due forwards.
 #include <stdint.h>
 
-#include "core/experiment_config.hpp"
 #include "core/log.hpp"
 #include "core/node_config.hpp"
 #include "drivers/cc2420.hpp"
@@ -41,7 +40,11 @@ class RadioLink {
 public:
     using Clock = typename Board::Clock;
     using Radio = cc2420::Radio<Board, 4, 40>;
-    using Flood = net::Flooder<core::kMaxGameRobots + 1, 4>;   // every robot of a game and the beacon: no evictions
+    // 12 origins in the duplicate table: with more flooding nodes the oldest is
+    // evicted (a late copy from it can be taken as new once more). 25 origins cost
+    // 156 B of RAM and moved the firmware's timing enough to break a slot-by-slot
+    // model match (3v3 TYPES seed 1); see the speed branch's closing note.
+    using Flood = net::Flooder<12, 4>;
     static constexpr uint32_t kSecond = Clock::kTicksPerSecond;
     static constexpr uint8_t kHopLimit = 32;                   // a line of 30 nodes needs 29 hops
     static constexpr uint32_t kBeaconDelay = kSecond / 20;     // slot message 50 ms into the window

@@ -65,7 +65,7 @@ public:
     static constexpr int32_t kNoLoadSpeedMmS = 347;
     static constexpr int32_t kMotorTauMs = 80;
     static constexpr int32_t kLoadSpeedMmS = 7;          // rolling resistance: 2 % of the stall torque
-    static constexpr uint8_t kMaxRobots = 24;
+    static constexpr uint8_t kMaxRobots = 32;
 
     explicit RobotBehavior(RadioLink<Board>& radio)
         : radio_(radio), ranger_(Board::kAdcIrFront), move_(motors_, profile()) {}

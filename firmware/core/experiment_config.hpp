@@ -20,7 +20,7 @@ namespace core {
 constexpr uint16_t kExperimentAddress = 0x0040;
 // The most robots one game numbers: game::kMaxVehicles and the robot application's
 // per-peer table (app/robot_behavior.hpp kMaxRobots) hold this many.
-constexpr uint8_t kMaxGameRobots = 24;
+constexpr uint8_t kMaxGameRobots = 32;
 constexpr uint8_t kExperimentSize = 27;
 constexpr uint8_t kExperimentMagic = 0xE5;
 constexpr uint8_t kExperimentVersion = 1;

@@ -7,7 +7,7 @@
 
 namespace game {
 
-constexpr uint8_t kMaxVehicles = 24;   // = core::kMaxGameRobots (the robot image's limit)
+constexpr uint8_t kMaxVehicles = 32;   // = core::kMaxGameRobots (the robot image's limit)
 constexpr uint16_t kDefaultSlotCap = 2000;
 
 struct Vehicle {
