@@ -54,7 +54,7 @@ struct EventLoop {
             do {
                 Board::Watchdog::kick();
                 Board::Power::idle();
-            } while (!Board::Events::pending());
+            } while (!Board::Events::pending() && !app.timers().any_expired(Board::Clock::now()));
         }
     }
 };

@@ -40,6 +40,14 @@ public:
         return found;
     }
 
+    // Some armed timer has expired.
+    bool any_expired(uint32_t now) const {
+        uint8_t left = armed_;
+        for (uint8_t i = 0; left; ++i, left = uint8_t(left >> 1))
+            if ((left & 1) && int32_t(now - deadline_[i]) >= 0) return true;
+        return false;
+    }
+
     // Disarms and returns the most overdue expired timer (lowest id on ties), or kNone.
     uint8_t pop_expired(uint32_t now) {
         uint8_t pick = kNone, pick_bit = 0;
