@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Prints the figures the foundation is measured by: flash and static RAM of each
-# firmware image, and simulated seconds per wall second for sleeping nodes.
+# firmware image, simulated seconds per wall second for sleeping nodes and for
+# game runs on the real firmware (the test-bed and 10 vs 10).
 # Usage: tools/bench.sh BUILD_DIR   (normally through ./alley bench)
 set -euo pipefail
 build="${1:?usage: bench.sh BUILD_DIR}"
@@ -18,6 +19,21 @@ for spec in "1 600" "3 300" "30 60"; do
   set -- $spec
   "$build/host-sim/alley-sim" --nodes "$1" --duration "$2" --quiet --speed 2>&1 | sed 's/^speed: //'
 done
+
+# Game runs on the real firmware (issue 6 goals: test-bed >= 300x, 10 vs 10 >= 30x real time).
+# 10 vs 10 runs its first 240 simulated s (60 slots): the whole game takes far longer.
+echo "== game runs on the real firmware under simavr (simulated s per wall s)"
+scenarios="$(cd "$(dirname "$0")/../scenarios" && pwd)"
+game_run() {   # NAME SCENARIO [alley-sim options]
+  local name="$1" scenario="$2"
+  shift 2
+  local line
+  line="$("$build/host-sim/alley-sim" --scenario "$scenarios/$scenario" --quiet --speed "$@" 2>&1 >/dev/null | grep '^speed:')" ||
+    { echo "$name: the run failed"; return 0; }
+  echo "$name: ${line#speed: }"
+}
+game_run "testbed-3 (to the last escape)" testbed-3.toml
+game_run "10v10 (first 240 s)" 10v10.toml --duration 240
 
 echo "== the same idle firmware built for the host HAL (native nodes)"
 for spec in "3 600" "30 300" "100 120"; do

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -233,6 +234,7 @@ AlleyRunResult run_alley(const Scenario& sc, const AlleyRunOptions& o) {
 
     const double limit = o.duration_s > 0 ? o.duration_s : sc.time_limit_s;
     const auto t0 = std::chrono::steady_clock::now();
+    const std::clock_t cpu0 = std::clock();
     double t = 0, done_at = -1;
     double next_progress = 0;
     while (t < limit && !stop) {
@@ -248,6 +250,7 @@ AlleyRunResult run_alley(const Scenario& sc, const AlleyRunOptions& o) {
         }
     }
     res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    res.cpu_s = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
     res.simulated_s = t;
     res.slots = last_slot;
     res.all_escaped = escaped == int(n_robots);

@@ -48,6 +48,7 @@ struct AlleyRunResult {
     bool all_escaped = false;
     int slots = 0;
     double simulated_s = 0, wall_s = 0;
+    double cpu_s = 0;              // the process's CPU time for the run (less sensitive to other jobs than wall_s)
     int position_mismatches = 0;   // world cell vs the robot's own x at slot boundaries
     std::string trace_csv;
 };

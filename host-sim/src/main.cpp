@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -45,6 +46,13 @@ UartInput parse_uart_input(const std::string& s) {
     } catch (const std::exception&) {
         throw CLI::ValidationError("--uart", "expected ID@SECONDS:TEXT, got '" + s + "'");
     }
+}
+
+// The same speed over the process's CPU time: on a shared machine the wall-clock
+// figure depends on the other jobs, this one much less.
+double cpu_now() { return double(std::clock()) / CLOCKS_PER_SEC; }
+std::string cpu_speed(double simulated_s, double cpu) {
+    return cpu > 0 ? fmt::format(" ({:.3f} CPU s = {:.1f} per CPU s)", cpu, simulated_s / cpu) : std::string();
 }
 
 }  // namespace
@@ -169,8 +177,9 @@ int main(int argc, char** argv) {
             const sim::AlleyRunResult r = sim::run_alley(*scenario, ao);
             std::fputs(sim::format_table(*scenario, r).c_str(), stdout);
             if (speed)
-                std::fprintf(stderr, "speed: %zu nodes, %.1f simulated s in %.3f wall s = %.1f simulated s per wall s\n",
-                             scenario->robots.size() + 1, r.simulated_s, r.wall_s, r.simulated_s / r.wall_s);
+                std::fprintf(stderr, "speed: %zu nodes, %.1f simulated s in %.3f wall s = %.1f simulated s per wall s%s\n",
+                             scenario->robots.size() + 1, r.simulated_s, r.wall_s, r.simulated_s / r.wall_s,
+                             cpu_speed(r.simulated_s, r.cpu_s).c_str());
             return 0;
         } catch (const std::exception& e) {
             std::fprintf(stderr, "alley-sim: %s\n", e.what());
@@ -286,6 +295,7 @@ int main(int argc, char** argv) {
         if (!vcd_path.empty()) vcd = std::make_unique<sim::PinTrace>(node_by_id(vcd_node), vcd_path, vcd_pins);
 
         const auto t0 = std::chrono::steady_clock::now();
+        const double cpu0 = cpu_now();
         if (!ptys.empty() || realtime) {
             // Every 10 simulated ms: typed input to the nodes, and the wall-clock pace.
             auto previous = simulation.on_quantum;
@@ -326,8 +336,9 @@ int main(int argc, char** argv) {
         json += "  ]\n}\n";
         if (!out_dir.empty()) std::ofstream(fs::path(out_dir) / "summary.json") << json;
         if (speed)
-            std::fprintf(stderr, "speed: %u nodes, %.1f simulated s in %.3f wall s = %.1f simulated s per wall s\n",
-                         unsigned(simulation.size()), duration, wall, duration / wall);
+            std::fprintf(stderr, "speed: %u nodes, %.1f simulated s in %.3f wall s = %.1f simulated s per wall s%s\n",
+                         unsigned(simulation.size()), duration, wall, duration / wall,
+                         cpu_speed(duration, cpu_now() - cpu0).c_str());
         return rc;
     } catch (const sim::SimError& e) {
         std::fprintf(stderr, "alley-sim: %s\n", e.what());
