@@ -29,14 +29,26 @@ public:
         Uart::write(uint8_t(c));
         return *this;
     }
+    // Digits by subtracting powers of ten: v % 10 and v / 10 are a ~600-cycle
+    // library loop per digit on the AVR, and every received frame logs a line.
     Log& operator<<(uint32_t v) {
-        char buf[10];
+        uint32_t pow[10];
         uint8_t n = 0;
-        do {
-            buf[n++] = char('0' + v % 10);
-            v /= 10;
-        } while (v);
-        while (n) Uart::write(uint8_t(buf[--n]));
+        uint32_t p = 1;
+        for (;;) {
+            pow[n++] = p;
+            if (n == 10 || p * 10 > v) break;   // p <= 10^8 here: p * 10 does not wrap
+            p *= 10;
+        }
+        while (n) {
+            const uint32_t q = pow[--n];
+            char d = '0';
+            while (v >= q) {
+                v -= q;
+                ++d;
+            }
+            Uart::write(uint8_t(d));
+        }
         return *this;
     }
     Log& operator<<(uint16_t v) { return *this << uint32_t(v); }

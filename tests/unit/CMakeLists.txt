@@ -22,6 +22,7 @@ add_executable(alley-unit-tests
   cc2420_driver_test.cpp
   cc2420_model_test.cpp
   radio_link_test.cpp
+  log_test.cpp
 )
 target_link_libraries(alley-unit-tests PRIVATE alley_fw_host alley_sim alley_radio alley_model GTest::gtest_main)
 target_compile_definitions(alley-unit-tests PRIVATE ALLEY_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
