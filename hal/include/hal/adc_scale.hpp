@@ -9,9 +9,11 @@
 namespace hal {
 
 inline uint16_t adc_millivolts(uint16_t raw, uint16_t vref_mv) {
-    const uint32_t x = uint32_t(raw) * vref_mv + 511u;
-    uint16_t q = uint16_t((x + (x >> 10)) >> 10);
-    if (x - ((uint32_t(q) << 10) - q) >= 1023u) ++q;
+    const uint32_t x = uint32_t(raw) * vref_mv + 511u;          // < 2^23
+    // x >> 10 as a byte move and two 16-bit shifts (a 32-bit shift by 10 is a loop on the AVR).
+    const uint32_t s = x + uint16_t(uint16_t(x >> 8) >> 2);      // x + x / 1024
+    uint16_t q = uint16_t(uint16_t(s >> 8) >> 2);                // s / 1024
+    if (x - uint32_t(q) * 1023u >= 1023u) ++q;
     return q;
 }
 
