@@ -42,7 +42,8 @@ if(ALLEY_AVR)
   function(alley_firmware_image name)
     add_executable(${name}.elf ${ARGN})
     target_link_libraries(${name}.elf PRIVATE alley_avr_game alley_avr_core alley_avr_hal)
-    target_link_options(${name}.elf PRIVATE ${AVR_FLAGS} -Wl,--gc-sections
+    # -mrelax: the linker shortens calls and jumps that reach (rcall/rjmp).
+    target_link_options(${name}.elf PRIVATE ${AVR_FLAGS} -mrelax -Wl,--gc-sections
       -Wl,--section-start=.mmcu=0x910000 -Wl,--undefined=_mmcu -Wl,-Map=${name}.map)
     add_custom_command(TARGET ${name}.elf POST_BUILD
       COMMAND ${AVR_OBJCOPY} -O ihex -R .eeprom -R .fuse -R .lock -R .signature -R .mmcu ${name}.elf ${name}.hex

@@ -67,7 +67,7 @@ public:
     // (a mate backing has no rear ranger: it stops only at the bump, the contract's swap or
     // two movers into one cell), up to kWatchMs; "still comes": closer by kStillMm per kPauseMs.
     static constexpr uint16_t kWatchMs = 700;
-    static constexpr uint8_t kStillMm = 4;
+    static constexpr uint8_t kStillMm = 1;   // a mate still ramping up backs slowly
     static constexpr uint16_t kStandMs = 2500;
     static constexpr uint16_t kSendSpacingMs = 5;
     static constexpr uint16_t kFirstSendMs = 100;           // a waiting robot's accounting, into the 3 s phase
@@ -545,9 +545,11 @@ private:
         track(now);
         if (phase_ == Phase::Settling) {   // watching an object that came at it
             const int16_t gap = int16_t(gap_now_mm());
-            // Under the ranger's 10 cm floor it cannot tell: the object is all but touching.
-            if (watch_gap_mm_ - gap >= int16_t(kStillMm) || gap <= int16_t(drivers::gp2y0a21::kMinMm)) {
-                watch_gap_mm_ = gap;
+            // Under the ranger's 10 cm floor it cannot tell (closer still, the GP2Y0A21's output
+            // falls and reads as farther): once there, the object is all but touching.
+            const int16_t floor = int16_t(drivers::gp2y0a21::kMinMm);
+            if (watch_gap_mm_ <= floor || gap <= floor || watch_gap_mm_ - gap >= int16_t(kStillMm)) {
+                if (watch_gap_mm_ > floor) watch_gap_mm_ = gap;
                 arm(kDuePoll, now + ticks_ms(kPauseMs));
             } else {
                 arm(kDueWork, now);   // it has stopped: go back now

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -171,6 +172,12 @@ void on_alley_line(Alley& a, const LogLine& l, const AlleyRunOptions& o, size_t 
             if (int(bs) >= o.start_slot + 1)
                 for (size_t i = 0; i < a.n_robots; ++i) {
                     if (res.robots[i].escaped) continue;
+                    // How far from its cell's centre the body stands (the firmware's dead reckoning).
+                    const world::Robot& body = a.world->robot(a.world_index[i]);
+                    if (body.place == world::Place::InAlley) {
+                        const double in_cell = body.x_mm - sc.cell_mm * std::floor(body.x_mm / sc.cell_mm);
+                        res.robots[i].max_offset_mm = std::max(res.robots[i].max_offset_mm, std::fabs(in_cell - sc.cell_mm / 2));
+                    }
                     const int wx = a.world->passed_distance(a.world_index[i]);
                     if (wx != a.last_x[i] && !(wx < 0 && a.last_x[i] < 0)) {
                         ++res.position_mismatches;
@@ -374,10 +381,10 @@ std::vector<AlleyRunResult> run_alleys(const std::vector<Scenario>& scenarios, c
                 json += fmt::format(
                     "    {{\"id\": {}, \"group\": \"{}\", \"order\": {}, \"vehicle\": {}, \"level\": \"{}\", \"runner\": \"{}\", \"escaped\": {}, "
                     "\"escape_slot\": {}, \"elapsed\": {}, \"collisions\": {}, \"states_sent\": {}, \"states_heard\": {}, "
-                    "\"cpu_awake\": {:.4f}, \"radio_on\": {:.4f}, \"stack_unused_bytes\": {}, \"radio\": {}}}{}\n",
+                    "\"cpu_awake\": {:.4f}, \"radio_on\": {:.4f}, \"stack_unused_bytes\": {}, \"max_offset_mm\": {:.1f}, \"radio\": {}}}{}\n",
                     r.id, r.group, r.order, r.game_index, r.level, r.runner, r.escaped ? "true" : "false", r.escape_slot,
                     r.elapsed, r.collisions, r.sent, r.heard, r.cpu_awake, r.radio_on, r.stack_unused,
-                    radio.counters_json(a.first + i), i + 1 < a.n_robots ? "," : "");
+                    r.max_offset_mm, radio.counters_json(a.first + i), i + 1 < a.n_robots ? "," : "");
             }
             json += "  ]\n}\n";
             std::ofstream(a.out / "summary.json") << json;

@@ -44,6 +44,7 @@ struct RobotOutcome {
     unsigned sent = 0, heard = 0;
     double cpu_awake = 0, radio_on = 0;
     int stack_unused = -1;     // bytes of painted RAM the stack never reached (reported at escape)
+    double max_offset_mm = 0;  // farthest its body stood from its cell's centre at a slot boundary (in the alley)
 };
 
 struct AlleyRunResult {
