@@ -93,6 +93,14 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"RANDOM", "RANDOM-C", "NOCOMM", "TYPES", "STATE"}));
     cli.add_option("--channel", channel, "radio channel written to EEPROM")->check(CLI::Range(11u, 26u));
     std::string scenario_path;
+    std::vector<std::string> scenario_sets;
+    int alley_copies = 1;
+    cli.add_option("--alleys", alley_copies,
+                   "scenario: run N copies side by side in one simulation, each on its own channel (ids + 1000 k, "
+                   "seed + k): fleets beyond the game's 16 robots")
+        ->check(CLI::Range(1, 16));
+    cli.add_option("--set", scenario_sets,
+                   "scenario: change a key before the run, KEY=VALUE (game.k=5, radio.ideal=false, robot.*.runner=native)");
     cli.add_option("--scenario", scenario_path,
                    "scenario TOML (scenarios/*.toml): robots, groups, levels, seed, time limit, network; "
                    "replaces --nodes/--level/--channel and adds the assistance node")
@@ -100,7 +108,8 @@ int main(int argc, char** argv) {
     uint32_t run_index = 0;
     cli.add_option("--run", run_index, "scenario: the model's run index (run seed = splitmix64(seed + run), as alley-model)");
     bool native = false;
-    cli.add_flag("--native", native, "run the robots' firmware built for the host HAL instead of under simavr");
+    cli.add_flag("--native", native, "run the firmware built for the host HAL instead of under simavr: "
+                                     "the robots, and with --scenario the assistance node too");
     cli.add_flag("-q,--quiet", quiet, "do not print the log lines");
     cli.add_flag("--speed", speed, "print simulated seconds per wall second on stderr at the end");
     // Attaching to one robot (docs/debugging.md): its UART on a pty, gdb, VCD pin traces.
@@ -151,7 +160,7 @@ int main(int argc, char** argv) {
     std::optional<sim::Scenario> scenario;
     if (!scenario_path.empty()) {
         try {
-            scenario = sim::load_scenario(scenario_path);
+            scenario = sim::load_scenario(scenario_path, scenario_sets);
         } catch (const sim::ScenarioError& e) {
             std::fprintf(stderr, "alley-sim: %s\n", e.what());
             return 2;
@@ -161,7 +170,7 @@ int main(int argc, char** argv) {
         channel = scenario->channel;
         scenario->seed = seed;
     }
-    if (scenario && !native) {
+    if (scenario) {
         // The narrow alley end to end: robots in the physical alley, beacon, radio (host-sim/src/alley_run.hpp).
         sim::AlleyRunOptions ao;
         ao.out_dir = out_dir;
@@ -171,14 +180,21 @@ int main(int argc, char** argv) {
         if (cli.count("--level")) ao.level = level;
         ao.duration_s = duration;
         ao.blank_eeprom = blank;
+        if (native) ao.runner = "native";   // every node, robots and the assistance node
         ao.print_lines = !quiet;
         ao.progress = !quiet || isatty(2);
         try {
-            const sim::AlleyRunResult r = sim::run_alley(*scenario, ao);
-            std::fputs(sim::format_table(*scenario, r).c_str(), stdout);
+            const std::vector<sim::Scenario> alleys = sim::side_by_side(*scenario, alley_copies);
+            const std::vector<sim::AlleyRunResult> rs = sim::run_alleys(alleys, ao);
+            size_t nodes = 0;
+            for (size_t k = 0; k < alleys.size(); ++k) {
+                std::fputs(sim::format_table(alleys[k], rs[k]).c_str(), stdout);
+                nodes += alleys[k].robots.size() + 1;
+            }
+            const sim::AlleyRunResult& r = rs.front();
             if (speed)
                 std::fprintf(stderr, "speed: %zu nodes, %.1f simulated s in %.3f wall s = %.1f simulated s per wall s%s\n",
-                             scenario->robots.size() + 1, r.simulated_s, r.wall_s, r.simulated_s / r.wall_s,
+                             nodes, r.simulated_s, r.wall_s, r.simulated_s / r.wall_s,
                              cpu_speed(r.simulated_s, r.cpu_s).c_str());
             return 0;
         } catch (const std::exception& e) {
@@ -200,7 +216,6 @@ int main(int argc, char** argv) {
         cfg.group = group;
         cfg.level = level;
         cfg.channel = uint8_t(channel);
-        if (scenario) cfg.pan_id = scenario->pan_id;
         s.eeprom_block = sim::config_block(cfg);
         if (std::find(corrupt.begin(), corrupt.end(), id) != corrupt.end()) s.eeprom_block[2] ^= 0x5A;
         if (std::find(blank.begin(), blank.end(), id) != blank.end()) s.eeprom_block.assign(core::kConfigSize, 0xFF);
@@ -210,14 +225,8 @@ int main(int argc, char** argv) {
             if (u.id == id) s.uart_input.emplace_back(u.at, u.text);
         setups.push_back(std::move(s));
     };
-    if (scenario) {
-        for (const auto& r : scenario->robots) {
-            level = r.level;
-            add_node(r.id, core::Role::Robot, r.group, robot_elf);
-            setups.back().runner = native ? "native" : r.runner;
-        }
-        add_node(scenario->beacon_id, core::Role::Beacon, core::Group::East, beacon_elf);
-    } else {
+    // (A scenario ran above, in the alley: from here on, plain nodes without a world.)
+    {
         const unsigned east = (nodes + 1) / 2;
         for (unsigned i = 0; i < nodes; ++i)
         {
