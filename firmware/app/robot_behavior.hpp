@@ -74,7 +74,7 @@ public:
     static constexpr uint16_t kSendSpacingMs = 10;
     static constexpr uint16_t kFirstSendMs = 100;           // a waiting robot's accounting, into the 3 s phase
     static constexpr uint8_t kMaxReturnBumps = 2;           // then it stays where it was stopped
-    static constexpr uint8_t kMaxRobots = 16;
+    static constexpr uint8_t kMaxRobots = 32;
 
     explicit RobotBehavior(RadioLink<Board>& radio)
         : radio_(radio), ranger_(Board::kAdcIrFront), move_(motors_, profile()), odo_(motor_model()) {}

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -13,6 +14,7 @@
 #include <random>
 
 #include "core/experiment_config.hpp"
+#include "game/world.hpp"
 #include "monte_carlo.hpp"
 #include "radio_world.hpp"
 #include "simulation.hpp"
@@ -74,7 +76,9 @@ void add_setups(Alley& a, const AlleyRunOptions& o, std::vector<NodeSetup>& setu
     AlleyRunResult& res = a.res;
     int n_east = 0, n_west = 0;
     for (const auto& r : sc.robots) (r.group == core::Group::East ? n_east : n_west)++;
-    if (n_east + n_west > 16) throw SimError("the game numbers at most 16 robots (game::kMaxVehicles)");
+    static_assert(game::kMaxVehicles == core::kMaxGameRobots, "the game and the robot image number robots alike");
+    if (n_east + n_west > core::kMaxGameRobots)
+        throw SimError(fmt::format("the game numbers at most {} robots (core::kMaxGameRobots)", core::kMaxGameRobots));
     const uint64_t run_seed = model::run_seed(sc.seed, o.run);
     const int L = sc.cells, tau2 = 2 * sc.tau_or_default(), w2 = 2 * sc.w_or_default();
 
@@ -330,6 +334,7 @@ std::vector<AlleyRunResult> run_alleys(const std::vector<Scenario>& scenarios, c
         total_robots += sc.robots.size();
     }
     const auto t0 = std::chrono::steady_clock::now();
+    const std::clock_t cpu0 = std::clock();
     double t = 0;
     double next_progress = 0;
     while (t < limit && !stop) {
@@ -354,6 +359,7 @@ std::vector<AlleyRunResult> run_alleys(const std::vector<Scenario>& scenarios, c
         }
     }
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double cpu_s = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
     if (o.progress) std::fprintf(stderr, "\n");
     radio.flush();
 
@@ -362,6 +368,7 @@ std::vector<AlleyRunResult> run_alleys(const std::vector<Scenario>& scenarios, c
         const Scenario& sc = *a.sc;
         AlleyRunResult& res = a.res;
         res.wall_s = wall_s;
+        res.cpu_s = cpu_s;
         res.simulated_s = t;
         res.slots = a.last_slot;
         res.all_escaped = a.escaped == int(a.n_robots);

@@ -97,6 +97,7 @@ private:
     std::vector<Robot> robots_;
     std::mt19937_64 rng_;
     std::normal_distribution<double> noise_{0.0, 1.0};
+    double response_dt_ = -1.0, response_ = 0.0;   // the motors' first-order step for the last dt
 };
 
 }  // namespace world
