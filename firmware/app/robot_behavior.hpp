@@ -494,8 +494,11 @@ private:
         pending_send_ |= what;
         if (due_mask_ & (1u << kDueSend)) return;
         // Not before the slot message's flood has settled (sent 50 ms in, forwards within ~30 ms).
+        // Ready later (a decision on a frame just heard): wait out that frame's sender, which may
+        // send its own decision right behind it, and stagger the robots the same frame made ready.
         const uint32_t now = Clock::now(), first = window_start_ + ticks_ms(kFirstSendMs);
-        arm(kDueSend, (int32_t(now - first) > 0 ? now : first) + ticks_ms(uint32_t(kSendSpacingMs) * self_));
+        arm(kDueSend, int32_t(now - first) > 0 ? now + ticks_ms(kSendSpacingMs + 2u * self_)
+                                               : first + ticks_ms(uint32_t(kSendSpacingMs) * self_));
     }
 
     void try_send(uint32_t now) {
