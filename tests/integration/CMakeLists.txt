@@ -34,9 +34,9 @@ add_test(NAME robots.run-outputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/robots
          $<TARGET_FILE:alley-sim> ${CMAKE_SOURCE_DIR}/scenarios ${CMAKE_CURRENT_BINARY_DIR}/robots-run)
 set_tests_properties(robots.run-outputs PROPERTIES LABELS integration TIMEOUT 300)
 
-# Queues on both sides: 3v3 at every level but RANDOM, at the seeds that match today (the
-# entrance swap of a queue head with the robot leaving the alley still leaves a robot ~40 mm off
-# its cell at some seeds, e.g. NOCOMM seed 1 and RANDOM-C seed 2: see the closing note).
+# Queues on both sides: 3v3 at every level but RANDOM, at the seeds that match today (NOCOMM
+# seed 1 and RANDOM-C seed 2 differ where the model counts two collisions for one vehicle in
+# one slot, hit from both sides; the firmware counts one per move).
 add_test(NAME robots.match-model-3v3
          COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/compare/alley_compare.py --sim $<TARGET_FILE:alley-sim>
                  --model $<TARGET_FILE:alley-model> --scenario ${CMAKE_SOURCE_DIR}/scenarios/3v3.toml

@@ -146,3 +146,25 @@ TEST(AlleyWorld, BodiesBumpAndStop) {
     EXPECT_NEAR(w.robot(b).x_mm - w.robot(a).x_mm, 300, 1e-6);  // touching, not overlapping
     EXPECT_EQ(w.robot(a).contacts, 1u);
 }
+
+TEST(AlleyWorld, AQueueHeadStoppedJustOutOfItsBayIsMetByARobotBackingOut) {
+    // The contract's entrance swap: the head starts in, stops on its ranger 20 mm out of its bay;
+    // the robot in the entrance cell backs out into it. They must touch, not pass through.
+    AlleyWorld w(WorldParams{});
+    const int leaving = w.add_robot(1, Heading::East);
+    w.robot(leaving).place = Place::InAlley;
+    w.robot(leaving).x_mm = 225;   // cell 0
+    const int head = w.add_robot(2, Heading::East);   // queued: bay 0, one cell outside
+    ASSERT_EQ(w.passed_distance(head), -1);
+    w.robot(head).x_mm += 20;      // stopped 20 mm out, drive off
+    EXPECT_TRUE(w.on_track(head));
+    EXPECT_FALSE(w.on_track(w.add_robot(3, Heading::West)));   // the other queue's head, in its bay
+    bool touched = false;
+    drive(w.robot(leaving), -1, 200);
+    for (int k = 0; k < 1000 && !touched; ++k) {
+        w.step(kDt);
+        touched = w.robot(head).bumper && w.robot(leaving).bumper;
+    }
+    EXPECT_TRUE(touched);
+    EXPECT_GT(w.robot(leaving).x_mm - w.robot(head).x_mm, 299.0);
+}

@@ -10,7 +10,8 @@ namespace world {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kSensorReachMm = 800.0;  // beyond 80 cm the GP2Y0A21 output is flat at its floor
+constexpr double kSensorReachMm = 800.0;
+constexpr double kHeadOnTrackMm = 10.0;  // a queue head this far out of its bay is on the track  // beyond 80 cm the GP2Y0A21 output is flat at its floor
 }  // namespace
 
 AlleyWorld::AlleyWorld(const WorldParams& p) : p_(p), rng_(p.seed) {}
@@ -71,7 +72,10 @@ bool AlleyWorld::on_track(int i) const {
     const double out_of_bay = int(r.heading) * (r.x_mm - bay_mm(r.heading, 0));
     // The queue head only; its place in the queue (a pass over the robots) last, as the
     // cheap tests settle most calls (this runs for every pair of robots at every physics tick).
-    return (driving_in || out_of_bay > 60.0) && passed_distance(i) == -1;
+    // Out of its bay by more than a return's error, it stands in the entrance: a robot backing
+    // out of the alley meets it there (the contract's entrance swap). 60 mm let the backing
+    // robot pass through a head that had stopped 20 mm out, and both ended ~40 mm off.
+    return (driving_in || out_of_bay > kHeadOnTrackMm) && passed_distance(i) == -1;
 }
 
 double AlleyWorld::gap_ahead_mm(int i) const {
