@@ -97,7 +97,7 @@ int main(int argc, char** argv) {
     int alley_copies = 1;
     cli.add_option("--alleys", alley_copies,
                    "scenario: run N copies side by side in one simulation, each on its own channel (ids + 1000 k, "
-                   "seed + k): fleets beyond the game's 16 robots")
+                   "seed + k): fleets beyond one alley (the game numbers at most 32 robots)")
         ->check(CLI::Range(1, 16));
     cli.add_option("--set", scenario_sets,
                    "scenario: change a key before the run, KEY=VALUE (game.k=5, radio.ideal=false, robot.*.runner=native)");
