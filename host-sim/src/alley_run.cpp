@@ -83,20 +83,27 @@ void add_setups(Alley& a, const AlleyRunOptions& o, std::vector<NodeSetup>& setu
     const int L = sc.cells, tau2 = 2 * sc.tau_or_default(), w2 = 2 * sc.w_or_default();
 
     std::mt19937_64 rng(sc.seed);   // power-on jitter, as alley-sim's
+    // A node of this alley: its image, runner and id, and the node block's network settings.
+    auto node_setup = [&](core::Role role, const std::string& runner, const std::string& elf, uint16_t id,
+                          core::NodeConfig& cfg) {
+        NodeSetup s;
+        s.runner = o.runner.empty() ? runner : o.runner;
+        s.native_role = role;
+        s.elf = elf;
+        s.node_id = id;
+        cfg = core::default_config(role);
+        cfg.node_id = id;
+        cfg.channel = sc.channel;
+        cfg.pan_id = sc.pan_id;
+        return s;
+    };
     a.first = setups.size();
     a.n_robots = sc.robots.size();
     for (const auto& r : sc.robots) {
-        NodeSetup s;
-        s.runner = o.runner.empty() ? r.runner : o.runner;
-        s.native_role = core::Role::Robot;
-        s.elf = o.robot_elf;
-        s.node_id = r.id;
-        core::NodeConfig cfg = core::default_config(core::Role::Robot);
-        cfg.node_id = r.id;
+        core::NodeConfig cfg;
+        NodeSetup s = node_setup(core::Role::Robot, r.runner, o.robot_elf, r.id, cfg);
         cfg.group = r.group;
         cfg.level = o.level ? *o.level : r.level;
-        cfg.channel = sc.channel;
-        cfg.pan_id = sc.pan_id;
         s.eeprom_block = config_block(cfg);
         core::ExperimentConfig e;
         e.L = uint8_t(L);
@@ -131,15 +138,8 @@ void add_setups(Alley& a, const AlleyRunOptions& o, std::vector<NodeSetup>& setu
         out.runner = setups.back().runner;
         res.robots.push_back(out);
     }
-    NodeSetup b;
-    b.runner = o.runner.empty() ? sc.beacon_runner : o.runner;
-    b.native_role = core::Role::Beacon;
-    b.elf = o.beacon_elf;
-    b.node_id = sc.beacon_id;
-    core::NodeConfig cfg = core::default_config(core::Role::Beacon);
-    cfg.node_id = sc.beacon_id;
-    cfg.channel = sc.channel;
-    cfg.pan_id = sc.pan_id;
+    core::NodeConfig cfg;
+    NodeSetup b = node_setup(core::Role::Beacon, sc.beacon_runner, o.beacon_elf, sc.beacon_id, cfg);
     b.eeprom_block = config_block(cfg);
     setups.push_back(std::move(b));
 
