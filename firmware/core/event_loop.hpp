@@ -46,7 +46,9 @@ struct EventLoop {
     // that never returns lets it expire. Only an event leads to a dispatch: the
     // interrupts that raise none (a UART byte gone out, the clock's overflow)
     // send the CPU back to sleep at once. Every timer deadline comes as the
-    // alarm event (set_alarm raises it at once for a deadline already due).
+    // alarm event (set_alarm raises it at once for a deadline already due); any_expired()
+    // still serves a deadline whose alarm was lost (seen under simavr until set_alarm
+    // stopped writing ETIFR, docs/simavr-workarounds.md).
     template <class App>
     [[noreturn]] static void run_forever(App& app) {
         for (;;) {

@@ -3,12 +3,11 @@
 // A conversion takes 13 ADC clocks (~113 us); the CPU sleeps through it (idle
 // mode: the ADC, Timer3 and the UART keep running) and the ADC interrupt (an
 // empty ISR in isr.cpp) wakes it. With interrupts off it polls ADSC instead.
-#include <avr/interrupt.h>
 #include <avr/io.h>
-#include <avr/sleep.h>
 #include <stdint.h>
 
 #include "hal/adc_scale.hpp"
+#include "hal/avr/power.hpp"
 
 namespace hal {
 namespace avr {
@@ -25,16 +24,8 @@ struct Adc {
         const bool interrupts_on = SREG & (1 << SREG_I);
         ADCSRA |= (1 << ADSC);
         if (interrupts_on) {
-            for (;;) {
-                cli();   // the check and the SLEEP are atomic: SEI delays interrupts by one instruction
-                if (!(ADCSRA & (1 << ADSC))) break;
-                set_sleep_mode(SLEEP_MODE_IDLE);
-                sleep_enable();
-                sei();
-                sleep_cpu();
-                sleep_disable();
+            while (!Power::idle_unless([] { return !(ADCSRA & (1 << ADSC)); })) {
             }
-            sei();
         } else {
             while (ADCSRA & (1 << ADSC)) {
             }

@@ -11,8 +11,15 @@ struct Power {
     // unless an event is already pending. The check and the SLEEP are atomic:
     // SEI delays interrupts by one instruction, so an ISR cannot slip between.
     static void idle() {
+        idle_unless([] { return detail::pending_events != 0; });
+    }
+    // The same for any condition an interrupt makes true: returns whether it already held
+    // (then it did not sleep). Interrupts are on again on return.
+    template <class Cond>
+    static bool idle_unless(Cond done) {
         cli();
-        if (!detail::pending_events) {
+        const bool held = done();
+        if (!held) {
             set_sleep_mode(SLEEP_MODE_IDLE);
             sleep_enable();
             sei();
@@ -20,6 +27,7 @@ struct Power {
             sleep_disable();
         }
         sei();
+        return held;
     }
     // One pass of a busy wait (the CPU keeps running; nothing to do on the chip).
     static void spin() {}
