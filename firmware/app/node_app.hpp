@@ -75,9 +75,9 @@ public:
             uint8_t b;
             while (Board::LogUart::read(b)) console_byte(b);
         }
-        if (bits & hal::kEventBumper) {
+        if (bits & (hal::kEventBumper | hal::kEventBumperRear)) {
             ++bumps_;
-            if (image_role_ == core::Role::Robot) robot_.on_bumper(Clock::now());
+            if (image_role_ == core::Role::Robot) robot_.on_bumper(Clock::now(), bits);
         }
         if (bits & hal::kEventRadio) {
             on_slot_heard(radio_.on_radio_event(Clock::now()));

@@ -18,13 +18,16 @@
 // when the ranger reads closer than kSafetyStopMm. The gap closed so far is compared with
 // the robot's own dead-reckoned travel: an object coming towards it closes the gap faster
 // (a collision: a swap, or two movers into one cell); one standing still does not (a
-// blocked move, no cost). The bumper (INT0) at any time in the movement phase is a collision:
+// blocked move, no cost). A bumper (front INT0, rear INT1) at any time in the movement phase is a collision:
 // during a move; while standing (it comes from behind: a forward mover is stopped by its
 // ranger first); and while stopped or returning after a ranger stop (a robot backing into
 // this one, which has no rear ranger: the contract's swap). Own travel is dead-reckoned from
 // the drive (drivers/dead_reckoning.hpp, signed), and the way back drives until the
 // displacement, coast included, is zero: the robot ends in its cell also when a bump cut its
 // travel, its coast or its way back short (hit on the way back, it stops, then goes on).
+// Collisions are counted per end of the body: hit at both ends in one slot (backing into a
+// mate that comes forward while the mate in front backs into it), it was in two collisions,
+// as the contract counts them; an IR-detected collision is at the front.
 //
 // Queues (the contract's x = -(q+1) outside the entrance, only the head acts): with more
 // than one robot in a group, every robot broadcasts its state and decision at every level
@@ -69,6 +72,7 @@ public:
     static constexpr uint16_t kWatchMs = 500;
     static constexpr uint8_t kStillMm = 1;   // a mate still ramping up backs slowly
     static constexpr uint16_t kStandMs = 2500;
+    static constexpr uint8_t kClosingMarginMm = 2;   // the rounding of closed and own travel
     // Each robot's turn on air: room for its state and its decision back to back (two ~1.5 ms
     // frames with CSMA); 5 ms let a queued robot's decision collide with the next robot's state.
     static constexpr uint16_t kSendSpacingMs = 10;
@@ -93,6 +97,8 @@ public:
         ranger_.init();
         Board::Bumper::make_input(true);
         Board::BumperIrq::enable_falling();
+        Board::BumperRear::make_input(true);
+        Board::BumperRearIrq::enable_falling();
         uint8_t raw[core::kExperimentSize];
         Board::Eeprom::read(core::kExperimentAddress, raw, core::kExperimentSize);
         const core::ExperimentStatus st = core::decode_experiment(raw, exp_);
@@ -175,6 +181,7 @@ public:
         if (phase_ == Phase::Deciding) try_decide(now, true);
         if (phase_ != Phase::Decided) return;
         result_ = Result::Ok;
+        hit_ = 0;
         moved_ = false;
         move_dir_ = acting_ ? int8_t(action_) : int8_t(0);
         queue_move_ = false;
@@ -199,8 +206,12 @@ public:
         phase_ = Phase::Moving;
     }
 
-    void on_bumper(uint32_t now) {
+    // `ends`: hal::kEventBumper (front) and/or hal::kEventBumperRear.
+    void on_bumper(uint32_t now, uint8_t ends) {
         if (!configured_ || escaped_) return;
+        if (phase_ == Phase::Moving || phase_ == Phase::Standing || phase_ == Phase::Settling ||
+            phase_ == Phase::Returning)
+            hit_ |= uint8_t(ends & (hal::kEventBumper | hal::kEventBumperRear));
         if (phase_ == Phase::Moving) {
             ++bumps_;
             stop_and_return(now, Result::Collision, true);
@@ -215,12 +226,16 @@ public:
                 arm(kDueWork, now + ticks_ms(kPauseMs));
             }
             if (phase_ == Phase::Returning) {
+                // Hit from behind on the way back (a mate returning the same way, faster): the
+                // contact stopped it; it drives on, and the other one waits.
+                const uint8_t leading = dir_ == drivers::Direction::Forward ? hal::kEventBumperRear : hal::kEventBumper;
+                if (!(ends & leading)) return;
                 if (++return_bumps_ >= kMaxReturnBumps) {
                     end_return(now);
                     return;
                 }
                 // Hit on the way back: stop, let the other robot clear, then go on.
-                move_.abort(now);
+                cut_drive();
                 disarm(kDueMove);
                 disarm(kDuePoll);
                 phase_ = Phase::Settling;
@@ -281,14 +296,16 @@ private:
     enum : uint8_t { kDueWork = 0, kDuePoll, kDueMove, kDueSend, kDueCount };
     enum : uint8_t { kSendState = 1, kSendDecision = 2 };
 
+    // All zero until heard (boot() clears them; on_state() sets every field). No default
+    // member values: with them avr-g++ keeps a 350 B initial image of peers_ in .data.
     struct Peer {
-        bool heard = false;
-        bool escaped = false;
-        int16_t x = 0;
-        uint16_t t_e = 0;
-        game::VehicleType type = game::VehicleType::kSR;
-        int8_t decision = net::kUndecided;
-        uint16_t slot = 0;
+        bool heard;
+        bool escaped;
+        int16_t x;
+        uint16_t t_e;
+        game::VehicleType type;
+        int8_t decision;
+        uint16_t slot;
     };
 
     static game::Policy policy_of(core::InfoLevel l) {
@@ -364,22 +381,32 @@ private:
         } else if (phase_ == Phase::Standing) {
             finish(now);
         } else if (phase_ == Phase::Returning) {
-            track(now);
             end_return(now);   // the cut-off point computed at the last poll
         }
     }
 
     // Cuts the drive on the way back; the coast covers the rest.
     void end_return(uint32_t now) {
-        move_.abort(now);
+        cut_drive();
         disarm(kDueMove);
         disarm(kDuePoll);
         disarm(kDueWork);
         finish(now);
     }
 
-    // Integrates own travel up to `now` with the drive applied so far: call before any drive change.
+    // Integrates own travel up to `now` with the drive applied so far.
     void track(uint32_t now) { odo_.advance(now, motors_.duty(), int8_t(motors_.direction())); }
+
+    // Cuts the drive at once, then integrates own travel up to that instant with the drive it
+    // had: on the AVR advance() takes a while, and running it first would leave the motors on
+    // longer than the dead reckoning counts (a systematic drift, a fraction of a mm a move).
+    void cut_drive() {
+        const uint8_t duty = motors_.duty();
+        const int8_t dir = int8_t(motors_.direction());
+        const uint32_t t = Clock::now();
+        move_.abort(t);
+        odo_.advance(t, duty, dir);
+    }
 
     void finish_sensing(uint32_t now) {
         uint8_t d = drivers::cells_ahead(ranger_.range(), Board::kCellMm, Board::kBodyLengthMm);
@@ -531,8 +558,11 @@ private:
 
     void move_step(uint32_t at, uint32_t now) {
         if (!move_.moving()) return;
-        track(now);
+        const uint8_t duty = motors_.duty();   // the step changes the drive: integrate after it
+        const int8_t dir = int8_t(motors_.direction());
+        const uint32_t t = Clock::now();
         const uint32_t next = move_.step(at);
+        odo_.advance(t, duty, dir);
         if (next) {
             arm(kDueMove, next);
             return;
@@ -583,8 +613,11 @@ private:
                 closed_mm_ = int16_t(closed);
                 own_mm_ = int16_t(own);
                 // Closing at about twice the own speed: the object comes towards us. A queued
-                // robot following its head in stops only because the head did: no cost.
-                stop_and_return(now, !queue_move_ && 2 * closed > 3 * own ? Result::Collision : Result::Blocked);
+                // robot following its head in stops only because the head did: no cost. Both
+                // figures are whole mm: a stop a millimetre from the start (the robots stand a
+                // little closer than nominal) is not taken for an oncoming object.
+                const bool coming = 2 * closed > 3 * own + 2 * int32_t(kClosingMarginMm);
+                stop_and_return(now, !queue_move_ && coming ? Result::Collision : Result::Blocked);
                 return;
             }
         }
@@ -593,12 +626,12 @@ private:
 
     // `bumped`: stopped dead by the contact, not coasting.
     void stop_and_return(uint32_t now, Result r, bool bumped = false) {
-        track(now);
+        cut_drive();
         if (bumped) odo_.stop_dead();
-        move_.abort(now);
         disarm(kDueMove);
         disarm(kDuePoll);
         result_ = r;
+        if (r == Result::Collision && !bumped) hit_ |= hal::kEventBumper;   // seen coming at the front
         phase_ = Phase::Settling;
         arm(kDueWork, now + ticks_ms(r == Result::Collision && !bumped ? kWatchMs : kPauseMs));
         if (r == Result::Collision && !bumped) {
@@ -611,13 +644,12 @@ private:
         (void)now;
         if (result_ == Result::Ok && moved_) x_ = int16_t(x_ + move_dir_);
         t_e_ += 1;
-        if (result_ == Result::Collision) {
-            t_e_ += params_.k;
-            ++collisions_;
-        }
+        const uint8_t ends = result_ != Result::Collision ? 0 : hit_ == (hal::kEventBumper | hal::kEventBumperRear) ? 2 : 1;
+        t_e_ += int32_t(params_.k) * ends;
+        collisions_ = uint16_t(collisions_ + ends);
         log_ << HAL_FLASH_STR("slot ") << slot_ << HAL_FLASH_STR(" x=") << int32_t(x_) << HAL_FLASH_STR(" d=") << d_
              << HAL_FLASH_STR(" a=") << int32_t(acting_ ? action_ : 0) << HAL_FLASH_STR(" res=")
-             << (result_ == Result::Collision ? HAL_FLASH_STR("col")
+             << (ends == 2 ? HAL_FLASH_STR("col2") : ends ? HAL_FLASH_STR("col")
                                                : result_ == Result::Blocked ? HAL_FLASH_STR("blk") : HAL_FLASH_STR("ok"))
              << HAL_FLASH_STR(" te=") << t_e_;
         if (result_ != Result::Ok && closed_mm_ >= 0)
@@ -653,6 +685,7 @@ private:
     bool acting_ = false, moved_ = false, decision_sent_ = false, queue_move_ = false;
     int8_t move_dir_ = 0;
     uint8_t return_bumps_ = 0;
+    uint8_t hit_ = 0;   // the body's ends hit this slot: hal::kEventBumper (front) | kEventBumperRear
     uint8_t n_ = 2, self_ = 0, d_ = 0, pending_send_ = 0, due_mask_ = 0;
     int16_t x_ = -1;
     int32_t t_e_ = 0;

@@ -13,9 +13,11 @@ struct RobotMechanics {
     static constexpr uint16_t kCellMm = 450;
     static constexpr uint16_t kBodyLengthMm = 300;
     static constexpr uint16_t kWheelDiameterMm = 65;
-    static constexpr uint8_t kCruiseDuty = 200;
-    static constexpr uint8_t kReturnDuty = 255;   // the way back after a failed move: full speed, to end within the phase
-    static constexpr uint16_t kCellTravelMs = 1876;   // 450.0 mm in host-sim's motor model (1900 gave 456)
+    // Full speed: a move that fails late (a chain of robots backing, the one behind bounced
+    // back into its cell) needs nearly a whole cell back within the same 3 s phase.
+    static constexpr uint8_t kCruiseDuty = 255;
+    static constexpr uint8_t kReturnDuty = 255;   // the way back after a failed move
+    static constexpr uint16_t kCellTravelMs = 1502;   // 450.0 mm in host-sim's motor model (at duty 200: 1876)
     static constexpr uint8_t kRampSteps = 8;
     static constexpr uint16_t kRampStepMs = 25;
     static constexpr uint16_t kSafetyStopMm = 120;   // stop if the front ranger reads closer while driving forward

@@ -200,11 +200,12 @@ void on_alley_line(Alley& a, const LogLine& l, const AlleyRunOptions& o, size_t 
     int s, x, d, act, te;
     char what[8] = {};
     if (std::sscanf(l.text.c_str(), "slot %d x=%d d=%d a=%d res=%7s te=%d", &s, &x, &d, &act, what, &te) == 6) {
-        const bool col = std::string(what) == "col";
-        a.rows.push_back(Row{s, r.game_index, r.group, x, act, col ? 1 : 0, te});
+        const std::string res = what;   // ok, blk, col (hit at one end) or col2 (at both ends)
+        const int col = res == "col2" ? 2 : res == "col" ? 1 : 0;
+        a.rows.push_back(Row{s, r.game_index, r.group, x, act, col, te});
         a.last_x[local] = x;
         ++r.slots_logged;
-        r.collisions += col ? 1 : 0;
+        r.collisions += unsigned(col);
         a.last_slot = std::max(a.last_slot, s);
         if (x >= sc.cells && !r.escaped) {
             r.escaped = true;
@@ -385,6 +386,7 @@ std::vector<AlleyRunResult> run_alleys(const std::vector<Scenario>& scenarios, c
         if (!a.out.empty()) {
             std::ofstream(a.out / "trace.csv") << res.trace_csv;
             std::ofstream(a.out / "space-time.svg") << space_time_svg(parse_trace(res.trace_csv, "trace.csv"));
+            std::ofstream(a.out / "positions.csv") << a.positions->csv();
             std::ofstream(a.out / "positions.svg") << a.positions->svg(
                 fmt::format("body positions: {}, seed {} run {} (x = bumper contact)", sc.name, sc.seed, o.run));
             std::string json = fmt::format(

@@ -46,7 +46,7 @@ public:
     // The analogue input on ADCn, in millivolts (the IR ranger on ADC0). The
     // firmware reads it through the 10-bit converter against AVCC, as on the chip.
     virtual void set_adc_millivolts(uint8_t channel, uint16_t mv) = 0;
-    // (The bumper closes PD0 to ground: drive_pin('D', 0, !pressed).)
+    // (The front bumper closes PD0 to ground: drive_pin('D', 0, !pressed); the rear one PD1.)
 
     // Called for each byte the firmware writes to UART0, with its global cycle.
     std::function<void(uint8_t byte, uint64_t global_cycle)> on_uart_byte;

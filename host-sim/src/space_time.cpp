@@ -275,6 +275,17 @@ void PositionRecorder::on_quantum(double now_s) {
 
 void PositionRecorder::on_slot(int slot, double now_s) { slots_.emplace_back(slot, now_s); }
 
+std::string PositionRecorder::csv() const {
+    static const char* const kPlace[] = {"queued", "alley", "escaped"};
+    std::string s = "t_s,robot,x_mm,place,bump\n";
+    for (size_t k = 0; k < t_.size(); ++k)
+        for (size_t i = 0; i < per_robot_.size(); ++i) {
+            const Sample& sm = per_robot_[i][k];
+            s += fmt::format("{:.3f},{},{:.1f},{},{}\n", t_[k], i, sm.x_mm, kPlace[sm.place], sm.bump ? 1 : 0);
+        }
+    return s;
+}
+
 std::string PositionRecorder::svg(const std::string& title) const {
     const auto& p = w_.params();
     const double alley_mm = p.cells * p.cell_mm;

@@ -52,6 +52,8 @@ public:
     void on_quantum(double now_s);           // after the world stepped
     void on_slot(int slot, double now_s);    // a slot boundary (the game's slot numbering)
     std::string svg(const std::string& title) const;
+    // The samples as CSV: t_s,robot,x_mm,place,bump (robot = world index, place queued|alley|escaped).
+    std::string csv() const;
     size_t samples() const { return t_.size(); }
 
 private:

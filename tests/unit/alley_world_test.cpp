@@ -145,6 +145,37 @@ TEST(AlleyWorld, BodiesBumpAndStop) {
     EXPECT_TRUE(w.robot(b).bumper);
     EXPECT_NEAR(w.robot(b).x_mm - w.robot(a).x_mm, 300, 1e-6);  // touching, not overlapping
     EXPECT_EQ(w.robot(a).contacts, 1u);
+    EXPECT_TRUE(w.robot(a).bumper_front && w.robot(b).bumper_front);   // head on: both fronts
+    EXPECT_FALSE(w.robot(a).bumper_rear || w.robot(b).bumper_rear);
+}
+
+// The contract counts a collision per end: a robot backing into a mate that comes forward,
+// while the mate in front backs into it, is hit at both ends and must see both bumpers.
+TEST(AlleyWorld, EachEndHasItsBumper) {
+    AlleyWorld w(WorldParams{});
+    const int front = w.add_robot(1, Heading::East), mid = w.add_robot(2, Heading::East),
+              back = w.add_robot(3, Heading::East);
+    for (int i : {front, mid, back}) w.robot(i).place = Place::InAlley;
+    w.robot(front).x_mm = 8 * 450 + 225;
+    w.robot(mid).x_mm = 7 * 450 + 225;
+    w.robot(back).x_mm = 5 * 450 + 225;
+    drive(w.robot(front), -1, 255);   // backs into mid's cell
+    drive(w.robot(mid), -1, 255);     // backs into the empty cell 6
+    drive(w.robot(back), 1, 255);     // comes forward into cell 6
+    bool mid_front = false, mid_rear = false, front_front = false, front_rear = false, back_front = false,
+         back_rear = false;
+    for (int k = 0; k < 3000; ++k) {
+        w.step(kDt);
+        mid_front |= w.robot(mid).bumper_front;
+        mid_rear |= w.robot(mid).bumper_rear;
+        front_front |= w.robot(front).bumper_front;
+        front_rear |= w.robot(front).bumper_rear;
+        back_front |= w.robot(back).bumper_front;
+        back_rear |= w.robot(back).bumper_rear;
+    }
+    EXPECT_TRUE(mid_front && mid_rear);
+    EXPECT_TRUE(front_rear && !front_front);
+    EXPECT_TRUE(back_front && !back_rear);
 }
 
 TEST(AlleyWorld, AQueueHeadStoppedJustOutOfItsBayIsMetByARobotBackingOut) {

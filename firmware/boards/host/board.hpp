@@ -43,8 +43,10 @@ struct Host : RobotMechanics {
     using MotorRightIn2 = hal::host::Pin<'C', 3>;
 
     static constexpr uint8_t kAdcIrFront = 0;
-    using Bumper = hal::host::Pin<'D', 0>;
+    using Bumper = hal::host::Pin<'D', 0>;                   // front
     using BumperIrq = hal::host::ExtInt<0>;                  // bumper closure: falling edge
+    using BumperRear = hal::host::Pin<'D', 1>;
+    using BumperRearIrq = hal::host::ExtInt<1>;
 };
 
 }  // namespace board

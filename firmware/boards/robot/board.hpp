@@ -2,7 +2,7 @@
 // The robot board: an ATmega128 at 7.3728 MHz with a CC2420 wired as on the
 // MicaZ (see ../shared/reference/micaz-and-cc2420.md), two DC-motor sides on
 // Timer1 fast PWM with H-bridge direction pins on port C, the front Sharp
-// GP2Y0A21 IR ranger on ADC0, a bumper switch on INT0 and the log on UART0.
+// GP2Y0A21 IR ranger on ADC0, bumper switches on INT0 (front) and INT1 (rear) and the log on UART0.
 // Every pin and clock choice of the robot lives here.
 #include <stdint.h>
 
@@ -63,8 +63,13 @@ struct Robot : RobotMechanics {
 
     // Sensors
     static constexpr uint8_t kAdcIrFront = 0;              // PF0 / ADC0
-    using Bumper = hal::avr::Pin<hal::avr::PortD, 0>;      // INT0, closes to ground, pull-up on
-    using BumperIrq = hal::avr::ExtInt<0>;                  // bumper closure: falling edge
+    // Bumpers, front and rear (along the robot's heading): a switch each, closing to ground
+    // (pull-up on); a closure is a falling edge. Two, because a robot can be hit at both ends
+    // in one slot, and the contract prices each collision.
+    using Bumper = hal::avr::Pin<hal::avr::PortD, 0>;       // INT0
+    using BumperIrq = hal::avr::ExtInt<0>;
+    using BumperRear = hal::avr::Pin<hal::avr::PortD, 1>;   // INT1
+    using BumperRearIrq = hal::avr::ExtInt<1>;
 };
 
 }  // namespace board

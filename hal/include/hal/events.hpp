@@ -10,7 +10,8 @@ enum EventBit : uint8_t {
     kEventAlarm   = 1u << 0,  // the clock reached the programmed deadline
     kEventUartRx  = 1u << 1,  // a byte arrived on the log UART
     kEventRadio   = 1u << 2,  // radio interrupt line (CC2420 FIFOP)
-    kEventBumper  = 1u << 3,  // bumper switch closed
+    kEventBumper  = 1u << 3,  // front bumper switch closed
+    kEventBumperRear = 1u << 4,  // rear bumper switch closed
 };
 
 // Why the MCU last came out of reset (ATmega128 MCUCSR bits, same values).

@@ -51,4 +51,6 @@ ISR(USART0_RX_vect) {
 
 ISR(INT0_vect) { hal::avr::detail::pending_events |= hal::kEventBumper; }
 
+ISR(INT1_vect) { hal::avr::detail::pending_events |= hal::kEventBumperRear; }
+
 ISR(INT6_vect) { hal::avr::detail::pending_events |= hal::kEventRadio; }

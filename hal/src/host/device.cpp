@@ -101,7 +101,7 @@ struct ExtIntLine {
     uint8_t bit;
     uint8_t event;
 };
-constexpr ExtIntLine kExtInt[8] = {{'D', 0, kEventBumper}, {'D', 1, 0}, {'D', 2, 0}, {'D', 3, 0},
+constexpr ExtIntLine kExtInt[8] = {{'D', 0, kEventBumper}, {'D', 1, kEventBumperRear}, {'D', 2, 0}, {'D', 3, 0},
                                    {'E', 4, 0},            {'E', 5, 0}, {'E', 6, kEventRadio}, {'E', 7, 0}};
 }  // namespace
 

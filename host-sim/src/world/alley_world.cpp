@@ -122,7 +122,7 @@ void AlleyWorld::step(double dt) {
     const double a = response_;
     for (int i = 0; i < size(); ++i) {
         Robot& r = robots_[size_t(i)];
-        r.bumper = false;
+        r.bumper = r.bumper_front = r.bumper_rear = false;
         if (r.place == Place::Escaped) continue;
         const double target_l = r.drive.dir_left * steady_speed_mm_s(r.drive.duty_left);
         const double target_r = r.drive.dir_right * steady_speed_mm_s(r.drive.duty_right);
@@ -154,6 +154,11 @@ void AlleyWorld::resolve_contacts() {
             if (!a.bumper) ++a.contacts;
             if (!b.bumper) ++b.contacts;
             a.bumper = b.bumper = true;
+            // The end that touched: the west body's east end, the east body's west end.
+            Robot& west = a.x_mm < b.x_mm ? a : b;
+            Robot& east = a.x_mm < b.x_mm ? b : a;
+            (west.heading == Heading::East ? west.bumper_front : west.bumper_rear) = true;
+            (east.heading == Heading::West ? east.bumper_front : east.bumper_rear) = true;
         }
     }
 }

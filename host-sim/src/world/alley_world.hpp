@@ -49,6 +49,8 @@ struct Robot {
     double speed_left = 0.0;    // mm/s along the heading, per side
     double speed_right = 0.0;
     bool bumper = false;        // any body contact this step
+    bool bumper_front = false;  // ... at the front end (along the heading), this step
+    bool bumper_rear = false;   // ... at the rear end
     unsigned contacts = 0;      // bumper closures so far
     Drive drive;
 };

@@ -38,17 +38,18 @@ void WorldBinding::tick(double dt) {
         seen_[size_t(i)] = now;
     }
     for (auto& l : links_) {
-        if (still && l.last_mv >= 0 && l.last_bumper >= 0 && world_.robot(l.robot).bumper == (l.last_bumper != 0)) continue;
+        const Robot& r = world_.robot(l.robot);
+        const int bumpers = (r.bumper_front ? 1 : 0) | (r.bumper_rear ? 2 : 0);
+        if (still && l.last_mv >= 0 && bumpers == l.last_bumpers) continue;
         const int mv = world_.ir_millivolts(l.robot);
         if (mv != l.last_mv) {
             l.node->set_adc_millivolts(0, uint16_t(mv));   // ADC0: the front IR ranger
             l.last_mv = mv;
         }
-        const int bumper = world_.robot(l.robot).bumper ? 1 : 0;
-        if (bumper != l.last_bumper) {
-            l.node->drive_pin('D', 0, bumper == 0);  // the switch closes to ground
-            l.last_bumper = bumper;
-        }
+        // The switches close to ground: front on PD0 (INT0), rear on PD1 (INT1).
+        if (l.last_bumpers < 0 || ((bumpers ^ l.last_bumpers) & 1)) l.node->drive_pin('D', 0, !(bumpers & 1));
+        if (l.last_bumpers < 0 || ((bumpers ^ l.last_bumpers) & 2)) l.node->drive_pin('D', 1, !(bumpers & 2));
+        l.last_bumpers = bumpers;
     }
 }
 

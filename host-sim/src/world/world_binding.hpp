@@ -2,8 +2,8 @@
 // Joins the physical alley to the simulated robots: on every physics tick it
 // reads each robot's motor drive from its node (Timer1 fast-PWM duty when the
 // output is connected, H-bridge inputs on port C), steps the world, and feeds
-// the IR ranger's voltage into ADC0 and the bumper onto PD0 (INT0, closes to
-// ground). The pin map is the robot board's (firmware/boards/robot/board.hpp).
+// the IR ranger's voltage into ADC0 and the front and rear bumpers onto PD0
+// (INT0) and PD1 (INT1), closing to ground. The pin map is the robot board's (firmware/boards/robot/board.hpp).
 // Any sim::Node will do: a simavr robot's registers or a native robot's host
 // HAL device (sim::Node's robot I/O).
 #include <vector>
@@ -32,7 +32,7 @@ private:
         int robot;
         sim::Node* node;
         int last_mv = -1;
-        int last_bumper = -1;
+        int last_bumpers = -1;   // bit 0 front, bit 1 rear closed
     };
     struct Seen {   // what the rangers' view depends on, per robot of the world
         double x_mm;
