@@ -149,6 +149,21 @@ TEST(AlleyWorld, BodiesBumpAndStop) {
     EXPECT_FALSE(w.robot(a).bumper_rear || w.robot(b).bumper_rear);
 }
 
+// Touching without closing in holds nobody: a robot driving off with the one behind it
+// touching its rear (both at the same speed) moves on. (Both used to stop every step.)
+TEST(AlleyWorld, ARobotDrivingOffIsNotHeldByTheOneTouchingItsRear) {
+    AlleyWorld w(WorldParams{});
+    const int front = w.add_robot(1, Heading::East), back = w.add_robot(2, Heading::East);
+    for (int i : {front, back}) w.robot(i).place = Place::InAlley;
+    w.robot(front).x_mm = 8 * 450 + 225;
+    w.robot(back).x_mm = w.robot(front).x_mm - 300;   // touching
+    drive(w.robot(front), 1, 255);
+    drive(w.robot(back), 1, 255);
+    for (int k = 0; k < 500; ++k) w.step(kDt);
+    EXPECT_GT(w.robot(front).x_mm - (8 * 450 + 225), 100.0);
+    EXPECT_GT(w.robot(back).x_mm - (8 * 450 + 225 - 300), 100.0);
+}
+
 // The contract counts a collision per end: a robot backing into a mate that comes forward,
 // while the mate in front backs into it, is hit at both ends and must see both bumpers.
 TEST(AlleyWorld, EachEndHasItsBumper) {

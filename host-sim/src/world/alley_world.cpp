@@ -135,8 +135,10 @@ void AlleyWorld::step(double dt) {
 }
 
 void AlleyWorld::resolve_contacts() {
-    // Bodies cannot overlap: a pair that touches stops dead (an inelastic bump)
-    // and is pushed back to touching; both bumpers close. The waiting bays lie
+    // Bodies cannot overlap: a pair that touches is pushed back to touching and
+    // both bumpers close. A pair that was closing in stops dead (geared motors are
+    // not back-driven: an inelastic bump); a pair touching without closing in keeps
+    // its speeds, so a robot driving off is not held by the one behind it. The waiting bays lie
     // beside the track: queued robots touch only each other, never the robots
     // on the track (an escaping robot passes its opponents' bay).
     for (int i = 0; i < size(); ++i) {
@@ -150,7 +152,10 @@ void AlleyWorld::resolve_contacts() {
             const double dir = a.x_mm < b.x_mm ? -1.0 : 1.0;
             a.x_mm += dir * overlap / 2;
             b.x_mm -= dir * overlap / 2;
-            a.speed_left = a.speed_right = b.speed_left = b.speed_right = 0;
+            const double va = int(a.heading) * 0.5 * (a.speed_left + a.speed_right);   // mm/s, eastwards
+            const double vb = int(b.heading) * 0.5 * (b.speed_left + b.speed_right);
+            if (dir * (va - vb) < 0)   // closing in (dir: the side of b that a is on)
+                a.speed_left = a.speed_right = b.speed_left = b.speed_right = 0;
             if (!a.bumper) ++a.contacts;
             if (!b.bumper) ++b.contacts;
             a.bumper = b.bumper = true;
