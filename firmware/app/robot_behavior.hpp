@@ -370,6 +370,12 @@ private:
         } else if (phase_ == Phase::Deciding) {
             try_decide(now, int32_t(now - (window_start_ + ticks_ms(kDecideDeadlineMs))) >= 0);
         } else if (phase_ == Phase::Settling) {
+            // Hit at the leading end on the way back: wait while that bumper is still pressed
+            // (going on would push the mate it hit off its cell).
+            if (leading_pressed()) {
+                arm(kDueWork, now + ticks_ms(kPauseMs));
+                return;
+            }
             // Drive back until the displacement, coast included, is zero.
             disarm(kDuePoll);
             track(now);
@@ -386,12 +392,25 @@ private:
     }
 
     // Cuts the drive on the way back; the coast covers the rest.
+    // Then it stands, accounted near the phase's end like a robot that waits: a blocked robot
+    // can still be hit by the mate it stopped for backing into it (the contract's swap).
     void end_return(uint32_t now) {
         cut_drive();
         disarm(kDueMove);
         disarm(kDuePoll);
-        disarm(kDueWork);
-        finish(now);
+        const uint32_t stand_end = window_start_ + kSecond + ticks_ms(kStandMs);
+        if (int32_t(stand_end - now) > 0) {
+            phase_ = Phase::Standing;
+            arm(kDueWork, stand_end);
+        } else {
+            disarm(kDueWork);
+            finish(now);
+        }
+    }
+
+    // The bumper at the end the way back leads with is pressed (the switches close to ground).
+    bool leading_pressed() const {
+        return dir_ == drivers::Direction::Forward ? !Board::BumperRear::read() : !Board::Bumper::read();
     }
 
     // Integrates own travel up to `now` with the drive applied so far.
