@@ -209,14 +209,20 @@ public:
     // `ends`: hal::kEventBumper (front) and/or hal::kEventBumperRear.
     void on_bumper(uint32_t now, uint8_t ends) {
         if (!configured_ || escaped_) return;
+        if (phase_ == Phase::Standing && moved_) {
+            // Its move done, hit at the end it moved towards: that cell's occupant came back (its
+            // own move failed), so this one failed too: a collision, back to the start cell. Hit at
+            // the other end: a mate following it, no cost.
+            if (!(ends & (dir_ == drivers::Direction::Forward ? hal::kEventBumper : hal::kEventBumperRear))) return;
+            moved_ = false;
+            phase_ = Phase::Moving;
+        }
         if (phase_ == Phase::Moving || phase_ == Phase::Standing || phase_ == Phase::Settling ||
             phase_ == Phase::Returning)
             hit_ |= uint8_t(ends & (hal::kEventBumper | hal::kEventBumperRear));
         if (phase_ == Phase::Moving) {
-            ++bumps_;
             stop_and_return(now, Result::Collision, true);
         } else if (phase_ == Phase::Standing || phase_ == Phase::Settling || phase_ == Phase::Returning) {
-            if (result_ != Result::Collision) ++bumps_;
             result_ = Result::Collision;   // hit while waiting, or by the robot it stopped for
             if (phase_ == Phase::Standing) return;
             track(now);
@@ -393,11 +399,16 @@ private:
 
     // Cuts the drive on the way back; the coast covers the rest.
     // Then it stands, accounted near the phase's end like a robot that waits: a blocked robot
-    // can still be hit by the mate it stopped for backing into it (the contract's swap).
+    // can still be hit by the mate it stopped for backing into it (the contract's swap), and so
+    // can one whose move is done (on_bumper).
     void end_return(uint32_t now) {
         cut_drive();
         disarm(kDueMove);
         disarm(kDuePoll);
+        stand(now);
+    }
+
+    void stand(uint32_t now) {
         const uint32_t stand_end = window_start_ + kSecond + ticks_ms(kStandMs);
         if (int32_t(stand_end - now) > 0) {
             phase_ = Phase::Standing;
@@ -437,7 +448,6 @@ private:
         if (tp.policy == game::Policy::kState) tp.policy = game::Policy::kTypes;
         type_ = game::own_type(tp, base_observation());
         action_ = game::kWait;
-        decision_sent_ = false;
         phase_ = Phase::Deciding;
         if (broadcasts()) queue_send(kSendState);
         arm(kDueWork, window_start_ + ticks_ms(kDecideDeadlineMs));
@@ -518,7 +528,6 @@ private:
                 const bool complete = radio_observation(o);
                 if (!complete && !deadline) return;
                 if (!complete) {
-                    ++late_decisions_;
                     log_ << HAL_FLASH_STR("slot ") << slot_ << HAL_FLASH_STR(": deciding without every state");
                     log_.end();
                 }
@@ -589,7 +598,7 @@ private:
         if (phase_ == Phase::Moving) {
             disarm(kDuePoll);
             moved_ = true;
-            finish(now);
+            stand(now);
         } else if (phase_ == Phase::Returning) {
             end_return(now);
         }
@@ -701,14 +710,14 @@ private:
     Peer peers_[kMaxRobots];
     game::Group group_ = game::Group::kEast;
     bool configured_ = false, escaped_ = false, reported_ = false, radio_off_ = false;
-    bool acting_ = false, moved_ = false, decision_sent_ = false, queue_move_ = false;
+    bool acting_ = false, moved_ = false, queue_move_ = false;
     int8_t move_dir_ = 0;
     uint8_t return_bumps_ = 0;
     uint8_t hit_ = 0;   // the body's ends hit this slot: hal::kEventBumper (front) | kEventBumperRear
     uint8_t n_ = 2, self_ = 0, d_ = 0, pending_send_ = 0, due_mask_ = 0;
     int16_t x_ = -1;
     int32_t t_e_ = 0;
-    uint16_t slot_ = 0, collisions_ = 0, bumps_ = 0, late_decisions_ = 0;
+    uint16_t slot_ = 0, collisions_ = 0;
     game::VehicleType type_ = game::VehicleType::kSR;
     game::Action action_ = game::kWait;
     Phase phase_ = Phase::Idle;
