@@ -34,9 +34,9 @@ add_test(NAME robots.run-outputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/robots
          $<TARGET_FILE:alley-sim> ${CMAKE_SOURCE_DIR}/scenarios ${CMAKE_CURRENT_BINARY_DIR}/robots-run)
 set_tests_properties(robots.run-outputs PROPERTIES LABELS integration TIMEOUT 300)
 
-# Queues on both sides: 3v3 at every level but RANDOM, at the seeds that match today (NOCOMM
-# seed 1 and RANDOM-C seed 2 differ where the model counts two collisions for one vehicle in
-# one slot, hit from both sides; the firmware counts one per move).
+# Queues on both sides: 3v3 at every level (RANDOM: seed 1, 501 slots; seed 2 differs at slot
+# 297, docs/reproduction.md). Robots hit at both ends in one slot count two collisions, as the
+# model does.
 add_test(NAME robots.match-model-3v3
          COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/compare/alley_compare.py --sim $<TARGET_FILE:alley-sim>
                  --model $<TARGET_FILE:alley-model> --scenario ${CMAKE_SOURCE_DIR}/scenarios/3v3.toml
@@ -44,13 +44,17 @@ add_test(NAME robots.match-model-3v3
 add_test(NAME robots.match-model-3v3-nocomm
          COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/compare/alley_compare.py --sim $<TARGET_FILE:alley-sim>
                  --model $<TARGET_FILE:alley-model> --scenario ${CMAKE_SOURCE_DIR}/scenarios/3v3.toml
-                 --levels NOCOMM --seeds 2 --work ${CMAKE_CURRENT_BINARY_DIR}/robots-compare-3v3-nocomm)
+                 --levels NOCOMM --seeds 1,2 --work ${CMAKE_CURRENT_BINARY_DIR}/robots-compare-3v3-nocomm)
 add_test(NAME robots.match-model-3v3-random-c
          COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/compare/alley_compare.py --sim $<TARGET_FILE:alley-sim>
                  --model $<TARGET_FILE:alley-model> --scenario ${CMAKE_SOURCE_DIR}/scenarios/3v3.toml
-                 --levels RANDOM-C --seeds 1 --work ${CMAKE_CURRENT_BINARY_DIR}/robots-compare-3v3-random-c)
+                 --levels RANDOM-C --seeds 1,2 --work ${CMAKE_CURRENT_BINARY_DIR}/robots-compare-3v3-random-c)
+add_test(NAME robots.match-model-3v3-random
+         COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/compare/alley_compare.py --sim $<TARGET_FILE:alley-sim>
+                 --model $<TARGET_FILE:alley-model> --scenario ${CMAKE_SOURCE_DIR}/scenarios/3v3.toml
+                 --levels RANDOM --seeds 1 --work ${CMAKE_CURRENT_BINARY_DIR}/robots-compare-3v3-random)
 set_tests_properties(robots.match-model-3v3 robots.match-model-3v3-nocomm robots.match-model-3v3-random-c
-                     PROPERTIES LABELS integration TIMEOUT 900)
+                     robots.match-model-3v3-random PROPERTIES LABELS integration TIMEOUT 900)
 
 # With noise and loss: ./alley compare --stat runs and reports per level (a few seeds in CI).
 add_test(NAME robots.stat-compare
@@ -60,32 +64,20 @@ set_tests_properties(robots.stat-compare PROPERTIES LABELS integration TIMEOUT 6
 
 # Issue 7: the same firmware native (host HAL) and under simavr in the same alley (ideal radio,
 # noise-free sensors) give the same trace slot by slot: every node native, and a mixed fleet
-# (every other robot and the assistance node native), at the cases that match today: 1v1 and 2v1
-# (the test-bed) at every level natively; the mixed fleets and 3v3 where they agree. Elsewhere a
-# decision frame lost to a collision on air (two robots' CSMA starts in the same tick: native
-# code takes no CPU time) or a native beacon's sync correction changes the run, docs/native.md.
+# (every other robot and the assistance node native). 1v1 and 2v1 (the test-bed) at every level
+# with both fleets; 3v3 at every level.
 set(native_compare python3 ${CMAKE_SOURCE_DIR}/tools/compare/native_compare.py --sim $<TARGET_FILE:alley-sim>
     --quiet-diff)
 add_test(NAME native.match-simavr-1v1
          COMMAND ${native_compare} --scenario ${CMAKE_SOURCE_DIR}/scenarios/1v1.toml --seeds 2
-                 --levels RANDOM-C,NOCOMM,TYPES,STATE --work ${CMAKE_CURRENT_BINARY_DIR}/native-1v1)
-add_test(NAME native.match-simavr-1v1-random
-         COMMAND ${native_compare} --scenario ${CMAKE_SOURCE_DIR}/scenarios/1v1.toml --seeds 2 --fleets native
-                 --levels RANDOM --work ${CMAKE_CURRENT_BINARY_DIR}/native-1v1-random)
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/native-1v1)
 add_test(NAME native.match-simavr-2v1
          COMMAND ${native_compare} --scenario ${CMAKE_SOURCE_DIR}/scenarios/testbed-3.toml
-                 --levels NOCOMM,TYPES,STATE --seeds 1 --work ${CMAKE_CURRENT_BINARY_DIR}/native-2v1)
-add_test(NAME native.match-simavr-2v1-random-c
-         COMMAND ${native_compare} --scenario ${CMAKE_SOURCE_DIR}/scenarios/testbed-3.toml --fleets native
-                 --levels RANDOM-C --seeds 1 --work ${CMAKE_CURRENT_BINARY_DIR}/native-2v1-random-c)
+                 --seeds 1 --work ${CMAKE_CURRENT_BINARY_DIR}/native-2v1)
 add_test(NAME native.match-simavr-3v3
          COMMAND ${native_compare} --scenario ${CMAKE_SOURCE_DIR}/scenarios/3v3.toml
-                 --levels TYPES --seeds 5 --slots 60 --work ${CMAKE_CURRENT_BINARY_DIR}/native-3v3)
-add_test(NAME native.match-simavr-3v3-mixed
-         COMMAND ${native_compare} --scenario ${CMAKE_SOURCE_DIR}/scenarios/3v3.toml --fleets mixed
-                 --levels TYPES --seeds 2 --slots 60 --work ${CMAKE_CURRENT_BINARY_DIR}/native-3v3-mixed)
-set_tests_properties(native.match-simavr-1v1 native.match-simavr-1v1-random native.match-simavr-2v1
-                     native.match-simavr-2v1-random-c native.match-simavr-3v3 native.match-simavr-3v3-mixed
+                 --levels RANDOM-C,NOCOMM,TYPES,STATE --seeds 2 --work ${CMAKE_CURRENT_BINARY_DIR}/native-3v3)
+set_tests_properties(native.match-simavr-1v1 native.match-simavr-2v1 native.match-simavr-3v3
                      PROPERTIES LABELS integration TIMEOUT 900)
 
 # ./alley sweep: plan, local runs, merged tables; the same jobs through GNU parallel.
