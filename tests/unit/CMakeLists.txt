@@ -9,6 +9,7 @@ add_executable(alley-unit-tests
   node_app_test.cpp
   ir_ranger_test.cpp
   motors_test.cpp
+  dead_reckoning_test.cpp
   alley_world_test.cpp
   scenario_test.cpp
   game_estimates_test.cpp
