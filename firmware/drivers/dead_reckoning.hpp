@@ -8,7 +8,7 @@
 // (board::RobotMechanics) and the one host-sim's motors follow.
 //
 // advance() integrates up to `now` with the duty that applied since the last
-// call, in steps of at most 10 ms (and tau / 8), each the exact solution with
+// call, in steps of about 10 ms at most (and tau / 8), each the exact solution with
 // e^(-dt/tau) taken as the (1,1) Pade approximant (2tau - dt) / (2tau + dt):
 // 2e-4 off at 10 ms. Call it before every drive change so each piece is
 // integrated with the duty it really had.
@@ -18,7 +18,7 @@
 // constructor; with u = dt / 2tau <= 1/16 and q = u / (1 + u) (a short series),
 // 1 - e = 2q and tau (1 - e) = dt (1 - q); speed is kept in 2^-14 um per tick
 // so travel needs no unit conversion, and it is accumulated exactly (whole um
-// plus a Q14 fraction).
+// plus a Q16 fraction).
 #include <stdint.h>
 
 namespace drivers {
@@ -60,11 +60,13 @@ public:
         if (direction < 0) target = -target;
         while (int32_t(now - at_) > 0) {
             uint32_t dt = now - at_;
-            if (dt > max_step_) dt = max_step_;
+            // A remainder of up to 1/16 step joins the step before it: a poll comes a few
+            // ticks after 10 ms, and one step costs half of two (u stays <= 1/15).
+            if (dt > max_step_ + (max_step_ >> 4)) dt = max_step_;
             at_ += dt;
             const uint16_t d = uint16_t(dt);
-            // u = d / 2tau <= 1/16 and q = u / (1 + u), both Q16: q = u (1 - q) converges
-            // as the series u - u^2 + u^3 ..., four rounds leave u^5 < 1e-6.
+            // u = d / 2tau and q = u / (1 + u), both Q16: q = u (1 - q) converges as the
+            // series u - u^2 + u^3 ..., four rounds leave u^5 < 2e-6.
             const uint16_t u = uint16_t((uint32_t(d) * inv_two_tau_q24_ + 128u) >> 8);
             uint16_t q = u;
             for (uint8_t i = 0; i < 4; ++i) q = uint16_t(u - uint16_t((uint32_t(u) * q) >> 16));
@@ -76,9 +78,9 @@ public:
             const int32_t dec = dv * int32_t(2u * q) + int32_t(v_frac_);
             v_ -= dec >> 16;
             v_frac_ = uint16_t(dec);
-            const int32_t acc = int32_t(frac_) + x14;   // Q14 um
-            um_ += acc >> 14;
-            frac_ = uint16_t(acc & 16383);
+            const int32_t acc = int32_t(frac_) + x14 * 4;   // Q16 um
+            um_ += acc >> 16;
+            frac_ = uint16_t(acc);
         }
     }
 
@@ -109,7 +111,7 @@ private:
     uint32_t at_ = 0;
     int32_t v_ = 0;              // 2^-14 um per tick
     int32_t um_ = 0;
-    uint16_t frac_ = 0;          // of um_, Q14
+    uint16_t frac_ = 0;          // of um_, Q16
     uint16_t v_frac_ = 0;        // of v_, Q16
 };
 

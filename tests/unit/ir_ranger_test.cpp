@@ -24,6 +24,16 @@ TEST(IrRanger, VoltageToDistanceInvertsTheCurve) {
     }
 }
 
+// range_from_millivolts interpolates in 16 bits (a 32-bit division is ~700 cycles on
+// the AVR): it relies on (v0 - v1) x (m1 - m0) < 2^16 on every segment of the curve.
+TEST(IrRanger, InterpolationFitsSixteenBitsOnEverySegment) {
+    for (uint8_t i = 1; i < gp2y0a21::kPoints; ++i) {
+        const uint32_t dv = gp2y0a21::mv_at(uint8_t(i - 1)) - gp2y0a21::mv_at(i);
+        const uint32_t dmm = gp2y0a21::mm_at(i) - gp2y0a21::mm_at(uint8_t(i - 1));
+        EXPECT_LT(dv * dmm, 65536u) << "segment " << int(i);
+    }
+}
+
 TEST(IrRanger, OutOfRangeReadingsAreReportedAsSuch) {
     EXPECT_EQ(range_from_millivolts(2600).status, RangeStatus::TooNear);
     EXPECT_EQ(range_from_millivolts(300).status, RangeStatus::TooFar);
