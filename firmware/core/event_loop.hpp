@@ -30,15 +30,23 @@ struct EventLoop {
             ++handled;
         }
         auto& timers = app.timers();
+        // One pass over the timers per handler: it finds the one to run, or else the
+        // deadline to sleep to (as pop_expired() until none, then earliest()).
         for (;;) {
-            const uint8_t id = timers.pop_expired(Board::Clock::now());
-            if (id == timers.kNone) break;
+            int32_t late;
+            const uint8_t id = timers.first_due(Board::Clock::now(), late);
+            if (id == timers.kNone) {
+                Board::Clock::cancel_alarm();
+                break;
+            }
+            if (late < 0) {
+                Board::Clock::set_alarm(timers.deadline(id));
+                break;
+            }
+            timers.cancel(id);
             app.on_timer(id);
             ++handled;
         }
-        uint32_t next;
-        if (timers.earliest(Board::Clock::now(), next)) Board::Clock::set_alarm(next);
-        else Board::Clock::cancel_alarm();
         return handled;
     }
 

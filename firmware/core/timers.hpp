@@ -40,6 +40,24 @@ public:
         return found;
     }
 
+    // The armed timer whose deadline comes first (the most overdue; lowest id on ties), and
+    // how late it is now (negative: not yet due). kNone when none is armed. The event loop's
+    // one pass per handler: the timer to run, or else the deadline to sleep to.
+    uint8_t first_due(uint32_t now, int32_t& late) const {
+        uint8_t pick = kNone;
+        late = 0;
+        const uint32_t* d = deadline_;
+        for (uint8_t i = 0, left = armed_; left; ++i, ++d, left = uint8_t(left >> 1)) {
+            if (!(left & 1)) continue;
+            const int32_t l = int32_t(now - *d);
+            if (pick == kNone || l > late) {
+                pick = i;
+                late = l;
+            }
+        }
+        return pick;
+    }
+
     // Some armed timer has expired.
     bool any_expired(uint32_t now) const {
         uint8_t left = armed_;

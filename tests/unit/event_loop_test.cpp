@@ -52,6 +52,24 @@ TEST(SoftTimers, DeadlinesAcrossTheWrap) {
     EXPECT_EQ(t.pop_expired(0x20u), 0);
 }
 
+TEST(SoftTimers, FirstDueIsTheNextToRunOrToSleepTo) {
+    core::SoftTimers<4> t;
+    int32_t late = 7;
+    EXPECT_EQ(t.first_due(0, late), t.kNone);
+    t.arm_at(2, 50);
+    t.arm_at(3, 30);
+    t.arm_at(1, 30);
+    EXPECT_EQ(t.first_due(20, late), 1);   // earliest deadline, lowest id on ties
+    EXPECT_EQ(late, -10);                  // not yet due: sleep to it
+    EXPECT_EQ(t.first_due(45, late), 1);
+    EXPECT_EQ(late, 15);
+    t.cancel(1);
+    EXPECT_EQ(t.first_due(45, late), 3);
+    t.arm_at(0, 0xFFFFFFF0u);              // before the wrap: due first
+    EXPECT_EQ(t.first_due(0xFFFFFFE0u, late), 0);
+    EXPECT_EQ(late, -16);
+}
+
 TEST(EventLoop, DispatchesEventsThenTimersAndProgramsTheAlarm) {
     Device d;
     Device::Scope s(d);
