@@ -11,6 +11,7 @@ extern "C" {
 #include <avr_eeprom.h>
 #include <avr_extint.h>
 #include <avr_ioport.h>
+#include <avr_timer.h>
 #include <avr_uart.h>
 #include <sim_avr.h>
 #include <sim_core.h>
@@ -25,6 +26,7 @@ namespace {
 // ATmega128 data-space addresses the workarounds need.
 constexpr uint16_t kSpcr = 0x2D, kSpsr = 0x2E, kSpdr = 0x2F;
 constexpr uint16_t kMcucsr = 0x54;
+constexpr uint16_t kTimsk = 0x57, kEtimsk = 0x7D;
 
 void quiet_logger(avr_t*, const int level, const char* format, va_list ap) {
     if (level > LOG_ERROR) return;  // simavr's chatter would break byte-identical logs
@@ -131,6 +133,8 @@ AvrNode::AvrNode(int index, std::shared_ptr<const Firmware> fw, uint64_t boot_cy
     // write; re-time it to 8 SCK periods as on the chip (16 cycles at fosc/2).
     for (avr_io_t* io = avr_->io_port; io; io = io->next)
         if (io->kind && std::strcmp(io->kind, "spi") == 0) spi_module_ = io;
+    for (avr_io_t* io = avr_->io_port; io; io = io->next)
+        if (io->kind && std::strcmp(io->kind, "timer") == 0 && reinterpret_cast<avr_timer_t*>(io)->name == '1') timer1_ = io;
     if (spi_module_)
         avr_register_io_write(avr_, kSpdr, reinterpret_cast<avr_io_write_t>(&AvrNode::spdr_write_hook), this);
 
@@ -218,11 +222,29 @@ void AvrNode::deliver_uart_input() {
     }
 }
 
+// Timer1 drives only the motor PWM on the robot, and host-sim reads the duty from the
+// compare registers (motor_outputs): its waveform is three simavr events per 278 us
+// period while a robot drives, each a pass through the step loop, and they keep a
+// sleeping robot from skipping the quantum. Unless the waveform is asked for, the
+// module's cycle timers are dropped at each quantum: the firmware sees the same
+// registers, only TCNT1 and the Timer1 flags in TIFR stand still. Not while a
+// Timer1 interrupt is enabled (TIMSK TICIE1/OCIE1A/OCIE1B/TOIE1, ETIMSK OCIE1C).
+void AvrNode::drop_timer1_events() {
+    if (!timer1_ || timer1_waveform_) return;
+    if ((avr_->data[kTimsk] & 0x3C) || (avr_->data[kEtimsk] & 0x01)) return;
+    for (avr_cycle_timer_slot_t* t = avr_->cycle_timers.timer; t;) {
+        avr_cycle_timer_slot_t* next = t->next;
+        if (t->param == timer1_) avr_cycle_timer_cancel(avr_, t->timer, t->param);
+        t = next;
+    }
+}
+
 void AvrNode::run_until(uint64_t target_global) {
     if (state_ != State::Running || target_global <= boot_cycle_) return;
     const avr_cycle_count_t target = target_global - boot_cycle_;
     if (avr_->cycle >= target) return;
     deliver_uart_input();
+    drop_timer1_events();
     // Fast path: a sleeping CPU with no interrupt pending whose next timer lies
     // beyond the quantum has nothing to do in it; move its clock on as simavr's
     // own sleep would (its timer list is sorted by due cycle).

@@ -75,18 +75,24 @@ public:
     void set_adc_millivolts(uint8_t channel, uint16_t mv) override;
 
     avr_t* avr() { return avr_; }
+    // Simulate Timer1's output waveform (off by default: see drop_timer1_events), e.g.
+    // for a VCD trace of PB5/PB6 or a debugger looking at TCNT1.
+    void simulate_timer1_waveform(bool on) { timer1_waveform_ = on; }
 
 private:
     static void uart_out_hook(avr_irq_t* irq, uint32_t value, void* param);
     static void spdr_write_hook(avr_t* avr, uint16_t addr, uint8_t v, void* param);
     static void sleep_hook(avr_t* avr, uint64_t how_long);
     void deliver_uart_input();
+    void drop_timer1_events();
 
     int index_;
     std::shared_ptr<const Firmware> fw_;
     uint64_t boot_cycle_;
     avr_t* avr_ = nullptr;
     void* spi_module_ = nullptr;
+    void* timer1_ = nullptr;   // simavr's Timer1 module (avr_io_t)
+    bool timer1_waveform_ = false;
     State state_ = State::Running;
     std::string stop_reason_;
     uint64_t sleep_cycles_ = 0;

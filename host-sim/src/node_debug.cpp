@@ -17,6 +17,7 @@ extern "C" {
 namespace sim {
 
 void open_gdb_server(AvrNode& node, int port) {
+    node.simulate_timer1_waveform(true);   // TCNT1 counts as on the chip
     avr_t* avr = node.avr();
     avr->gdb_port = port;
     if (avr_gdb_init(avr) != 0) throw SimError(fmt::format("cannot open the gdb server on port {}", port));
@@ -24,6 +25,7 @@ void open_gdb_server(AvrNode& node, int port) {
 }
 
 PinTrace::PinTrace(AvrNode& node, const std::string& path, const std::vector<std::string>& pins) {
+    node.simulate_timer1_waveform(true);   // the PWM pins (PB5, PB6) toggle in the trace
     auto vcd = std::shared_ptr<avr_vcd_t>(new avr_vcd_t{}, [](avr_vcd_t* v) {
         if (v->output) {
             avr_vcd_stop(v);
