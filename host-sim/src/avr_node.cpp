@@ -26,7 +26,7 @@ namespace {
 // ATmega128 data-space addresses the workarounds need.
 constexpr uint16_t kSpcr = 0x2D, kSpsr = 0x2E, kSpdr = 0x2F;
 constexpr uint16_t kMcucsr = 0x54;
-constexpr uint16_t kTimsk = 0x57, kEtimsk = 0x7D;
+constexpr uint16_t kTimsk = 0x57, kEtimsk = 0x7D, kTccr1b = 0x4E;
 
 void quiet_logger(avr_t*, const int level, const char* format, va_list ap) {
     if (level > LOG_ERROR) return;  // simavr's chatter would break byte-identical logs
@@ -230,7 +230,7 @@ void AvrNode::deliver_uart_input() {
 // registers, only TCNT1 and the Timer1 flags in TIFR stand still. Not while a
 // Timer1 interrupt is enabled (TIMSK TICIE1/OCIE1A/OCIE1B/TOIE1, ETIMSK OCIE1C).
 void AvrNode::drop_timer1_events() {
-    if (!timer1_ || timer1_waveform_) return;
+    if (!timer1_ || timer1_waveform_ || !(avr_->data[kTccr1b] & 0x07)) return;   // CS1: stopped, no events
     if ((avr_->data[kTimsk] & 0x3C) || (avr_->data[kEtimsk] & 0x01)) return;
     for (avr_cycle_timer_slot_t* t = avr_->cycle_timers.timer; t;) {
         avr_cycle_timer_slot_t* next = t->next;
