@@ -23,6 +23,13 @@ struct EventLoop {
     // remaining deadline. Returns the number of handlers run.
     template <class App>
     static uint8_t dispatch(App& app) {
+        uint32_t next;
+        return dispatch(app, next);
+    }
+
+    // The same; `next` is the deadline the alarm is set to, 0 with no timer armed.
+    template <class App>
+    static uint8_t dispatch(App& app, uint32_t& next) {
         uint8_t handled = 0;
         const uint8_t ev = uint8_t(Board::Events::take() & ~hal::kEventAlarm);
         if (ev) {
@@ -37,10 +44,12 @@ struct EventLoop {
             const uint8_t id = timers.first_due(Board::Clock::now(), late);
             if (id == timers.kNone) {
                 Board::Clock::cancel_alarm();
+                next = 0;
                 break;
             }
             if (late < 0) {
-                Board::Clock::set_alarm(timers.deadline(id));
+                next = timers.deadline(id);
+                Board::Clock::set_alarm(next);
                 break;
             }
             timers.cancel(id);
@@ -54,17 +63,22 @@ struct EventLoop {
     // that never returns lets it expire. Only an event leads to a dispatch: the
     // interrupts that raise none (a UART byte gone out, the clock's overflow)
     // send the CPU back to sleep at once. Every timer deadline comes as the
-    // alarm event (set_alarm raises it at once for a deadline already due); any_expired()
-    // still serves a deadline whose alarm was lost (seen under simavr until set_alarm
-    // stopped writing ETIFR, docs/simavr-workarounds.md).
+    // alarm event (set_alarm raises it at once for a deadline already due); the
+    // deadline check still serves one whose alarm was lost (seen under simavr until
+    // set_alarm stopped writing ETIFR, docs/simavr-workarounds.md). It compares with
+    // the alarm's deadline only, as any_expired() would find the same: the timers
+    // change only in dispatch (handlers run there, ISRs raise events), and it runs
+    // at every UART byte sent.
     template <class App>
     [[noreturn]] static void run_forever(App& app) {
         for (;;) {
-            dispatch(app);
+            uint32_t next;
+            dispatch(app, next);
+            const bool armed = app.timers().armed_any();
             do {
                 Board::Watchdog::kick();
                 Board::Power::idle();
-            } while (!Board::Events::pending() && !app.timers().any_expired(Board::Clock::now()));
+            } while (!Board::Events::pending() && !(armed && int32_t(Board::Clock::now() - next) >= 0));
         }
     }
 };

@@ -19,6 +19,7 @@ public:
     }
     void cancel(uint8_t id) { armed_ &= uint8_t(~(1u << id)); }
     bool armed(uint8_t id) const { return armed_ & (1u << id); }
+    bool armed_any() const { return armed_ != 0; }
     uint32_t deadline(uint8_t id) const { return deadline_[id]; }
 
     // The earliest armed deadline, if any.
