@@ -58,10 +58,14 @@ struct Clock {
     }
 
     static uint32_t now_unlocked() {
-        uint16_t hi = detail::clock_overflows;
-        uint16_t lo = TCNT3;
-        if ((ETIFR & (1 << TOV3)) && lo < 0x8000) ++hi;  // overflow not yet serviced
-        return (uint32_t(hi) << 16) | lo;
+        union {
+            uint32_t ticks;
+            uint16_t half[2];   // little-endian: [0] TCNT3, [1] the overflows
+        } t;
+        t.half[1] = detail::clock_overflows;
+        t.half[0] = TCNT3;
+        if ((ETIFR & (1 << TOV3)) && t.half[0] < 0x8000) ++t.half[1];  // overflow not yet serviced
+        return t.ticks;   // (not (hi << 16) | lo: avr-gcc shuffles all four bytes for it)
     }
 
 private:

@@ -10,10 +10,12 @@ struct Irq {
     static void enable() { sei(); }
     static void disable() { cli(); }
     // Saves SREG and disables interrupts for the scope; restores SREG after.
+    // Always inline: out of line, -Os called a constructor that stored SREG through a
+    // pointer into the caller's frame (a frame even in Clock::now); inline it is 3 words.
     class Critical {
     public:
-        Critical() : sreg_(SREG) { cli(); }
-        ~Critical() { SREG = sreg_; }
+        __attribute__((always_inline)) Critical() : sreg_(SREG) { cli(); }
+        __attribute__((always_inline)) ~Critical() { SREG = sreg_; }
         Critical(const Critical&) = delete;
         Critical& operator=(const Critical&) = delete;
     private:
