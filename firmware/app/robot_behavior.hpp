@@ -73,6 +73,8 @@ public:
     static constexpr uint8_t kStillMm = 1;   // a mate still ramping up backs slowly
     static constexpr uint16_t kStandMs = 2500;
     static constexpr uint8_t kClosingMarginMm = 2;   // the rounding of closed and own travel
+    // Beyond a swap (~30 mm to the stop) and two movers into one cell (~240 mm each).
+    static constexpr uint16_t kFreeAheadMm = 320;
     // Each robot's turn on air: room for its state and its decision back to back (two ~1.5 ms
     // frames with CSMA); 5 ms let a queued robot's decision collide with the next robot's state.
     static constexpr uint16_t kSendSpacingMs = 10;
@@ -182,6 +184,7 @@ public:
         if (phase_ != Phase::Decided) return;
         result_ = Result::Ok;
         hit_ = 0;
+        occupant_back_ = false;
         moved_ = false;
         move_dir_ = acting_ ? int8_t(action_) : int8_t(0);
         queue_move_ = false;
@@ -213,17 +216,29 @@ public:
             // Its move done, hit at the end it moved towards: that cell's occupant came back (its
             // own move failed), so this one failed too: a collision, back to the start cell. Hit at
             // the other end: a mate following it, no cost.
-            if (!(ends & (dir_ == drivers::Direction::Forward ? hal::kEventBumper : hal::kEventBumperRear))) return;
+            if (!(ends & travel_end())) return;
             moved_ = false;
             phase_ = Phase::Moving;
         }
-        if (phase_ == Phase::Moving || phase_ == Phase::Standing || phase_ == Phase::Settling ||
-            phase_ == Phase::Returning)
-            hit_ |= uint8_t(ends & (hal::kEventBumper | hal::kEventBumperRear));
+        // The hits that are the contract's collisions. Going forward or waiting, a hit from behind
+        // is a follower, blocked at no cost; stopped after most of a cell, a hit at the front is
+        // that cell's occupant coming back (its own move failed): this move is blocked, no cost.
+        uint8_t cost = uint8_t(ends & (hal::kEventBumper | hal::kEventBumperRear));
+        if (move_dir_ >= 0) cost &= hal::kEventBumper;
+        if (occupant_back_) cost &= uint8_t(~travel_end());
         if (phase_ == Phase::Moving) {
+            if (!cost) {   // pushed from behind: it drives on
+                track(now);
+                odo_.stop_dead();
+                return;
+            }
+            hit_ |= cost;
             stop_and_return(now, Result::Collision, true);
         } else if (phase_ == Phase::Standing || phase_ == Phase::Settling || phase_ == Phase::Returning) {
-            result_ = Result::Collision;   // hit while waiting, or by the robot it stopped for
+            if (cost) {
+                hit_ |= cost;
+                result_ = Result::Collision;   // hit while waiting, or by the robot it stopped for
+            }
             if (phase_ == Phase::Standing) return;
             track(now);
             odo_.stop_dead();
@@ -234,8 +249,7 @@ public:
             if (phase_ == Phase::Returning) {
                 // Hit from behind on the way back (a mate returning the same way, faster): the
                 // contact stopped it; it drives on, and the other one waits.
-                const uint8_t leading = dir_ == drivers::Direction::Forward ? hal::kEventBumperRear : hal::kEventBumper;
-                if (!(ends & leading)) return;
+                if (!(ends & leading_end())) return;
                 if (++return_bumps_ >= kMaxReturnBumps) {
                     end_return(now);
                     return;
@@ -419,9 +433,13 @@ private:
         }
     }
 
-    // The bumper at the end the way back leads with is pressed (the switches close to ground).
+    // The end of the body the move goes towards (hal::kEventBumper: front), and the one the
+    // way back leads with.
+    uint8_t travel_end() const { return dir_ == drivers::Direction::Forward ? hal::kEventBumper : hal::kEventBumperRear; }
+    uint8_t leading_end() const { return uint8_t(travel_end() ^ (hal::kEventBumper | hal::kEventBumperRear)); }
+    // The bumper at the leading end is pressed (the switches close to ground).
     bool leading_pressed() const {
-        return dir_ == drivers::Direction::Forward ? !Board::BumperRear::read() : !Board::Bumper::read();
+        return leading_end() == hal::kEventBumperRear ? !Board::BumperRear::read() : !Board::Bumper::read();
     }
 
     // Integrates own travel up to `now` with the drive applied so far.
@@ -643,8 +661,11 @@ private:
                 // Closing at about twice the own speed: the object comes towards us. A queued
                 // robot following its head in stops only because the head did: no cost. Both
                 // figures are whole mm: a stop a millimetre from the start (the robots stand a
-                // little closer than nominal) is not taken for an oncoming object.
-                const bool coming = 2 * closed > 3 * own + 2 * int32_t(kClosingMarginMm);
+                // little closer than nominal) is not taken for an oncoming object. Stopped after
+                // most of a cell, the cell ahead was free: what comes now is its occupant coming
+                // back (its own move failed), and the contract blocks this move at no cost.
+                occupant_back_ = own >= int32_t(kFreeAheadMm);
+                const bool coming = 2 * closed > 3 * own + 2 * int32_t(kClosingMarginMm) && !occupant_back_;
                 stop_and_return(now, !queue_move_ && coming ? Result::Collision : Result::Blocked);
                 return;
             }
@@ -710,7 +731,7 @@ private:
     Peer peers_[kMaxRobots];
     game::Group group_ = game::Group::kEast;
     bool configured_ = false, escaped_ = false, reported_ = false, radio_off_ = false;
-    bool acting_ = false, moved_ = false, queue_move_ = false;
+    bool acting_ = false, moved_ = false, queue_move_ = false, occupant_back_ = false;
     int8_t move_dir_ = 0;
     uint8_t return_bumps_ = 0;
     uint8_t hit_ = 0;   // the body's ends hit this slot: hal::kEventBumper (front) | kEventBumperRear
