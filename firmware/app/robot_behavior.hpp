@@ -355,18 +355,25 @@ private:
         return true;
     }
     // The queue shift this slot for a queued robot: +1 follow the head in, -1 back up, 0 stay.
+    // Close-up: a robot that missed its head's move in (a lost frame) finds the place ahead of it
+    // empty once it has heard every mate of the slot, and moves up then (never with an ideal radio).
     int8_t queue_shift() const {
-        bool head_in = false, mate_back = false;
+        bool head_in = false, mate_back = false, ahead_taken = false, all_heard = true;
         for (uint8_t i = 0; i < n_; ++i) {
-            if (group_of(i) != group_) continue;
+            if (group_of(i) != group_ || i == self_ || peers_[i].escaped) continue;
             int16_t x;
             int8_t dec;
-            if (!member(i, x, dec)) continue;
+            if (!member(i, x, dec)) {
+                all_heard = false;
+                continue;
+            }
             if (x == -1 && dec == game::kForward) head_in = true;
             if (x == 0 && dec == game::kBack) mate_back = true;
+            if (x == x_ + 1) ahead_taken = true;
         }
         if (head_in) return x_ < -1 ? int8_t(1) : int8_t(0);
-        return mate_back ? int8_t(-1) : int8_t(0);
+        if (mate_back) return int8_t(-1);
+        return x_ < -1 && all_heard && !ahead_taken ? int8_t(1) : int8_t(0);
     }
     game::Group group_of(uint8_t i) const { return i < exp_.n_east ? game::Group::kEast : game::Group::kWest; }
     // Cell in the contract's numbering, virtual cells included (-1 / L for a queue head).
