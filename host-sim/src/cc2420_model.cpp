@@ -113,7 +113,7 @@ uint8_t Cc2420Model::status() {
 bool Cc2420Model::cca_clear() {
     if (!rssi_valid() || !medium_) return false;
     const double thr = double(int8_t(regs_[RSSI] >> 8)) + kRssiOffset;
-    const double e = medium_->energy_dbm(node_, now());
+    const double e = energy_dbm();
     const int mode = (regs_[MDMCTRL0] >> 6) & 3;
     const bool below = e < thr;
     const bool receiving = locked_frame_ != 0;
@@ -123,6 +123,18 @@ bool Cc2420Model::cca_clear() {
     case 3: return below && !receiving;
     default: return true;   // reserved
     }
+}
+
+double Cc2420Model::energy_dbm() {
+    const uint64_t t = now();
+    const uint8_t ch = channel();
+    if (energy_.version != medium_->version() || energy_.channel != ch || t < energy_.from || t >= energy_.until) {
+        energy_.dbm = medium_->energy_dbm(node_, t, &energy_.until);
+        energy_.version = medium_->version();
+        energy_.channel = ch;
+        energy_.from = t;
+    }
+    return energy_.dbm;
 }
 
 uint8_t Cc2420Model::spi_byte(uint8_t b) {

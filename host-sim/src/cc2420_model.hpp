@@ -98,6 +98,7 @@ private:
     bool osc_stable() const;
     bool rssi_valid() const;
     bool cca_clear();
+    double energy_dbm();   // the medium's energy at this node now, cached while it cannot change
     void start_rx(uint64_t at);
     void start_tx();
     void end_tx();
@@ -140,6 +141,14 @@ private:
     size_t rx_head_read_ = 0;        // bytes already read of the oldest frame
     bool rx_overflow_ = false;
     uint64_t locked_frame_ = 0;      // 0: none
+
+    // CCA is evaluated at every pin update (each RX FIFO byte read): the medium's sum is
+    // reused while the frames on air, the channel and the stretch of time it holds for stay.
+    struct EnergyCache {
+        uint64_t version = UINT64_MAX, from = 0, until = 0;
+        uint8_t channel = 0;
+        double dbm = 0;
+    } energy_;
 
     std::multimap<uint64_t, Event> events_;
     uint64_t wake_requested_ = UINT64_MAX;

@@ -101,6 +101,7 @@ uint64_t Medium::transmit(int node, uint64_t air_start, std::vector<uint8_t> mpd
         r->post_air_event(f.end, kAirEnd, id);
     }
     frames_.emplace(id, std::move(f));
+    ++version_;
     return id;
 }
 
@@ -108,10 +109,11 @@ void Medium::truncate(uint64_t frame, uint64_t now) {
     auto it = frames_.find(frame);
     if (it == frames_.end()) return;
     it->second.truncated = true;
+    ++version_;
     if (now < it->second.end) it->second.end = std::max(now, it->second.start);
 }
 
-double Medium::energy_dbm(int node, uint64_t t) const {
+double Medium::energy_dbm(int node, uint64_t t, uint64_t* steady_until) const {
     const uint8_t ch = nodes_[size_t(node)].radio->channel();
     double total = mw(p_.noise_dbm);
     // Newest first (ids follow the announcements): frames are announced at most a quantum and
@@ -125,11 +127,20 @@ double Medium::energy_dbm(int node, uint64_t t) const {
         if (prev->second.end + kOlderAllOverNs < t) break;
         it = prev;
     }
+    // The sum changes only where a frame of the channel starts or ends (the frames skipped
+    // above ended long before t).
+    uint64_t until = UINT64_MAX;
     for (; it != frames_.end(); ++it) {   // summed oldest first, as over the whole map
         const Frame& f = it->second;
-        if (f.src == node || f.channel != ch || t < f.start || t >= f.end) continue;
+        if (f.src == node || f.channel != ch || t >= f.end) continue;
+        if (t < f.start) {
+            until = std::min(until, f.start);
+            continue;
+        }
+        until = std::min(until, f.end);
         total += mw(rx_power_dbm(f.src, node, f.tx_dbm));
     }
+    if (steady_until) *steady_until = until;
     return dbm(total);
 }
 

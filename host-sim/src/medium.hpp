@@ -67,7 +67,10 @@ public:
     void truncate(uint64_t frame, uint64_t now_ns);
 
     // Energy at `node` at time t (dBm), from every other frame on air on its channel plus noise.
-    double energy_dbm(int node, uint64_t t_ns) const;
+    // With `steady_until`: the energy keeps this value for every t' in [t, *steady_until) while
+    // version() stays (no frame announced or cut short) and the node's channel stays.
+    double energy_dbm(int node, uint64_t t_ns, uint64_t* steady_until = nullptr) const;
+    uint64_t version() const { return version_; }
     double rx_power_dbm(int from, int to, double tx_dbm) const;
     // The RSSI reading's fluctuation (uniform +-1.5 dB), seeded: the firmware's entropy source.
     double rssi_noise_db(int node, uint64_t t_ns) const { return 3.0 * draw(t_ns, node, 3) - 1.5; }
@@ -119,6 +122,7 @@ private:
     std::map<uint64_t, Frame> frames_;
     std::map<std::pair<int, int>, double> link_loss_;
     uint64_t next_id_ = 1;
+    uint64_t version_ = 0;   // changes whenever the frames on air do (energy_dbm's caches)
     struct Pcap;
     std::unique_ptr<Pcap> pcap_;
 };
