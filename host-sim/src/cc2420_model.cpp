@@ -52,8 +52,21 @@ void Cc2420Model::reset_chip() {
     rx_overflow_ = false;
     locked_frame_ = 0;
     tx_frame_ = 0;
-    events_.clear();
+    clear_events();
     arm_wake();
+    check_channel();
+}
+
+void Cc2420Model::clear_events() {
+    events_.clear();
+    if (medium_) medium_->forget(node_);
+}
+
+void Cc2420Model::check_channel() {
+    const uint8_t ch = channel();
+    if (ch == channel_told_) return;
+    channel_told_ = ch;
+    if (medium_) medium_->retuned(node_, now());
 }
 
 void Cc2420Model::set_vreg_en(bool on) {
@@ -61,7 +74,7 @@ void Cc2420Model::set_vreg_en(bool on) {
     vreg_ = on;
     if (!on) {
         fsm_ = Fsm::Off;
-        events_.clear();
+        clear_events();
         rxfifo_.clear();
         rx_frames_.clear();
         locked_frame_ = 0;
@@ -246,6 +259,7 @@ void Cc2420Model::write_reg(uint8_t a, uint16_t v) {
     default: break;
     }
     regs_[a & 0x3F] = v;
+    if ((a & 0x3F) == FSCTRL) check_channel();
     update_pins();   // IOCFG0 polarity or threshold may have changed
 }
 

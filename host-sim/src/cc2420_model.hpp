@@ -87,6 +87,9 @@ private:
 
     uint64_t now() const { return env_.now_ns(); }
     void reset_chip();
+    void clear_events();            // drops every pending event, the medium's included
+    void check_channel();           // tells the medium when channel() changed
+    uint8_t channel_told_ = 0;
     void schedule(uint64_t at, int kind, uint64_t frame = 0);
     void cancel(int kind);
     void arm_wake();

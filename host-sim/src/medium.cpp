@@ -93,16 +93,29 @@ uint64_t Medium::transmit(int node, uint64_t air_start, std::vector<uint8_t> mpd
     f.tx_dbm = tx_dbm;
     f.bytes = std::move(mpdu);
     ++nodes_[size_t(node)].counters.frames_sent;
-    for (size_t i = 0; i < nodes_.size(); ++i) {
-        if (int(i) == node) continue;
-        Cc2420Model* r = nodes_[i].radio;
-        r->post_air_event(f.start, kAirStart, id);
-        r->post_air_event(f.start + kSyncNs, kAirSync, id);
-        r->post_air_event(f.end, kAirEnd, id);
-    }
+    f.told.assign(nodes_.size(), false);
+    for (size_t i = 0; i < nodes_.size(); ++i)
+        if (int(i) != node && nodes_[i].radio->channel() == channel) post(id, f, int(i), 0);
     frames_.emplace(id, std::move(f));
     ++version_;
     return id;
+}
+
+void Medium::post(uint64_t id, Frame& f, int node, uint64_t after) {
+    f.told[size_t(node)] = true;
+    Cc2420Model* r = nodes_[size_t(node)].radio;
+    if (f.start >= after) r->post_air_event(f.start, kAirStart, id);
+    if (f.start + kSyncNs >= after) r->post_air_event(f.start + kSyncNs, kAirSync, id);
+    if (f.end >= after) r->post_air_event(f.end, kAirEnd, id);
+}
+
+void Medium::retuned(int node, uint64_t t) {
+    // The events up to t found the receiver on another channel, where they do nothing.
+    const uint8_t ch = nodes_[size_t(node)].radio->channel();
+    for (auto it = frames_.lower_bound(nodes_[size_t(node)].first_frame); it != frames_.end(); ++it) {
+        Frame& f = it->second;
+        if (f.src != node && f.channel == ch && !f.told[size_t(node)]) post(it->first, f, node, t + 1);
+    }
 }
 
 void Medium::truncate(uint64_t frame, uint64_t now) {

@@ -63,6 +63,12 @@ public:
 
     // From a model: a frame whose air time (preamble) starts at air_start_ns.
     uint64_t transmit(int node, uint64_t air_start_ns, std::vector<uint8_t> mpdu, double tx_dbm, uint8_t channel);
+    // A receiver hears of a frame (its air events) only while tuned to the frame's channel; on
+    // air on another channel a frame can neither be locked on nor move its CCA. A model calls
+    // retuned() when its channel changes (the air events still ahead, after t_ns, of the frames it
+    // has not heard of are posted then) and forget() when it drops its pending events (a reset).
+    void retuned(int node, uint64_t t_ns);
+    void forget(int node) { nodes_[size_t(node)].first_frame = next_id_; }
     // The transmitter stopped early (SRFOFF): the frame ends now, unreceivable.
     void truncate(uint64_t frame, uint64_t now_ns);
 
@@ -107,12 +113,15 @@ private:
         bool truncated = false;
         std::vector<uint8_t> bytes;
         bool captured = false;
+        std::vector<bool> told;   // per node: its air events were posted
     };
     struct Node {
         Cc2420Model* radio;
         Position pos;
         MediumCounters counters;
+        uint64_t first_frame = 0;   // frames before this one were dropped with its events (forget)
     };
+    void post(uint64_t id, Frame& f, int node, uint64_t after_ns);
     double draw(uint64_t frame, int node, uint64_t salt) const;
     double interference_mw(uint64_t frame, int node) const;
     double link_loss(int from, int to) const;
