@@ -34,6 +34,10 @@ public:
     const char* kind() const override { return "native"; }
     MotorOutputs motor_outputs() const override;
     void set_adc_millivolts(uint8_t channel, uint16_t mv) override { device_.adc_mv[channel & 7] = mv; }
+    bool sample_adc_from(uint8_t channel, std::function<uint16_t()> source) override {
+        device_.adc_source[channel & 7] = std::move(source);
+        return true;
+    }
 
     hal::host::Device& device() { return device_; }
     // An attached device model's next event (device ticks): sleeps stop there

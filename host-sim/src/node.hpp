@@ -46,6 +46,9 @@ public:
     // The analogue input on ADCn, in millivolts (the IR ranger on ADC0). The
     // firmware reads it through the 10-bit converter against AVCC, as on the chip.
     virtual void set_adc_millivolts(uint8_t channel, uint16_t mv) = 0;
+    // Or ADCn is read from `source` (millivolts) each time the firmware converts it, where the
+    // node can do that (native nodes; false: feed set_adc_millivolts instead).
+    virtual bool sample_adc_from(uint8_t /*channel*/, std::function<uint16_t()> /*source*/) { return false; }
     // (The bumper closes PD0 to ground: drive_pin('D', 0, !pressed).)
 
     // Called for each byte the firmware writes to UART0, with its global cycle.

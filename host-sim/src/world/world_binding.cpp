@@ -21,7 +21,16 @@ Drive WorldBinding::decode(const sim::Node::MotorOutputs& m) {
 
 Drive WorldBinding::read_drive(const sim::Node& node) { return decode(node.motor_outputs()); }
 
-void WorldBinding::attach(int robot_index, sim::Node& node) { links_.push_back(Link{robot_index, &node}); }
+void WorldBinding::attach(int robot_index, sim::Node& node) {
+    Link l{robot_index, &node};
+    // Noise-free, the ranger's voltage follows from the bodies, which move only in tick(): a
+    // node that can computes it when its firmware converts ADC0 (5 samples per slot), the same
+    // value as fed after the last tick, not for every robot at every tick. (With noise every
+    // tick draws, as before.)
+    if (world_.params().ir_noise_mv <= 0)
+        l.ir_on_demand = node.sample_adc_from(0, [this, robot_index] { return world_.ir_millivolts(robot_index); });
+    links_.push_back(l);
+}
 
 void WorldBinding::tick(double dt) {
     for (auto& l : links_) world_.robot(l.robot).drive = read_drive(*l.node);
@@ -38,11 +47,12 @@ void WorldBinding::tick(double dt) {
         seen_[size_t(i)] = now;
     }
     for (auto& l : links_) {
-        if (still && l.last_mv >= 0 && l.last_bumper >= 0 && world_.robot(l.robot).bumper == (l.last_bumper != 0)) continue;
-        const int mv = world_.ir_millivolts(l.robot);
-        if (mv != l.last_mv) {
-            l.node->set_adc_millivolts(0, uint16_t(mv));   // ADC0: the front IR ranger
-            l.last_mv = mv;
+        if (!l.ir_on_demand && !(still && l.last_mv >= 0)) {
+            const int mv = world_.ir_millivolts(l.robot);
+            if (mv != l.last_mv) {
+                l.node->set_adc_millivolts(0, uint16_t(mv));   // ADC0: the front IR ranger
+                l.last_mv = mv;
+            }
         }
         const int bumper = world_.robot(l.robot).bumper ? 1 : 0;
         if (bumper != l.last_bumper) {

@@ -17,7 +17,8 @@ class WorldBinding {
 public:
     explicit WorldBinding(AlleyWorld& world) : world_(world) {}
 
-    // Robot `robot_index` of the world is driven by `node`.
+    // Robot `robot_index` of the world is driven by `node` (which then reads its ranger from
+    // this binding's world, when it can sample on demand: keep both alive while it runs).
     void attach(int robot_index, sim::Node& node);
 
     // Samples the drives, advances the world by dt seconds, updates the sensors.
@@ -33,6 +34,7 @@ private:
         sim::Node* node;
         int last_mv = -1;
         int last_bumper = -1;
+        bool ir_on_demand = false;   // the node reads ADC0 from the world when it converts
     };
     struct Seen {   // what the rangers' view depends on, per robot of the world
         double x_mm;

@@ -101,6 +101,13 @@ public:
     // The analogue input of each ADC channel in millivolts; the firmware reads
     // it through a 10-bit conversion (hal::host::Adc), as on the AVR.
     std::array<uint16_t, 8> adc_mv{};
+    // A channel with a source is read from it at each conversion instead (a model that
+    // computes its input only when the firmware samples it).
+    std::array<std::function<uint16_t()>, 8> adc_source{};
+    uint16_t adc_input(uint8_t channel) const {
+        const auto& src = adc_source[channel & 7];
+        return src ? src() : adc_mv[channel & 7];
+    }
     // Timer1's two outputs: the duty each drives (0: output disconnected, as
     // the AVR's Pwm::set(ch, 0) clears COM1x1).
     std::array<uint8_t, 2> pwm{};

@@ -79,7 +79,7 @@ template <uint16_t VrefMillivolts>
 struct Adc {
     static void init() {}
     static uint16_t read_raw(uint8_t channel) {
-        const uint32_t raw = uint32_t(Device::active().adc_mv[channel & 7]) * 1023u / VrefMillivolts;
+        const uint32_t raw = uint32_t(Device::active().adc_input(channel)) * 1023u / VrefMillivolts;
         return uint16_t(raw > 1023u ? 1023u : raw);
     }
     static uint16_t read_mv(uint8_t channel) {
