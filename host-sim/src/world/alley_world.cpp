@@ -11,10 +11,15 @@ namespace world {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kSensorReachMm = 800.0;
+// A coasting side slower than this stops: the rest of its exponential run-out, a geometric
+// series (< 0.1 um), is added at once instead of over the next thousands of steps.
+constexpr double kRestMmS = 1e-3;
 constexpr double kHeadOnTrackMm = 10.0;  // a queue head this far out of its bay is on the track  // beyond 80 cm the GP2Y0A21 output is flat at its floor
 }  // namespace
 
-AlleyWorld::AlleyWorld(const WorldParams& p) : p_(p), rng_(p.seed) {}
+AlleyWorld::AlleyWorld(const WorldParams& p) : p_(p), rng_(p.seed) {
+    for (int d = 0; d < 256; ++d) speed_of_duty_[d] = steady_speed_mm_s(uint8_t(d));
+}
 
 double AlleyWorld::entrance_mm(Heading h) const {
     return h == Heading::East ? p_.cell_mm / 2 : (p_.cells - 0.5) * p_.cell_mm;
@@ -119,19 +124,57 @@ void AlleyWorld::step(double dt) {
         response_dt_ = dt;
         response_ = 1.0 - std::exp(-dt / m.time_constant_s);
     }
+    if (!rest_.empty() && unchanged_since_rest()) return;
     const double a = response_;
+    bool at_rest = true;
     for (int i = 0; i < size(); ++i) {
         Robot& r = robots_[size_t(i)];
         r.bumper = false;
         if (r.place == Place::Escaped) continue;
-        const double target_l = r.drive.dir_left * steady_speed_mm_s(r.drive.duty_left);
-        const double target_r = r.drive.dir_right * steady_speed_mm_s(r.drive.duty_right);
+        const double target_l = r.drive.dir_left * speed_of_duty_[r.drive.duty_left];
+        const double target_r = r.drive.dir_right * speed_of_duty_[r.drive.duty_right];
+        if (target_l == 0 && target_r == 0 && r.speed_left == 0 && r.speed_right == 0) continue;   // adds nothing
         r.speed_left += (target_l - r.speed_left) * a;
         r.speed_right += (target_r - r.speed_right) * a;
         r.x_mm += int(r.heading) * 0.5 * (r.speed_left + r.speed_right) * dt;
+        if (target_l == 0 && target_r == 0 && std::fabs(r.speed_left) < kRestMmS && std::fabs(r.speed_right) < kRestMmS) {
+            // The run-out still to come: sum over n >= 1 of v (1 - a)^n dt.
+            r.x_mm += int(r.heading) * 0.5 * (r.speed_left + r.speed_right) * dt * (1.0 - a) / a;
+            r.speed_left = r.speed_right = 0;
+        } else {
+            at_rest = false;
+        }
     }
+    std::vector<Place> places_before;
+    if (at_rest)
+        for (const auto& r : robots_) places_before.push_back(r.place);
     resolve_contacts();
     update_queues();
+    rest_.clear();
+    if (!at_rest) return;
+    for (size_t i = 0; i < robots_.size(); ++i) {
+        const Robot& r = robots_[i];
+        if (r.bumper || r.place != places_before[i]) {
+            rest_.clear();
+            return;
+        }
+        rest_.push_back(Rest{r.drive, r.x_mm, r.place});
+    }
+}
+
+bool AlleyWorld::unchanged_since_rest() const {
+    // The same drives (on_track reads the direction), positions and places, speeds still nil:
+    // anything changed from outside (the binding, a test) steps again.
+    if (rest_.size() != robots_.size()) return false;
+    for (size_t i = 0; i < robots_.size(); ++i) {
+        const Robot& r = robots_[i];
+        const Rest& q = rest_[i];
+        if (r.x_mm != q.x_mm || r.place != q.place || r.speed_left != 0 || r.speed_right != 0 ||
+            r.drive.duty_left != q.drive.duty_left || r.drive.duty_right != q.drive.duty_right ||
+            r.drive.dir_left != q.drive.dir_left || r.drive.dir_right != q.drive.dir_right)
+            return false;
+    }
+    return true;
 }
 
 void AlleyWorld::resolve_contacts() {

@@ -98,6 +98,17 @@ private:
     std::mt19937_64 rng_;
     std::normal_distribution<double> noise_{0.0, 1.0};
     double response_dt_ = -1.0, response_ = 0.0;   // the motors' first-order step for the last dt
+    // Every body at rest (no drive, no speed, no contact, no change of place) after the last
+    // step: a step from this same state again changes nothing, and is skipped (most of the time
+    // most alleys stand still: the comm window, between moves).
+    struct Rest {
+        Drive drive;
+        double x_mm;
+        Place place;
+    };
+    std::vector<Rest> rest_;   // empty: the last step did not end at rest
+    bool unchanged_since_rest() const;
+    double speed_of_duty_[256];   // steady_speed_mm_s per duty, for the parameters
 };
 
 }  // namespace world
