@@ -16,7 +16,7 @@ NativeCc2420::NativeCc2420(NativeNode& node) : node_(node) {
         // Device ticks since boot, rounded up: never early.
         const unsigned __int128 cyc = ((unsigned __int128)at * kHz + 999999999u) / 1000000000u;
         const uint64_t local = uint64_t(cyc) > node_.boot_cycle() ? uint64_t(cyc) - node_.boot_cycle() : 0;
-        node_.wake_hint_tick = (local + NativeNode::kCyclesPerTick - 1) / NativeNode::kCyclesPerTick;
+        node_.set_wake_hint_tick((local + NativeNode::kCyclesPerTick - 1) / NativeNode::kCyclesPerTick);
     };
     env.set_pin = [this](Cc2420Model::Pin p, bool level) { set_pin(p, level); };
     model_ = std::make_unique<Cc2420Model>(std::move(env));
@@ -38,10 +38,10 @@ uint64_t NativeCc2420::now_ns() const {
 void NativeCc2420::on_time() {
     // Runs at every tick the node's time moves: a tick short of the wake-up (rounded up to
     // ticks) is surely before it, without the exact 128-bit conversion.
-    if (wake_ns_ == UINT64_MAX || node_.device().now() + 1 < node_.wake_hint_tick) return;
+    if (wake_ns_ == UINT64_MAX || node_.device().now() + 1 < node_.wake_hint_tick()) return;
     if (now_ns() < wake_ns_) return;
     wake_ns_ = UINT64_MAX;
-    node_.wake_hint_tick = UINT64_MAX;
+    node_.set_wake_hint_tick(UINT64_MAX);
     model_->service();   // re-arms through wake_at if events remain
 }
 

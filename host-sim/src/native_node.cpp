@@ -51,6 +51,7 @@ void NativeNode::inject_uart(uint64_t at, const std::string& bytes) {
     auto pos = std::upper_bound(uart_input_.begin(), uart_input_.end(), at,
                                 [](uint64_t t, const std::pair<uint64_t, std::string>& e) { return t < e.first; });
     uart_input_.emplace(pos, at, bytes);
+    wake();
 }
 
 void NativeNode::deliver_uart_input() {
@@ -70,6 +71,7 @@ uint64_t NativeNode::uart_input_tick() const {
 void NativeNode::run_until(uint64_t target_global) {
     if (target_global <= boot_cycle_) return;
     const uint64_t target = (target_global - boot_cycle_) / kCyclesPerTick;
+    last_target_ = target;
     if (!app_) boot(first_reset_flags_);
     hal::host::Device::Scope scope(device_);
     // Asleep through the whole quantum: the last pass ended asleep, nothing is pending, and the
@@ -78,7 +80,7 @@ void NativeNode::run_until(uint64_t target_global) {
     // dispatch (the event loop only re-arms the same alarm), so only the watchdog kick and the
     // time step are left, as the loop does them. Most nodes are in this state most of the time.
     if (settled_ && !device_.pending() && device_.now() < target && device_.alarm_armed() &&
-        device_.alarm_at() >= target && wake_hint_tick >= target && uart_input_tick() >= target) {
+        device_.alarm_at() >= target && wake_hint_tick_ >= target && uart_input_tick() >= target) {
         device_.watchdog_kick();
         device_.advance_to(target);   // cannot expire the watchdog just kicked: a quantum is < 1.9 s
         if (!device_.pending()) return;
@@ -93,7 +95,7 @@ void NativeNode::run_until(uint64_t target_global) {
             // Sleep to the next deadline or UART input, or to the end of the quantum.
             uint64_t wake = target;
             if (device_.alarm_armed() && device_.alarm_at() < wake) wake = device_.alarm_at();
-            if (wake_hint_tick < wake) wake = std::max<uint64_t>(wake_hint_tick, device_.now());
+            if (wake_hint_tick_ < wake) wake = std::max<uint64_t>(wake_hint_tick_, device_.now());
             const uint64_t at = uart_input_tick();
             if (at < wake) wake = std::max<uint64_t>(at, device_.now());
             device_.advance_to(wake);
@@ -105,6 +107,34 @@ void NativeNode::run_until(uint64_t target_global) {
             boot(r.flags);
         }
     }
+}
+
+}  // namespace sim
+
+namespace sim {
+
+uint64_t NativeNode::must_run_from() const {
+    // The fast path's conditions for a run to `target`, kept for every later target below the
+    // bound: the alarm not reached (target < alarm_at), the radio model's wake-up not due (its
+    // on_time returns at once while target + 1 < the hint), no UART input to deliver.
+    if (!settled_ || !app_ || device_.pending() || !device_.alarm_armed() || device_.now() != last_target_) return 0;
+    uint64_t bound = std::min(device_.alarm_at(), uart_input_tick());
+    if (wake_hint_tick_ != UINT64_MAX) bound = std::min(bound, wake_hint_tick_ > 0 ? wake_hint_tick_ - 1 : 0);
+    if (bound <= last_target_ + 1) return 0;
+    return boot_cycle_ + bound * kCyclesPerTick;
+}
+
+void NativeNode::catch_up(uint64_t prev, uint64_t now) {
+    if (now <= boot_cycle_ || !app_) return;
+    const uint64_t to = (now - boot_cycle_) / kCyclesPerTick;
+    if (device_.now() >= to) return;
+    // The fast path of each skipped quantum kicked at its start and stepped to its end; nothing
+    // fell due in between (must_run_from), so only the last kick shows.
+    const uint64_t from = prev > boot_cycle_ ? (prev - boot_cycle_) / kCyclesPerTick : 0;
+    if (from > device_.now()) device_.skip_to(from);
+    device_.watchdog_kick();
+    device_.skip_to(to);
+    last_target_ = to;
 }
 
 }  // namespace sim

@@ -27,7 +27,10 @@ public:
     void write_eeprom(uint16_t addr, const std::vector<uint8_t>& bytes) override;
     std::vector<uint8_t> read_eeprom(uint16_t addr, uint16_t n) const override;
     void inject_uart(uint64_t at, const std::string& bytes) override;   // kept in time order
-    void drive_pin(char port, uint8_t bit, bool level) override { device_.drive_pin(port, bit, level); }
+    void drive_pin(char port, uint8_t bit, bool level) override {
+        device_.drive_pin(port, bit, level);
+        wake();
+    }
     State state() const override { return State::Running; }
     const std::string& stop_reason() const override { return no_reason_; }
     uint64_t sleep_cycles() const override { return global_cycle() - boot_cycle_; }
@@ -42,8 +45,27 @@ public:
     hal::host::Device& device() { return device_; }
     // An attached device model's next event (device ticks): sleeps stop there
     // so its pins change on time (the radio model sets it).
-    uint64_t wake_hint_tick = UINT64_MAX;
+    uint64_t wake_hint_tick() const { return wake_hint_tick_; }
+    void set_wake_hint_tick(uint64_t tick) {
+        wake_hint_tick_ = tick;
+        wake();
+    }
     unsigned boots() const { return boots_; }
+
+    // --- for a scheduler that skips sleeping nodes (Simulation) ---
+    // The first global cycle a quantum may end at for which the node must run: before it every
+    // run_until would take its fast path (asleep through the quantum: only the watchdog kick
+    // and the time step). 0: run it every quantum.
+    uint64_t must_run_from() const;
+    // Where the node writes 0 when something from outside may wake it (a pin, the radio
+    // model's next event, UART input).
+    void set_wake_flag(uint64_t* flag) { wake_flag_ = flag; }
+    void wake() {
+        if (wake_flag_) *wake_flag_ = 0;
+    }
+    // Brings a node skipped since its last run to the state its fast path would have left at
+    // `now` (a quantum boundary; `prev`: the one before it, where the last kick was).
+    void catch_up(uint64_t prev, uint64_t now);
 
 private:
     using App = app::NodeApp<board::Host>;
@@ -58,6 +80,9 @@ private:
     uint8_t first_reset_flags_;
     unsigned boots_ = 0;
     bool settled_ = false;   // the last run ended asleep, with nothing pending (run_until's fast path)
+    uint64_t wake_hint_tick_ = UINT64_MAX;
+    uint64_t last_target_ = 0;   // device tick the last run_until ran to
+    uint64_t* wake_flag_ = nullptr;
     std::deque<std::pair<uint64_t, std::string>> uart_input_;
     std::string no_reason_;
 };

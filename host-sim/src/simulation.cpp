@@ -49,6 +49,13 @@ Simulation::Simulation(const std::vector<NodeSetup>& setups, uint32_t quantum_us
         ids_.push_back(s.node_id);
     }
     partial_.resize(nodes_.size());
+    run_from_.assign(nodes_.size(), 0);
+    native_.assign(nodes_.size(), nullptr);
+    for (size_t i = 0; i < nodes_.size(); ++i)
+        if (auto* n = dynamic_cast<NativeNode*>(nodes_[i].get())) {
+            native_[i] = n;
+            n->set_wake_flag(&run_from_[i]);
+        }
     quantum_cycles_ = std::max<uint64_t>(1, uint64_t(frequency_) * quantum_us / 1000000);
 }
 
@@ -72,8 +79,20 @@ std::string Simulation::format_line(const LogLine& l) const {
 }
 
 void Simulation::step_quantum(uint64_t until) {
-    for (auto& n : nodes_) n->run_until(until);
+    // In node order, as ever: a node woken by an earlier one's doing in this quantum (a frame
+    // announced) runs in it.
+    for (size_t i = 0; i < nodes_.size(); ++i) {
+        if (run_from_[i] > until) continue;
+        if (NativeNode* n = native_[i]) {
+            n->catch_up(prev_, now_);
+            n->run_until(until);
+            run_from_[i] = n->must_run_from();
+        } else {
+            nodes_[i]->run_until(until);
+        }
+    }
     const uint64_t dt = until - now_;
+    prev_ = now_;
     now_ = until;
     if (on_quantum) on_quantum(double(now_) / frequency_, double(dt) / frequency_);
     emit_lines(false);
@@ -102,7 +121,14 @@ void Simulation::emit_lines(bool all) {
 void Simulation::run(double seconds) {
     const uint64_t end = uint64_t(seconds * frequency_);
     while (now_ < end) step_quantum(std::min(end, now_ + quantum_cycles_));
+    catch_up_sleepers();
     emit_lines(true);
+}
+
+// Between runs every node shows the time the simulation reached (global_cycle, sleep_cycles).
+void Simulation::catch_up_sleepers() {
+    for (NativeNode* n : native_)
+        if (n) n->catch_up(prev_, now_);
 }
 
 }  // namespace sim

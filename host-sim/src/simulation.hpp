@@ -15,6 +15,8 @@
 
 namespace sim {
 
+class NativeNode;
+
 struct LogLine {
     uint64_t cycle;     // global cycle of the line's first byte
     int node;           // index in the simulation
@@ -69,7 +71,15 @@ private:
         std::string text;
         uint64_t first_cycle = 0;
     };
+    void catch_up_sleepers();
+
     std::vector<std::unique_ptr<Node>> nodes_;
+    // Native nodes asleep through a quantum are not run for it (most of them most of the
+    // time): per node the first quantum end it must run for (NativeNode::must_run_from; 0:
+    // every quantum, which a wake-up from outside sets), and the native node itself.
+    std::vector<uint64_t> run_from_;
+    std::vector<NativeNode*> native_;
+    uint64_t prev_ = 0;   // the quantum boundary before now_
     std::vector<uint16_t> ids_;
     std::vector<Pending> partial_;
     std::vector<LogLine> ready_;

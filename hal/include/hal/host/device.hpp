@@ -39,6 +39,8 @@ public:
     // Moves simulated time forward; raises kEventAlarm when the deadline is
     // reached. Throws ResetRequest when the enabled watchdog expires.
     void advance_to(uint64_t t);
+    // Sets the time with none of that: for a scheduler that knows nothing falls due up to t.
+    void skip_to(uint64_t t) { now_ = t; }
     void set_alarm(uint32_t deadline);
     void cancel_alarm() { alarm_armed_ = false; }
     bool alarm_armed() const { return alarm_armed_; }
