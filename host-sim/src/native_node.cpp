@@ -86,6 +86,7 @@ void NativeNode::run_until(uint64_t target_global) {
         if (!device_.pending()) return;
     }
     settled_ = false;
+    ++runs_;
     for (;;) {
         try {
             deliver_uart_input();

@@ -124,7 +124,7 @@ void AlleyWorld::step(double dt) {
         response_dt_ = dt;
         response_ = 1.0 - std::exp(-dt / m.time_constant_s);
     }
-    if (!rest_.empty() && unchanged_since_rest()) return;
+    if (resting()) return;
     const double a = response_;
     bool at_rest = true;
     for (int i = 0; i < size(); ++i) {

@@ -62,6 +62,8 @@ public:
 
     // Advances the physics by dt seconds with each robot's current drive.
     void step(double dt);
+    // Every body at rest and nothing changed since: a step would change nothing.
+    bool resting() const { return !rest_.empty() && unchanged_since_rest(); }
 
     // The ranger's output (mV) for robot i: the nearest body ahead in the alley.
     uint16_t ir_millivolts(int i);

@@ -23,6 +23,8 @@ Drive WorldBinding::read_drive(const sim::Node& node) { return decode(node.motor
 
 void WorldBinding::attach(int robot_index, sim::Node& node) {
     Link l{robot_index, &node};
+    l.epoch = node.outputs_epoch();
+    if (l.epoch) l.epoch_read = *l.epoch - 1;   // read at the first tick
     // Noise-free, the ranger's voltage follows from the bodies, which move only in tick(): a
     // node that can computes it when its firmware converts ADC0 (5 samples per slot), the same
     // value as fed after the last tick, not for every robot at every tick. (With noise every
@@ -33,7 +35,19 @@ void WorldBinding::attach(int robot_index, sim::Node& node) {
 }
 
 void WorldBinding::tick(double dt) {
-    for (auto& l : links_) world_.robot(l.robot).drive = read_drive(*l.node);
+    bool drives_same = true;
+    for (auto& l : links_) {
+        if (l.epoch && *l.epoch == l.epoch_read) continue;   // its firmware has not run since
+        if (l.epoch) l.epoch_read = *l.epoch;
+        const Drive d = read_drive(*l.node);
+        Drive& now = world_.robot(l.robot).drive;
+        drives_same = drives_same && d.duty_left == now.duty_left && d.duty_right == now.duty_right &&
+                      d.dir_left == now.dir_left && d.dir_right == now.dir_right;
+        now = d;
+    }
+    // Nothing moves and nothing was changed: the step and the sensors below would change
+    // nothing (noise-free: no draws either). Most ticks of most alleys, most of the time.
+    if (drives_same && fed_ && world_.params().ir_noise_mv <= 0 && world_.resting()) return;
     world_.step(dt);
     // What the rangers see follows from every robot's position, place and drive direction
     // alone: with noise-free sensors and none of them changed since the last tick, the
@@ -60,6 +74,7 @@ void WorldBinding::tick(double dt) {
             l.last_bumper = bumper;
         }
     }
+    fed_ = true;
 }
 
 }  // namespace world

@@ -35,7 +35,10 @@ private:
         int last_mv = -1;
         int last_bumper = -1;
         bool ir_on_demand = false;   // the node reads ADC0 from the world when it converts
+        const uint64_t* epoch = nullptr;   // the node's outputs_epoch (nullptr: read every tick)
+        uint64_t epoch_read = 0;
     };
+    bool fed_ = false;   // every sensor fed once
     struct Seen {   // what the rangers' view depends on, per robot of the world
         double x_mm;
         Place place;
