@@ -103,7 +103,6 @@ bool Cc2420Model::osc_stable() const { return osc_on_ && now() >= osc_on_at_ + k
 
 bool Cc2420Model::rssi_valid() const { return fsm_ == Fsm::Rx && now() >= rx_on_at_ + kRssiValidUs * kUs; }
 
-bool Cc2420Model::listening(uint64_t t) const { return powered() && fsm_ == Fsm::Rx && t >= rx_on_at_; }
 
 uint8_t Cc2420Model::channel() const {
     const int freq = regs_[FSCTRL] & FSCTRL_FREQ_MASK;

@@ -64,7 +64,7 @@ public:
     }
     void post_air_event(uint64_t at_ns, int kind, uint64_t frame_id);   // kind: Medium::AirEvent
     uint8_t channel() const;
-    bool listening(uint64_t now) const;   // RX on and calibrated: can lock on a frame
+    bool listening(uint64_t now) const { return powered() && fsm_ == Fsm::Rx && now >= rx_on_at_; }   // RX on and calibrated: can lock on a frame
     double tx_power_dbm() const;
 
     // Inspection (tests, summary)

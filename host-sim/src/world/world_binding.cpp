@@ -1,5 +1,7 @@
 #include "world/world_binding.hpp"
 
+#include <algorithm>
+
 namespace world {
 
 namespace {
@@ -52,9 +54,13 @@ void WorldBinding::tick(double dt) {
     // What the rangers see follows from every robot's position, place and drive direction
     // alone: with noise-free sensors and none of them changed since the last tick, the
     // readings are the ones already fed (robots at rest: the comm window, between moves).
+    // (Only robots fed at each tick need it: native ones compute theirs when they sample.)
+    const bool all_on_demand =
+        std::all_of(links_.begin(), links_.end(), [](const Link& l) { return l.ir_on_demand; });
     bool still = world_.params().ir_noise_mv <= 0 && int(seen_.size()) == world_.size();
-    seen_.resize(size_t(world_.size()));
-    for (int i = 0; i < world_.size(); ++i) {
+    if (all_on_demand) seen_.clear();
+    else seen_.resize(size_t(world_.size()));
+    for (int i = 0; i < int(seen_.size()); ++i) {
         const Robot& r = world_.robot(i);
         const Seen now{r.x_mm, r.place, r.drive.dir_left, r.drive.dir_right};
         still = still && seen_[size_t(i)] == now;
