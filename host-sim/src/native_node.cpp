@@ -86,7 +86,7 @@ void NativeNode::run_until(uint64_t target_global) {
         if (!device_.pending()) return;
     }
     settled_ = false;
-    ++runs_;
+    if (outputs_flag_) *outputs_flag_ = true;
     for (;;) {
         try {
             deliver_uart_input();

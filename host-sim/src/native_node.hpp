@@ -36,7 +36,11 @@ public:
     uint64_t sleep_cycles() const override { return global_cycle() - boot_cycle_; }
     const char* kind() const override { return "native"; }
     MotorOutputs motor_outputs() const override;
-    const uint64_t* outputs_epoch() const override { return &runs_; }
+    bool flag_outputs(bool* flag) override {
+        outputs_flag_ = flag;
+        if (flag) *flag = true;
+        return true;
+    }
     void set_adc_millivolts(uint8_t channel, uint16_t mv) override { device_.adc_mv[channel & 7] = mv; }
     bool sample_adc_from(uint8_t channel, std::function<uint16_t()> source) override {
         device_.adc_source[channel & 7] = std::move(source);
@@ -84,7 +88,7 @@ private:
     uint64_t wake_hint_tick_ = UINT64_MAX;
     uint64_t last_target_ = 0;   // device tick the last run_until ran to
     uint64_t* wake_flag_ = nullptr;
-    uint64_t runs_ = 0;   // runs of the firmware (not the fast path): outputs_epoch
+    bool* outputs_flag_ = nullptr;   // set when the firmware runs (not the fast path): flag_outputs
     std::deque<std::pair<uint64_t, std::string>> uart_input_;
     std::string no_reason_;
 };

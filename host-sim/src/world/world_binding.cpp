@@ -25,8 +25,8 @@ Drive WorldBinding::read_drive(const sim::Node& node) { return decode(node.motor
 
 void WorldBinding::attach(int robot_index, sim::Node& node) {
     Link l{robot_index, &node};
-    l.epoch = node.outputs_epoch();
-    if (l.epoch) l.epoch_read = *l.epoch - 1;   // read at the first tick
+    ran_.push_back(true);
+    if (node.flag_outputs(&ran_.back())) l.ran = &ran_.back();
     // Noise-free, the ranger's voltage follows from the bodies, which move only in tick(): a
     // node that can computes it when its firmware converts ADC0 (5 samples per slot), the same
     // value as fed after the last tick, not for every robot at every tick. (With noise every
@@ -39,8 +39,10 @@ void WorldBinding::attach(int robot_index, sim::Node& node) {
 void WorldBinding::tick(double dt) {
     bool drives_same = true;
     for (auto& l : links_) {
-        if (l.epoch && *l.epoch == l.epoch_read) continue;   // its firmware has not run since
-        if (l.epoch) l.epoch_read = *l.epoch;
+        if (l.ran) {
+            if (!*l.ran) continue;   // its firmware has not run since
+            *l.ran = false;
+        }
         const Drive d = read_drive(*l.node);
         Drive& now = world_.robot(l.robot).drive;
         drives_same = drives_same && d.duty_left == now.duty_left && d.duty_right == now.duty_right &&

@@ -6,6 +6,7 @@
 // ground). The pin map is the robot board's (firmware/boards/robot/board.hpp).
 // Any sim::Node will do: a simavr robot's registers or a native robot's host
 // HAL device (sim::Node's robot I/O).
+#include <deque>
 #include <vector>
 
 #include "node.hpp"
@@ -35,9 +36,9 @@ private:
         int last_mv = -1;
         int last_bumper = -1;
         bool ir_on_demand = false;   // the node reads ADC0 from the world when it converts
-        const uint64_t* epoch = nullptr;   // the node's outputs_epoch (nullptr: read every tick)
-        uint64_t epoch_read = 0;
+        bool* ran = nullptr;   // set by the node when its firmware ran (nullptr: read every tick)
     };
+    std::deque<bool> ran_;   // the links' flags (a deque: they stay in place as links are added)
     bool fed_ = false;   // every sensor fed once
     struct Seen {   // what the rangers' view depends on, per robot of the world
         double x_mm;
