@@ -296,6 +296,7 @@ std::vector<AlleyRunResult> run_alleys(const std::vector<Scenario>& scenarios, c
         for (size_t i = 0; i < a.n_robots; ++i) a.binding->attach(a.world_index[i], simulation.base(a.first + i));
     }
     std::vector<uint64_t> radio_on_quanta(setups.size(), 0);
+    std::vector<uint64_t> listening_from(setups.size(), UINT64_MAX);   // per node, while it did not run
     uint64_t quanta = 0;
     simulation.on_quantum = [&](double now_s, double dt) {
         for (auto& a : alleys) {
@@ -304,7 +305,11 @@ std::vector<AlleyRunResult> run_alleys(const std::vector<Scenario>& scenarios, c
         }
         ++quanta;
         const uint64_t ns = uint64_t(now_s * 1e9);
-        for (size_t i = 0; i < setups.size(); ++i) radio_on_quanta[i] += radio.radio(i).listening(ns) ? 1 : 0;
+        for (size_t i = 0; i < setups.size(); ++i) {
+            // A radio's state changes only while its node runs.
+            if (simulation.ran_last_quantum(i)) listening_from[i] = radio.radio(i).listening_from();
+            radio_on_quanta[i] += ns >= listening_from[i] ? 1 : 0;
+        }
     };
 
     std::unique_ptr<std::ofstream> all;

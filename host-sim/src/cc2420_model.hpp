@@ -64,7 +64,9 @@ public:
     }
     void post_air_event(uint64_t at_ns, int kind, uint64_t frame_id);   // kind: Medium::AirEvent
     uint8_t channel() const;
-    bool listening(uint64_t now) const { return powered() && fsm_ == Fsm::Rx && now >= rx_on_at_; }   // RX on and calibrated: can lock on a frame
+    bool listening(uint64_t now) const { return now >= listening_from(); }   // RX on and calibrated: can lock on a frame
+    // While the state stays: listening from this time on (UINT64_MAX: not at all).
+    uint64_t listening_from() const { return powered() && fsm_ == Fsm::Rx ? rx_on_at_ : UINT64_MAX; }
     double tx_power_dbm() const;
 
     // Inspection (tests, summary)
