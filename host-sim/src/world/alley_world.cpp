@@ -182,6 +182,13 @@ void AlleyWorld::resolve_contacts() {
     // and is pushed back to touching; both bumpers close. The waiting bays lie
     // beside the track: queued robots touch only each other, never the robots
     // on the track (an escaping robot passes its opponents' bay).
+    // Most steps no two bodies are within a body length: one branch-free pass over the pairs
+    // tells, before the pass that acts on them.
+    double closest = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < size(); ++i)
+        for (int j = i + 1; j < size(); ++j)
+            closest = std::min(closest, std::fabs(robots_[size_t(i)].x_mm - robots_[size_t(j)].x_mm));
+    if (closest > p_.body_mm) return;   // every pair's overlap below is negative
     for (int i = 0; i < size(); ++i) {
         for (int j = i + 1; j < size(); ++j) {
             Robot& a = robots_[size_t(i)];
