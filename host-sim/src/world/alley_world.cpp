@@ -19,6 +19,11 @@ constexpr double kHeadOnTrackMm = 10.0;  // a queue head this far out of its bay
 
 AlleyWorld::AlleyWorld(const WorldParams& p) : p_(p), rng_(p.seed) {
     for (int d = 0; d < 256; ++d) speed_of_duty_[d] = steady_speed_mm_s(uint8_t(d));
+    for (Heading h : {Heading::West, Heading::East}) {
+        const double line = entrance_mm(h) - int(h) * p_.cell_mm / 2;  // the entrance
+        start_[h == Heading::East] = int(h) * line;
+        end_[h == Heading::East] = start_[h == Heading::East] + p_.cells * p_.cell_mm;
+    }
 }
 
 double AlleyWorld::entrance_mm(Heading h) const {
@@ -212,9 +217,7 @@ void AlleyWorld::update_queues() {
     for (int i = 0; i < size(); ++i) {
         Robot& r = robots_[size_t(i)];
         const double along = int(r.heading) * r.x_mm;                   // progress along the heading
-        const double line = entrance_mm(r.heading) - int(r.heading) * p_.cell_mm / 2;  // the entrance
-        const double start = int(r.heading) * line;
-        const double end = start + p_.cells * p_.cell_mm;
+        const double start = start_[r.heading == Heading::East], end = end_[r.heading == Heading::East];
         // Escaped once the centre is past the last cell's centre by most of a cell (a
         // calibrated move ends within millimetres of the exit line, on either side).
         if (r.place == Place::InAlley && along >= end - p_.cell_mm / 4) {

@@ -111,6 +111,7 @@ private:
     std::vector<Rest> rest_;   // empty: the last step did not end at rest
     bool unchanged_since_rest() const;
     double speed_of_duty_[256];   // steady_speed_mm_s per duty, for the parameters
+    double start_[2], end_[2];    // per heading (West, East): the entrance and exit lines along it (update_queues)
 };
 
 }  // namespace world
