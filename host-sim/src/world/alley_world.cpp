@@ -165,6 +165,7 @@ void AlleyWorld::step(double dt) {
         }
         rest_.push_back(Rest{r.drive, r.x_mm, r.place});
     }
+    rest_touched_ = touched_;
 }
 
 bool AlleyWorld::unchanged_since_rest() const {
@@ -190,9 +191,14 @@ void AlleyWorld::resolve_contacts() {
     // Most steps no two bodies are within a body length: one branch-free pass over the pairs
     // tells, before the pass that acts on them.
     double closest = std::numeric_limits<double>::infinity();
-    for (int i = 0; i < size(); ++i)
-        for (int j = i + 1; j < size(); ++j)
-            closest = std::min(closest, std::fabs(robots_[size_t(i)].x_mm - robots_[size_t(j)].x_mm));
+    if (size() <= 64) {
+        double x[64];
+        for (int i = 0; i < size(); ++i) x[i] = robots_[size_t(i)].x_mm;
+        for (int i = 0; i < size(); ++i)
+            for (int j = i + 1; j < size(); ++j) closest = std::min(closest, std::fabs(x[i] - x[j]));
+    } else {
+        closest = 0;
+    }
     if (closest > p_.body_mm) return;   // every pair's overlap below is negative
     for (int i = 0; i < size(); ++i) {
         for (int j = i + 1; j < size(); ++j) {

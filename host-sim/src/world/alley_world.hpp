@@ -63,7 +63,14 @@ public:
     // Advances the physics by dt seconds with each robot's current drive.
     void step(double dt);
     // Every body at rest and nothing changed since: a step would change nothing.
-    bool resting() const { return !rest_.empty() && unchanged_since_rest(); }
+    bool resting() const {
+        if (rest_.empty()) return false;
+        if (touched_ != rest_touched_) {
+            if (!unchanged_since_rest()) return false;
+            rest_touched_ = touched_;
+        }
+        return true;
+    }
 
     // The ranger's output (mV) for robot i: the nearest body ahead in the alley.
     uint16_t ir_millivolts(int i);
@@ -81,7 +88,11 @@ public:
     // Passed distance x as the contract has it (E: cell, W: L-1-cell; -(q+1) in the queue).
     int passed_distance(int i) const;
 
-    Robot& robot(int i) { return robots_[size_t(i)]; }
+    // (Counted: a world at rest looks whether anything changed only after one of these.)
+    Robot& robot(int i) {
+        ++touched_;
+        return robots_[size_t(i)];
+    }
     const Robot& robot(int i) const { return robots_[size_t(i)]; }
     int size() const { return int(robots_.size()); }
     const WorldParams& params() const { return p_; }
@@ -109,6 +120,8 @@ private:
         Place place;
     };
     std::vector<Rest> rest_;   // empty: the last step did not end at rest
+    uint64_t touched_ = 0;     // robot(i) calls for writing
+    mutable uint64_t rest_touched_ = 0;   // touched_ when rest_ was last seen unchanged
     bool unchanged_since_rest() const;
     double speed_of_duty_[256];   // steady_speed_mm_s per duty, for the parameters
     double start_[2], end_[2];    // per heading (West, East): the entrance and exit lines along it (update_queues)

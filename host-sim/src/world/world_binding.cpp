@@ -1,6 +1,7 @@
 #include "world/world_binding.hpp"
 
 #include <algorithm>
+#include <utility>
 
 namespace world {
 
@@ -44,11 +45,14 @@ void WorldBinding::tick(double dt) {
             *l.ran = false;
         }
         const Drive d = read_drive(*l.node);
-        Drive& now = world_.robot(l.robot).drive;
-        drives_same = drives_same && d.duty_left == now.duty_left && d.duty_right == now.duty_right &&
-                      d.dir_left == now.dir_left && d.dir_right == now.dir_right;
-        now = d;
+        const Drive& now = std::as_const(world_).robot(l.robot).drive;
+        if (d.duty_left == now.duty_left && d.duty_right == now.duty_right && d.dir_left == now.dir_left &&
+            d.dir_right == now.dir_right)
+            continue;
+        drives_same = false;
+        world_.robot(l.robot).drive = d;
     }
+    const AlleyWorld& world = world_;   // reads below (robot(i) for writing is counted)
     // Nothing moves and nothing was changed: the step and the sensors below would change
     // nothing (noise-free: no draws either). Most ticks of most alleys, most of the time.
     if (drives_same && fed_ && world_.params().ir_noise_mv <= 0 && world_.resting()) return;
@@ -63,7 +67,7 @@ void WorldBinding::tick(double dt) {
     if (all_on_demand) seen_.clear();
     else seen_.resize(size_t(world_.size()));
     for (int i = 0; i < int(seen_.size()); ++i) {
-        const Robot& r = world_.robot(i);
+        const Robot& r = world.robot(i);
         const Seen now{r.x_mm, r.place, r.drive.dir_left, r.drive.dir_right};
         still = still && seen_[size_t(i)] == now;
         seen_[size_t(i)] = now;
@@ -76,7 +80,7 @@ void WorldBinding::tick(double dt) {
                 l.last_mv = mv;
             }
         }
-        const int bumper = world_.robot(l.robot).bumper ? 1 : 0;
+        const int bumper = world.robot(l.robot).bumper ? 1 : 0;
         if (bumper != l.last_bumper) {
             l.node->drive_pin('D', 0, bumper == 0);  // the switch closes to ground
             l.last_bumper = bumper;
