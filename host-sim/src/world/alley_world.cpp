@@ -190,15 +190,23 @@ void AlleyWorld::resolve_contacts() {
     // on the track (an escaping robot passes its opponents' bay).
     // Most steps no two bodies are within a body length: one branch-free pass over the pairs
     // tells, before the pass that acts on them.
-    double closest = std::numeric_limits<double>::infinity();
-    if (size() <= 64) {
-        double x[64];
-        for (int i = 0; i < size(); ++i) x[i] = robots_[size_t(i)].x_mm;
-        for (int i = 0; i < size(); ++i)
-            for (int j = i + 1; j < size(); ++j) closest = std::min(closest, std::fabs(x[i] - x[j]));
-    } else {
-        closest = 0;
+    // The closest pair is next to each other in the order by position, which the bodies keep
+    // from step to step: an insertion sort of last step's order is a pass.
+    const int n = size();
+    if (int(by_x_.size()) != n) {
+        by_x_.resize(size_t(n));
+        for (int i = 0; i < n; ++i) by_x_[size_t(i)] = i;
     }
+    for (int k = 1; k < n; ++k) {
+        const int r = by_x_[size_t(k)];
+        const double x = robots_[size_t(r)].x_mm;
+        int m = k;
+        for (; m > 0 && robots_[size_t(by_x_[size_t(m - 1)])].x_mm > x; --m) by_x_[size_t(m)] = by_x_[size_t(m - 1)];
+        by_x_[size_t(m)] = r;
+    }
+    double closest = std::numeric_limits<double>::infinity();
+    for (int k = 1; k < n; ++k)
+        closest = std::min(closest, robots_[size_t(by_x_[size_t(k)])].x_mm - robots_[size_t(by_x_[size_t(k - 1)])].x_mm);
     if (closest > p_.body_mm) return;   // every pair's overlap below is negative
     for (int i = 0; i < size(); ++i) {
         for (int j = i + 1; j < size(); ++j) {

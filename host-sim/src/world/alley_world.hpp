@@ -124,6 +124,7 @@ private:
     mutable uint64_t rest_touched_ = 0;   // touched_ when rest_ was last seen unchanged
     bool unchanged_since_rest() const;
     double speed_of_duty_[256];   // steady_speed_mm_s per duty, for the parameters
+    std::vector<int> by_x_;       // robot indices by position at the last step (resolve_contacts)
     double start_[2], end_[2];    // per heading (West, East): the entrance and exit lines along it (update_queues)
 };
 
