@@ -86,7 +86,7 @@ void NativeNode::run_until(uint64_t target_global) {
         if (!device_.pending()) return;
     }
     settled_ = false;
-    if (outputs_flag_) *outputs_flag_ = true;
+    if (outputs_word_) *outputs_word_ |= outputs_bit_;
     for (;;) {
         try {
             deliver_uart_input();

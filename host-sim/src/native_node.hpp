@@ -36,9 +36,10 @@ public:
     uint64_t sleep_cycles() const override { return global_cycle() - boot_cycle_; }
     const char* kind() const override { return "native"; }
     MotorOutputs motor_outputs() const override;
-    bool flag_outputs(bool* flag) override {
-        outputs_flag_ = flag;
-        if (flag) *flag = true;
+    bool flag_outputs(uint64_t* word, uint64_t bit) override {
+        outputs_word_ = word;
+        outputs_bit_ = bit;
+        if (word) *word |= bit;
         return true;
     }
     void set_adc_millivolts(uint8_t channel, uint16_t mv) override { device_.adc_mv[channel & 7] = mv; }
@@ -88,7 +89,8 @@ private:
     uint64_t wake_hint_tick_ = UINT64_MAX;
     uint64_t last_target_ = 0;   // device tick the last run_until ran to
     uint64_t* wake_flag_ = nullptr;
-    bool* outputs_flag_ = nullptr;   // set when the firmware runs (not the fast path): flag_outputs
+    uint64_t* outputs_word_ = nullptr;   // flagged when the firmware runs (not the fast path): flag_outputs
+    uint64_t outputs_bit_ = 0;
     std::deque<std::pair<uint64_t, std::string>> uart_input_;
     std::string no_reason_;
 };

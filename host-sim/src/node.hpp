@@ -43,9 +43,9 @@ public:
         uint8_t portc = 0, ddrc = 0;
     };
     virtual MotorOutputs motor_outputs() const = 0;
-    // The node sets *flag whenever motor_outputs() may change (its firmware runs), for a reader
-    // that polls them; false: it cannot, read them every time.
-    virtual bool flag_outputs(bool* /*flag*/) { return false; }
+    // The node sets `bit` in *word whenever motor_outputs() may change (its firmware runs), for
+    // a reader that polls them; false: it cannot, read them every time.
+    virtual bool flag_outputs(uint64_t* /*word*/, uint64_t /*bit*/) { return false; }
     // The analogue input on ADCn, in millivolts (the IR ranger on ADC0). The
     // firmware reads it through the 10-bit converter against AVCC, as on the chip.
     virtual void set_adc_millivolts(uint8_t channel, uint16_t mv) = 0;

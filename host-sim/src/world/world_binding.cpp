@@ -26,8 +26,12 @@ Drive WorldBinding::read_drive(const sim::Node& node) { return decode(node.motor
 
 void WorldBinding::attach(int robot_index, sim::Node& node) {
     Link l{robot_index, &node};
-    ran_.push_back(true);
-    if (node.flag_outputs(&ran_.back())) l.ran = &ran_.back();
+    const size_t k = links_.size();
+    if (k / 64 >= ran_.size()) {
+        ran_.push_back(0);
+        unflagged_.push_back(0);
+    }
+    if (!node.flag_outputs(&ran_[k / 64], uint64_t(1) << (k % 64))) unflagged_[k / 64] |= uint64_t(1) << (k % 64);
     // Noise-free, the ranger's voltage follows from the bodies, which move only in tick(): a
     // node that can computes it when its firmware converts ADC0 (5 samples per slot), the same
     // value as fed after the last tick, not for every robot at every tick. (With noise every
@@ -39,11 +43,16 @@ void WorldBinding::attach(int robot_index, sim::Node& node) {
 
 void WorldBinding::tick(double dt) {
     bool drives_same = true;
-    for (auto& l : links_) {
-        if (l.ran) {
-            if (!*l.ran) continue;   // its firmware has not run since
-            *l.ran = false;
+    for (size_t k = 0; k < links_.size(); ++k) {
+        const uint64_t due = ran_[k / 64] | unflagged_[k / 64];
+        if (!due) {   // none of these 64 nodes ran since
+            k |= 63;
+            continue;
         }
+        const uint64_t bit = uint64_t(1) << (k % 64);
+        if (!(due & bit)) continue;   // its firmware has not run since
+        ran_[k / 64] &= ~bit;
+        const Link& l = links_[k];
         const Drive d = read_drive(*l.node);
         const Drive& now = std::as_const(world_).robot(l.robot).drive;
         if (d.duty_left == now.duty_left && d.duty_right == now.duty_right && d.dir_left == now.dir_left &&

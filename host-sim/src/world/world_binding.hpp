@@ -36,9 +36,11 @@ private:
         int last_mv = -1;
         int last_bumper = -1;
         bool ir_on_demand = false;   // the node reads ADC0 from the world when it converts
-        bool* ran = nullptr;   // set by the node when its firmware ran (nullptr: read every tick)
     };
-    std::deque<bool> ran_;   // the links' flags (a deque: they stay in place as links are added)
+    // Bit k % 64 of word k / 64: link k's node ran since its drive was read (a deque: the words
+    // stay in place as links are added).
+    std::deque<uint64_t> ran_;
+    std::deque<uint64_t> unflagged_;   // the same bits: nodes that cannot flag, read every tick
     bool fed_ = false;   // every sensor fed once
     struct Seen {   // what the rangers' view depends on, per robot of the world
         double x_mm;
