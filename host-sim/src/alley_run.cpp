@@ -295,21 +295,37 @@ std::vector<AlleyRunResult> run_alleys(const std::vector<Scenario>& scenarios, c
         a.positions = std::make_unique<PositionRecorder>(*a.world);
         for (size_t i = 0; i < a.n_robots; ++i) a.binding->attach(a.world_index[i], simulation.base(a.first + i));
     }
+    // Radio on: in how many quanta a node's radio listened at the quantum's end. Its state
+    // changes only while its node runs, so the quanta in between are counted when it runs
+    // again (or every few thousand quanta), from the quanta's times.
     std::vector<uint64_t> radio_on_quanta(setups.size(), 0);
-    std::vector<uint64_t> listening_from(setups.size(), UINT64_MAX);   // per node, while it did not run
-    uint64_t quanta = 0;
+    std::vector<uint64_t> listening_from(setups.size(), UINT64_MAX);   // per node, since counted_to
+    std::vector<uint64_t> counted_to(setups.size(), 0);                // quanta counted so far, per node
+    std::vector<uint64_t> quantum_ns;                                   // the ends of quanta first_quantum..
+    uint64_t quanta = 0, first_quantum = 0;
+    auto count_radio_on = [&](size_t i, uint64_t upto) {
+        const uint64_t from = counted_to[i];
+        const auto begin = quantum_ns.begin() + long(from - first_quantum), end = quantum_ns.begin() + long(upto - first_quantum);
+        radio_on_quanta[i] += uint64_t(end - std::lower_bound(begin, end, listening_from[i]));
+        counted_to[i] = upto;
+    };
+    auto count_all_radio_on = [&] {
+        for (size_t i = 0; i < setups.size(); ++i) count_radio_on(i, quanta);
+        quantum_ns.clear();
+        first_quantum = quanta;
+    };
     simulation.on_quantum = [&](double now_s, double dt) {
         for (auto& a : alleys) {
             a.binding->tick(dt);
             a.positions->on_quantum(now_s);
         }
-        ++quanta;
-        const uint64_t ns = uint64_t(now_s * 1e9);
-        for (size_t i = 0; i < setups.size(); ++i) {
-            // A radio's state changes only while its node runs.
-            if (simulation.ran_last_quantum(i)) listening_from[i] = radio.radio(i).listening_from();
-            radio_on_quanta[i] += ns >= listening_from[i] ? 1 : 0;
+        quantum_ns.push_back(uint64_t(now_s * 1e9));
+        for (size_t i : simulation.ran_last_quantum()) {
+            count_radio_on(i, quanta);   // the quanta before this one, in the state it had
+            listening_from[i] = radio.radio(i).listening_from();
         }
+        ++quanta;
+        if (quantum_ns.size() >= 8192) count_all_radio_on();
     };
 
     std::unique_ptr<std::ofstream> all;
@@ -365,6 +381,7 @@ std::vector<AlleyRunResult> run_alleys(const std::vector<Scenario>& scenarios, c
     }
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double cpu_s = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
+    count_all_radio_on();
     if (o.progress) std::fprintf(stderr, "\n");
     radio.flush();
 

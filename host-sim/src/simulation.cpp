@@ -50,7 +50,6 @@ Simulation::Simulation(const std::vector<NodeSetup>& setups, uint32_t quantum_us
     }
     partial_.resize(nodes_.size());
     run_from_.assign(nodes_.size(), 0);
-    last_run_.assign(nodes_.size(), UINT64_MAX);
     native_.assign(nodes_.size(), nullptr);
     for (size_t i = 0; i < nodes_.size(); ++i)
         if (auto* n = dynamic_cast<NativeNode*>(nodes_[i].get())) {
@@ -82,10 +81,10 @@ std::string Simulation::format_line(const LogLine& l) const {
 void Simulation::step_quantum(uint64_t until) {
     // In node order, as ever: a node woken by an earlier one's doing in this quantum (a frame
     // announced) runs in it.
-    ++quanta_;
+    ran_.clear();
     for (size_t i = 0; i < nodes_.size(); ++i) {
         if (run_from_[i] > until) continue;
-        last_run_[i] = quanta_;
+        ran_.push_back(i);
         if (NativeNode* n = native_[i]) {
             n->catch_up(prev_, now_);
             n->run_until(until);

@@ -55,9 +55,9 @@ public:
     // the quantum's length: the physics tick of the world model.
     std::function<void(double now_s, double dt_s)> on_quantum;
 
-    // Whether node i ran in the last quantum (a native node asleep through it did not: its
-    // state, its radio's included, stayed as it was).
-    bool ran_last_quantum(size_t i) const { return last_run_[i] == quanta_; }
+    // The nodes that ran in the last quantum, in order (a native node asleep through it did
+    // not: its state, its radio's included, stayed as it was).
+    const std::vector<size_t>& ran_last_quantum() const { return ran_; }
 
     // A simavr node (throws SimError for a native one).
     AvrNode& node(size_t i);
@@ -84,8 +84,7 @@ private:
     std::vector<uint64_t> run_from_;
     std::vector<NativeNode*> native_;
     uint64_t prev_ = 0;   // the quantum boundary before now_
-    std::vector<uint64_t> last_run_;   // per node: the quantum (count) it last ran in
-    uint64_t quanta_ = 0;
+    std::vector<size_t> ran_;   // the nodes run in the last quantum
     std::vector<uint16_t> ids_;
     std::vector<Pending> partial_;
     std::vector<LogLine> ready_;
