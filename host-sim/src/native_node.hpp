@@ -65,9 +65,13 @@ public:
     uint64_t must_run_from() const;
     // Where the node writes 0 when something from outside may wake it (a pin, the radio
     // model's next event, UART input).
-    void set_wake_flag(uint64_t* flag) { wake_flag_ = flag; }
+    void set_wake_flag(uint64_t* flag, uint64_t* any = nullptr) {
+        wake_flag_ = flag;
+        wake_any_ = any;
+    }
     void wake() {
         if (wake_flag_) *wake_flag_ = 0;
+        if (wake_any_) *wake_any_ = 0;
     }
     // Brings a node skipped since its last run to the state its fast path would have left at
     // `now` (a quantum boundary; `prev`: the one before it, where the last kick was).
@@ -89,6 +93,7 @@ private:
     uint64_t wake_hint_tick_ = UINT64_MAX;
     uint64_t last_target_ = 0;   // device tick the last run_until ran to
     uint64_t* wake_flag_ = nullptr;
+    uint64_t* wake_any_ = nullptr;   // the scheduler's earliest must_run_from over its nodes
     uint64_t* outputs_word_ = nullptr;   // flagged when the firmware runs (not the fast path): flag_outputs
     uint64_t outputs_bit_ = 0;
     std::deque<std::pair<uint64_t, std::string>> uart_input_;

@@ -54,7 +54,7 @@ Simulation::Simulation(const std::vector<NodeSetup>& setups, uint32_t quantum_us
     for (size_t i = 0; i < nodes_.size(); ++i)
         if (auto* n = dynamic_cast<NativeNode*>(nodes_[i].get())) {
             native_[i] = n;
-            n->set_wake_flag(&run_from_[i]);
+            n->set_wake_flag(&run_from_[i], &earliest_);
         }
     quantum_cycles_ = std::max<uint64_t>(1, uint64_t(frequency_) * quantum_us / 1000000);
 }
@@ -82,16 +82,23 @@ void Simulation::step_quantum(uint64_t until) {
     // In node order, as ever: a node woken by an earlier one's doing in this quantum (a frame
     // announced) runs in it.
     ran_.clear();
-    for (size_t i = 0; i < nodes_.size(); ++i) {
-        if (run_from_[i] > until) continue;
-        ran_.push_back(i);
-        if (NativeNode* n = native_[i]) {
-            n->catch_up(prev_, now_);
-            n->run_until(until);
-            run_from_[i] = n->must_run_from();
-        } else {
-            nodes_[i]->run_until(until);
+    if (earliest_ <= until) {   // else every node sleeps through this quantum
+        earliest_ = UINT64_MAX;
+        uint64_t earliest = UINT64_MAX;
+        for (size_t i = 0; i < nodes_.size(); ++i) {
+            if (run_from_[i] <= until) {
+                ran_.push_back(i);
+                if (NativeNode* n = native_[i]) {
+                    n->catch_up(prev_, now_);
+                    n->run_until(until);
+                    run_from_[i] = n->must_run_from();
+                } else {
+                    nodes_[i]->run_until(until);
+                }
+            }
+            earliest = std::min(earliest, run_from_[i]);
         }
+        earliest_ = std::min(earliest_, earliest);   // (a node woken after its turn set 0)
     }
     const uint64_t dt = until - now_;
     prev_ = now_;

@@ -85,6 +85,7 @@ private:
     std::vector<NativeNode*> native_;
     uint64_t prev_ = 0;   // the quantum boundary before now_
     std::vector<size_t> ran_;   // the nodes run in the last quantum
+    uint64_t earliest_ = 0;     // no node of run_from_ is due before (a wake-up sets 0)
     std::vector<uint16_t> ids_;
     std::vector<Pending> partial_;
     std::vector<LogLine> ready_;
