@@ -130,6 +130,7 @@ void AlleyWorld::step(double dt) {
         response_ = 1.0 - std::exp(-dt / m.time_constant_s);
     }
     if (resting()) return;
+    contact_ = false;
     const double a = response_;
     bool at_rest = true;
     for (int i = 0; i < size(); ++i) {
@@ -223,6 +224,7 @@ void AlleyWorld::resolve_contacts() {
             if (!a.bumper) ++a.contacts;
             if (!b.bumper) ++b.contacts;
             a.bumper = b.bumper = true;
+            contact_ = true;
         }
     }
 }

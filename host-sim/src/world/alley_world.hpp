@@ -63,6 +63,8 @@ public:
     // Advances the physics by dt seconds with each robot's current drive.
     void step(double dt);
     // Every body at rest and nothing changed since: a step would change nothing.
+    // Whether the last step closed any bumper.
+    bool contact() const { return contact_; }
     bool resting() const {
         if (rest_.empty()) return false;
         if (touched_ != rest_touched_) {
@@ -121,6 +123,7 @@ private:
     };
     std::vector<Rest> rest_;   // empty: the last step did not end at rest
     uint64_t touched_ = 0;     // robot(i) calls for writing
+    bool contact_ = false;
     mutable uint64_t rest_touched_ = 0;   // touched_ when rest_ was last seen unchanged
     bool unchanged_since_rest() const;
     double speed_of_duty_[256];   // steady_speed_mm_s per duty, for the parameters

@@ -1,6 +1,5 @@
 #include "world/world_binding.hpp"
 
-#include <algorithm>
 #include <utility>
 
 namespace world {
@@ -38,6 +37,7 @@ void WorldBinding::attach(int robot_index, sim::Node& node) {
     // tick draws, as before.)
     if (world_.params().ir_noise_mv <= 0)
         l.ir_on_demand = node.sample_adc_from(0, [this, robot_index] { return world_.ir_millivolts(robot_index); });
+    on_demand_ += l.ir_on_demand ? 1 : 0;
     links_.push_back(l);
 }
 
@@ -66,12 +66,12 @@ void WorldBinding::tick(double dt) {
     // nothing (noise-free: no draws either). Most ticks of most alleys, most of the time.
     if (drives_same && fed_ && world_.params().ir_noise_mv <= 0 && world_.resting()) return;
     world_.step(dt);
+    const bool all_on_demand = on_demand_ == links_.size();
+    if (all_on_demand && bumpers_open_ && !world_.contact()) return;   // nothing to feed
     // What the rangers see follows from every robot's position, place and drive direction
     // alone: with noise-free sensors and none of them changed since the last tick, the
     // readings are the ones already fed (robots at rest: the comm window, between moves).
     // (Only robots fed at each tick need it: native ones compute theirs when they sample.)
-    const bool all_on_demand =
-        std::all_of(links_.begin(), links_.end(), [](const Link& l) { return l.ir_on_demand; });
     bool still = world_.params().ir_noise_mv <= 0 && int(seen_.size()) == world_.size();
     if (all_on_demand) seen_.clear();
     else seen_.resize(size_t(world_.size()));
@@ -81,6 +81,7 @@ void WorldBinding::tick(double dt) {
         still = still && seen_[size_t(i)] == now;
         seen_[size_t(i)] = now;
     }
+    bumpers_open_ = true;
     for (auto& l : links_) {
         if (!l.ir_on_demand && !(still && l.last_mv >= 0)) {
             const int mv = world_.ir_millivolts(l.robot);
@@ -94,6 +95,7 @@ void WorldBinding::tick(double dt) {
             l.node->drive_pin('D', 0, bumper == 0);  // the switch closes to ground
             l.last_bumper = bumper;
         }
+        bumpers_open_ = bumpers_open_ && bumper == 0;
     }
     fed_ = true;
 }

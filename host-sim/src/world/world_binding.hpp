@@ -42,6 +42,8 @@ private:
     std::deque<uint64_t> ran_;
     std::deque<uint64_t> unflagged_;   // the same bits: nodes that cannot flag, read every tick
     bool fed_ = false;   // every sensor fed once
+    size_t on_demand_ = 0;        // links whose ranger is sampled on demand
+    bool bumpers_open_ = false;   // every bumper last fed open
     struct Seen {   // what the rangers' view depends on, per robot of the world
         double x_mm;
         Place place;
