@@ -9,6 +9,8 @@
 #include "core/node_config.hpp"
 #include "native_node.hpp"
 #include "simulation.hpp"
+#include "world/alley_world.hpp"
+#include "world/world_binding.hpp"
 
 namespace {
 
@@ -103,4 +105,43 @@ TEST(NativeNodes, ACorruptBlockGivesTheSafeDefaultToo) {
 TEST(NativeNodes, UnknownRunnerIsAClearError) {
     auto n = robot(1, "qemu");
     EXPECT_THROW(sim::Simulation({n}, 1000), sim::SimError);
+}
+
+TEST(NativeNodes, SkippedWhileAsleepTheyKeepTheTimelineAndWakeForInput) {
+    // A native node asleep through a quantum is not run for it; between runs it still shows the
+    // time reached, and UART input given later wakes it on time (not at its next timer).
+    sim::Simulation s({robot(1, "native")}, 160);
+    std::vector<sim::LogLine> lines;
+    s.on_line = [&](const sim::LogLine& l) { lines.push_back(l); };
+    s.run(1.3);
+    auto& n = s.base(0);
+    const uint64_t reached = uint64_t(1.3 * kHz);
+    EXPECT_LE(n.global_cycle(), reached);
+    EXPECT_GT(n.global_cycle() + sim::NativeNode::kCyclesPerTick, reached);
+    n.inject_uart(uint64_t(1.5 * kHz), "reboot\n");
+    s.run(2.0);
+    const sim::LogLine* rebooting = nullptr;
+    for (const auto& l : lines)
+        if (l.text == "rebooting") rebooting = &l;
+    ASSERT_NE(rebooting, nullptr);
+    EXPECT_NEAR(rebooting->cycle / kHz, 1.5, 0.001);
+}
+
+TEST(NativeNodes, TheirRangerIsReadFromTheWorldWhenTheFirmwareSamples) {
+    // Noise-free, a native robot's ADC0 follows the bodies without a binding tick in between.
+    sim::Simulation s({robot(1, "native")}, 160);
+    world::AlleyWorld w(world::WorldParams{});
+    const int me = w.add_robot(1, world::Heading::East), other = w.add_robot(2, world::Heading::West);
+    w.robot(me).place = w.robot(other).place = world::Place::InAlley;
+    w.robot(me).x_mm = 2 * 450 + 225;
+    w.robot(other).x_mm = 9 * 450 + 225;   // out of the ranger's reach
+    world::WorldBinding binding(w);
+    binding.attach(me, s.base(0));
+    auto& device = dynamic_cast<sim::NativeNode&>(s.base(0)).device();
+    const uint16_t far = device.adc_input(0);
+    EXPECT_EQ(far, w.ir_millivolts(me));
+    w.robot(other).x_mm = w.robot(me).x_mm + 300 + 200;   // 20 cm ahead
+    const uint16_t near = device.adc_input(0);
+    EXPECT_EQ(near, w.ir_millivolts(me));
+    EXPECT_GT(near, far + 500);
 }

@@ -168,3 +168,43 @@ TEST(AlleyWorld, AQueueHeadStoppedJustOutOfItsBayIsMetByARobotBackingOut) {
     EXPECT_TRUE(touched);
     EXPECT_GT(w.robot(leaving).x_mm - w.robot(head).x_mm, 299.0);
 }
+
+TEST(AlleyWorld, AWorldAtRestStillSeesWhatIsChangedFromOutside) {
+    // A step from the state the last one left at rest is skipped; a robot moved by hand since
+    // (robot(i) for writing) must be stepped again: here into its neighbour, so both bumpers close.
+    AlleyWorld w(WorldParams{});
+    const int a = w.add_robot(1, Heading::East), b = w.add_robot(2, Heading::West);
+    w.robot(a).place = w.robot(b).place = Place::InAlley;
+    w.robot(a).x_mm = 5 * 450 + 225;
+    w.robot(b).x_mm = 9 * 450 + 225;
+    for (int k = 0; k < 10; ++k) w.step(kDt);
+    ASSERT_TRUE(w.resting());
+    EXPECT_FALSE(w.robot(a).bumper);
+    w.robot(b).x_mm = w.robot(a).x_mm + 200;   // overlapping by 100 mm
+    EXPECT_FALSE(w.resting());
+    w.step(kDt);
+    EXPECT_TRUE(w.robot(a).bumper);
+    EXPECT_TRUE(w.robot(b).bumper);
+    EXPECT_NEAR(w.robot(b).x_mm - w.robot(a).x_mm, 300, 1e-6);
+}
+
+TEST(AlleyWorld, ACoastingRobotComesToRestWhereItsRunOutEnds) {
+    // Below 1e-3 mm/s a coasting side stops and the rest of its exponential run-out is added at
+    // once: the body ends where stepping on for ever would take it, within a micrometre.
+    AlleyWorld w(WorldParams{});
+    const int a = w.add_robot(1, Heading::East);
+    w.robot(a).place = Place::InAlley;
+    w.robot(a).x_mm = 2 * 450 + 225;
+    w.robot(a).speed_left = w.robot(a).speed_right = 300.0;   // coasting: no drive
+    const double tau = WorldParams{}.motor.time_constant_s;
+    const double ahead = w.robot(a).x_mm + 300.0 * tau;   // the run-out of v e^(-t/tau)
+    int steps = 0;
+    while (!w.resting() && steps < 100000) {
+        w.step(kDt);
+        ++steps;
+    }
+    ASSERT_TRUE(w.resting());
+    EXPECT_EQ(w.robot(a).speed_left, 0.0);
+    // The discrete steps' run-out, sum of v (1-a)^n dt, differs from v tau by under 1 %.
+    EXPECT_NEAR(w.robot(a).x_mm, ahead, 0.01 * 300.0 * tau);
+}
