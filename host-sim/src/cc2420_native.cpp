@@ -31,8 +31,13 @@ NativeCc2420::NativeCc2420(NativeNode& node) : node_(node) {
 }
 
 uint64_t NativeCc2420::now_ns() const {
-    const unsigned __int128 c = node_.global_cycle();
-    return uint64_t(c * 1000000000u / kHz);
+    // Asked many times at one instant (the native code takes no simulated time).
+    const uint64_t cycle = node_.global_cycle();
+    if (cycle != ns_cycle_) {
+        ns_cycle_ = cycle;
+        ns_ = uint64_t((unsigned __int128)cycle * 1000000000u / kHz);
+    }
+    return ns_;
 }
 
 void NativeCc2420::on_time() {

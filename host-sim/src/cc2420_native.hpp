@@ -29,6 +29,7 @@ private:
     NativeNode& node_;
     std::unique_ptr<Cc2420Model> model_;
     uint64_t wake_ns_ = UINT64_MAX;
+    mutable uint64_t ns_cycle_ = UINT64_MAX, ns_ = 0;   // now_ns() for the node's last cycle asked
 };
 
 }  // namespace sim

@@ -129,17 +129,8 @@ void Medium::truncate(uint64_t frame, uint64_t now) {
 double Medium::energy_dbm(int node, uint64_t t, uint64_t* steady_until) const {
     const uint8_t ch = nodes_[size_t(node)].radio->channel();
     double total = mw(p_.noise_dbm);
-    // Newest first (ids follow the announcements): frames are announced at most a quantum and
-    // a native node's busy-wait (~1 ms) out of time order and last at most 4.3 ms, so once a
-    // frame ended 10 ms before t no older one can be on air. The radio asks this at every
-    // pin update; with many nodes the frames of the last 20 ms are many.
-    constexpr uint64_t kOlderAllOverNs = 10000000;
-    auto it = frames_.end();
-    while (it != frames_.begin()) {
-        auto prev = std::prev(it);
-        if (prev->second.end + kOlderAllOverNs < t) break;
-        it = prev;
-    }
+    // (The radio asks this at pin updates; with many nodes the frames of the last second are many.)
+    auto it = on_air_from(t);
     // The sum changes only where a frame of the channel starts or ends (the frames skipped
     // above ended long before t).
     uint64_t until = UINT64_MAX;
@@ -157,10 +148,26 @@ double Medium::energy_dbm(int node, uint64_t t, uint64_t* steady_until) const {
     return dbm(total);
 }
 
+// The first frame that can be on air at t or later: frames are announced at most a quantum
+// and a native node's busy-wait (~1 ms) out of time order and last at most 4.3 ms, so once
+// one (newest first) ended 10 ms before t, no older one reaches t.
+std::map<uint64_t, Medium::Frame>::const_iterator Medium::on_air_from(uint64_t t) const {
+    constexpr uint64_t kOlderAllOverNs = 10000000;
+    auto it = frames_.end();
+    while (it != frames_.begin()) {
+        auto prev = std::prev(it);
+        if (prev->second.end + kOlderAllOverNs < t) break;
+        it = prev;
+    }
+    return it;
+}
+
 double Medium::interference_mw(uint64_t frame, int node) const {
     const Frame& f = frames_.at(frame);
     double sum = 0;
-    for (const auto& [id, g] : frames_) {
+    for (auto it = on_air_from(f.start); it != frames_.end(); ++it) {   // summed in id order, as over the whole map
+        const uint64_t id = it->first;
+        const Frame& g = it->second;
         if (id == frame || g.src == node || g.channel != f.channel) continue;
         if (g.end <= f.start || g.start >= f.end) continue;
         sum += mw(rx_power_dbm(g.src, node, g.tx_dbm));
@@ -192,9 +199,10 @@ bool Medium::try_lock(uint64_t frame, int node, uint64_t t) {
     }
     // SINR at the SFD against whatever else is on air now.
     double others = mw(p_.noise_dbm);
-    for (const auto& [id, g] : frames_)
-        if (id != frame && g.src != node && g.channel == f.channel && t >= g.start && t < g.end)
-            others += mw(rx_power_dbm(g.src, node, g.tx_dbm));
+    for (auto g = on_air_from(t); g != frames_.end(); ++g)
+        if (g->first != frame && g->second.src != node && g->second.channel == f.channel && t >= g->second.start &&
+            t < g->second.end)
+            others += mw(rx_power_dbm(g->second.src, node, g->second.tx_dbm));
     if (p - dbm(others) < p_.capture_db) {
         ++n.counters.collisions;
         return false;

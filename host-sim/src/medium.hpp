@@ -124,6 +124,7 @@ private:
     void post(uint64_t id, Frame& f, int node, uint64_t after_ns);
     double draw(uint64_t frame, int node, uint64_t salt) const;
     double interference_mw(uint64_t frame, int node) const;
+    std::map<uint64_t, Frame>::const_iterator on_air_from(uint64_t t) const;
     double link_loss(int from, int to) const;
 
     MediumParams p_;
