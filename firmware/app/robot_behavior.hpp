@@ -18,13 +18,16 @@
 // when the ranger reads closer than kSafetyStopMm. The gap closed so far is compared with
 // the robot's own dead-reckoned travel: an object coming towards it closes the gap faster
 // (a collision: a swap, or two movers into one cell); one standing still does not (a
-// blocked move, no cost). The bumper (INT0) at any time in the movement phase is a collision:
+// blocked move, no cost). A bumper (front INT0, rear INT1) at any time in the movement phase is a collision:
 // during a move; while standing (it comes from behind: a forward mover is stopped by its
 // ranger first); and while stopped or returning after a ranger stop (a robot backing into
 // this one, which has no rear ranger: the contract's swap). Own travel is dead-reckoned from
 // the drive (drivers/dead_reckoning.hpp, signed), and the way back drives until the
 // displacement, coast included, is zero: the robot ends in its cell also when a bump cut its
 // travel, its coast or its way back short (hit on the way back, it stops, then goes on).
+// Collisions are counted per end of the body: hit at both ends in one slot (backing into a
+// mate that comes forward while the mate in front backs into it), it was in two collisions,
+// as the contract counts them; an IR-detected collision is at the front.
 //
 // Queues (the contract's x = -(q+1) outside the entrance, only the head acts): with more
 // than one robot in a group, every robot broadcasts its state and decision at every level
@@ -69,6 +72,9 @@ public:
     static constexpr uint16_t kWatchMs = 500;
     static constexpr uint8_t kStillMm = 1;   // a mate still ramping up backs slowly
     static constexpr uint16_t kStandMs = 2500;
+    static constexpr uint8_t kClosingMarginMm = 2;   // the rounding of closed and own travel
+    // Beyond a swap (~30 mm to the stop) and two movers into one cell (~240 mm each).
+    static constexpr uint16_t kFreeAheadMm = 320;
     // Each robot's turn on air: room for its state and its decision back to back (two ~1.5 ms
     // frames with CSMA); 5 ms let a queued robot's decision collide with the next robot's state.
     static constexpr uint16_t kSendSpacingMs = 10;
@@ -93,6 +99,8 @@ public:
         ranger_.init();
         Board::Bumper::make_input(true);
         Board::BumperIrq::enable_falling();
+        Board::BumperRear::make_input(true);
+        Board::BumperRearIrq::enable_falling();
         uint8_t raw[core::kExperimentSize];
         Board::Eeprom::read(core::kExperimentAddress, raw, core::kExperimentSize);
         const core::ExperimentStatus st = core::decode_experiment(raw, exp_);
@@ -175,6 +183,8 @@ public:
         if (phase_ == Phase::Deciding) try_decide(now, true);
         if (phase_ != Phase::Decided) return;
         result_ = Result::Ok;
+        hit_ = 0;
+        occupant_back_ = false;
         moved_ = false;
         move_dir_ = acting_ ? int8_t(action_) : int8_t(0);
         queue_move_ = false;
@@ -199,14 +209,36 @@ public:
         phase_ = Phase::Moving;
     }
 
-    void on_bumper(uint32_t now) {
+    // `ends`: hal::kEventBumper (front) and/or hal::kEventBumperRear.
+    void on_bumper(uint32_t now, uint8_t ends) {
         if (!configured_ || escaped_) return;
+        if (phase_ == Phase::Standing && moved_) {
+            // Its move done, hit at the end it moved towards: that cell's occupant came back (its
+            // own move failed), so this one failed too: a collision, back to the start cell. Hit at
+            // the other end: a mate following it, no cost.
+            if (!(ends & travel_end())) return;
+            moved_ = false;
+            phase_ = Phase::Moving;
+        }
+        // The hits that are the contract's collisions. Going forward or waiting, a hit from behind
+        // is a follower, blocked at no cost; stopped after most of a cell, a hit at the front is
+        // that cell's occupant coming back (its own move failed): this move is blocked, no cost.
+        uint8_t cost = uint8_t(ends & (hal::kEventBumper | hal::kEventBumperRear));
+        if (move_dir_ >= 0) cost &= hal::kEventBumper;
+        if (occupant_back_) cost &= uint8_t(~travel_end());
         if (phase_ == Phase::Moving) {
-            ++bumps_;
+            if (!cost) {   // pushed from behind: it drives on
+                track(now);
+                odo_.stop_dead();
+                return;
+            }
+            hit_ |= cost;
             stop_and_return(now, Result::Collision, true);
         } else if (phase_ == Phase::Standing || phase_ == Phase::Settling || phase_ == Phase::Returning) {
-            if (result_ != Result::Collision) ++bumps_;
-            result_ = Result::Collision;   // hit while waiting, or by the robot it stopped for
+            if (cost) {
+                hit_ |= cost;
+                result_ = Result::Collision;   // hit while waiting, or by the robot it stopped for
+            }
             if (phase_ == Phase::Standing) return;
             track(now);
             odo_.stop_dead();
@@ -215,12 +247,15 @@ public:
                 arm(kDueWork, now + ticks_ms(kPauseMs));
             }
             if (phase_ == Phase::Returning) {
+                // Hit from behind on the way back (a mate returning the same way, faster): the
+                // contact stopped it; it drives on, and the other one waits.
+                if (!(ends & leading_end())) return;
                 if (++return_bumps_ >= kMaxReturnBumps) {
                     end_return(now);
                     return;
                 }
                 // Hit on the way back: stop, let the other robot clear, then go on.
-                move_.abort(now);
+                cut_drive();
                 disarm(kDueMove);
                 disarm(kDuePoll);
                 phase_ = Phase::Settling;
@@ -281,14 +316,16 @@ private:
     enum : uint8_t { kDueWork = 0, kDuePoll, kDueMove, kDueSend, kDueCount };
     enum : uint8_t { kSendState = 1, kSendDecision = 2 };
 
+    // All zero until heard (boot() clears them; on_state() sets every field). No default
+    // member values: with them avr-g++ keeps a 350 B initial image of peers_ in .data.
     struct Peer {
-        bool heard = false;
-        bool escaped = false;
-        int16_t x = 0;
-        uint16_t t_e = 0;
-        game::VehicleType type = game::VehicleType::kSR;
-        int8_t decision = net::kUndecided;
-        uint16_t slot = 0;
+        bool heard;
+        bool escaped;
+        int16_t x;
+        uint16_t t_e;
+        game::VehicleType type;
+        int8_t decision;
+        uint16_t slot;
     };
 
     static game::Policy policy_of(core::InfoLevel l) {
@@ -318,18 +355,25 @@ private:
         return true;
     }
     // The queue shift this slot for a queued robot: +1 follow the head in, -1 back up, 0 stay.
+    // Close-up: a robot that missed its head's move in (a lost frame) finds the place ahead of it
+    // empty once it has heard every mate of the slot, and moves up then (never with an ideal radio).
     int8_t queue_shift() const {
-        bool head_in = false, mate_back = false;
+        bool head_in = false, mate_back = false, ahead_taken = false, all_heard = true;
         for (uint8_t i = 0; i < n_; ++i) {
-            if (group_of(i) != group_) continue;
+            if (group_of(i) != group_ || i == self_ || peers_[i].escaped) continue;
             int16_t x;
             int8_t dec;
-            if (!member(i, x, dec)) continue;
+            if (!member(i, x, dec)) {
+                all_heard = false;
+                continue;
+            }
             if (x == -1 && dec == game::kForward) head_in = true;
             if (x == 0 && dec == game::kBack) mate_back = true;
+            if (x == x_ + 1) ahead_taken = true;
         }
         if (head_in) return x_ < -1 ? int8_t(1) : int8_t(0);
-        return mate_back ? int8_t(-1) : int8_t(0);
+        if (mate_back) return int8_t(-1);
+        return x_ < -1 && all_heard && !ahead_taken ? int8_t(1) : int8_t(0);
     }
     game::Group group_of(uint8_t i) const { return i < exp_.n_east ? game::Group::kEast : game::Group::kWest; }
     // Cell in the contract's numbering, virtual cells included (-1 / L for a queue head).
@@ -353,6 +397,12 @@ private:
         } else if (phase_ == Phase::Deciding) {
             try_decide(now, int32_t(now - (window_start_ + ticks_ms(kDecideDeadlineMs))) >= 0);
         } else if (phase_ == Phase::Settling) {
+            // Hit at the leading end on the way back: wait while that bumper is still pressed
+            // (going on would push the mate it hit off its cell).
+            if (leading_pressed()) {
+                arm(kDueWork, now + ticks_ms(kPauseMs));
+                return;
+            }
             // Drive back until the displacement, coast included, is zero.
             disarm(kDuePoll);
             track(now);
@@ -364,22 +414,54 @@ private:
         } else if (phase_ == Phase::Standing) {
             finish(now);
         } else if (phase_ == Phase::Returning) {
-            track(now);
             end_return(now);   // the cut-off point computed at the last poll
         }
     }
 
     // Cuts the drive on the way back; the coast covers the rest.
+    // Then it stands, accounted near the phase's end like a robot that waits: a blocked robot
+    // can still be hit by the mate it stopped for backing into it (the contract's swap), and so
+    // can one whose move is done (on_bumper).
     void end_return(uint32_t now) {
-        move_.abort(now);
+        cut_drive();
         disarm(kDueMove);
         disarm(kDuePoll);
-        disarm(kDueWork);
-        finish(now);
+        stand(now);
     }
 
-    // Integrates own travel up to `now` with the drive applied so far: call before any drive change.
+    void stand(uint32_t now) {
+        const uint32_t stand_end = window_start_ + kSecond + ticks_ms(kStandMs);
+        if (int32_t(stand_end - now) > 0) {
+            phase_ = Phase::Standing;
+            arm(kDueWork, stand_end);
+        } else {
+            disarm(kDueWork);
+            finish(now);
+        }
+    }
+
+    // The end of the body the move goes towards (hal::kEventBumper: front), and the one the
+    // way back leads with.
+    uint8_t travel_end() const { return dir_ == drivers::Direction::Forward ? hal::kEventBumper : hal::kEventBumperRear; }
+    uint8_t leading_end() const { return uint8_t(travel_end() ^ (hal::kEventBumper | hal::kEventBumperRear)); }
+    // The bumper at the leading end is pressed (the switches close to ground).
+    bool leading_pressed() const {
+        return leading_end() == hal::kEventBumperRear ? !Board::BumperRear::read() : !Board::Bumper::read();
+    }
+
+    // Integrates own travel up to `now` with the drive applied so far.
     void track(uint32_t now) { odo_.advance(now, motors_.duty(), int8_t(motors_.direction())); }
+
+    // Cuts the drive at once, then integrates own travel up to that instant with the drive it
+    // had: on the AVR advance() takes a while, and running it first would leave the motors on
+    // longer than the dead reckoning counts (a systematic drift, a fraction of a mm a move).
+    void cut_drive() {
+        const uint8_t duty = motors_.duty();
+        const int8_t dir = int8_t(motors_.direction());
+        const uint32_t t = Clock::now();
+        move_.abort(t);
+        odo_.advance(t, duty, dir);
+    }
 
     void finish_sensing(uint32_t now) {
         uint8_t d = drivers::cells_ahead(ranger_.range(), Board::kCellMm, Board::kBodyLengthMm);
@@ -391,7 +473,6 @@ private:
         if (tp.policy == game::Policy::kState) tp.policy = game::Policy::kTypes;
         type_ = game::own_type(tp, base_observation());
         action_ = game::kWait;
-        decision_sent_ = false;
         phase_ = Phase::Deciding;
         if (broadcasts()) queue_send(kSendState);
         arm(kDueWork, window_start_ + ticks_ms(kDecideDeadlineMs));
@@ -472,7 +553,6 @@ private:
                 const bool complete = radio_observation(o);
                 if (!complete && !deadline) return;
                 if (!complete) {
-                    ++late_decisions_;
                     log_ << HAL_FLASH_STR("slot ") << slot_ << HAL_FLASH_STR(": deciding without every state");
                     log_.end();
                 }
@@ -531,8 +611,11 @@ private:
 
     void move_step(uint32_t at, uint32_t now) {
         if (!move_.moving()) return;
-        track(now);
+        const uint8_t duty = motors_.duty();   // the step changes the drive: integrate after it
+        const int8_t dir = int8_t(motors_.direction());
+        const uint32_t t = Clock::now();
         const uint32_t next = move_.step(at);
+        odo_.advance(t, duty, dir);
         if (next) {
             arm(kDueMove, next);
             return;
@@ -540,7 +623,7 @@ private:
         if (phase_ == Phase::Moving) {
             disarm(kDuePoll);
             moved_ = true;
-            finish(now);
+            stand(now);
         } else if (phase_ == Phase::Returning) {
             end_return(now);
         }
@@ -583,8 +666,14 @@ private:
                 closed_mm_ = int16_t(closed);
                 own_mm_ = int16_t(own);
                 // Closing at about twice the own speed: the object comes towards us. A queued
-                // robot following its head in stops only because the head did: no cost.
-                stop_and_return(now, !queue_move_ && 2 * closed > 3 * own ? Result::Collision : Result::Blocked);
+                // robot following its head in stops only because the head did: no cost. Both
+                // figures are whole mm: a stop a millimetre from the start (the robots stand a
+                // little closer than nominal) is not taken for an oncoming object. Stopped after
+                // most of a cell, the cell ahead was free: what comes now is its occupant coming
+                // back (its own move failed), and the contract blocks this move at no cost.
+                occupant_back_ = own >= int32_t(kFreeAheadMm);
+                const bool coming = 2 * closed > 3 * own + 2 * int32_t(kClosingMarginMm) && !occupant_back_;
+                stop_and_return(now, !queue_move_ && coming ? Result::Collision : Result::Blocked);
                 return;
             }
         }
@@ -593,12 +682,12 @@ private:
 
     // `bumped`: stopped dead by the contact, not coasting.
     void stop_and_return(uint32_t now, Result r, bool bumped = false) {
-        track(now);
+        cut_drive();
         if (bumped) odo_.stop_dead();
-        move_.abort(now);
         disarm(kDueMove);
         disarm(kDuePoll);
         result_ = r;
+        if (r == Result::Collision && !bumped) hit_ |= hal::kEventBumper;   // seen coming at the front
         phase_ = Phase::Settling;
         arm(kDueWork, now + ticks_ms(r == Result::Collision && !bumped ? kWatchMs : kPauseMs));
         if (r == Result::Collision && !bumped) {
@@ -611,13 +700,12 @@ private:
         (void)now;
         if (result_ == Result::Ok && moved_) x_ = int16_t(x_ + move_dir_);
         t_e_ += 1;
-        if (result_ == Result::Collision) {
-            t_e_ += params_.k;
-            ++collisions_;
-        }
+        const uint8_t ends = result_ != Result::Collision ? 0 : hit_ == (hal::kEventBumper | hal::kEventBumperRear) ? 2 : 1;
+        t_e_ += int32_t(params_.k) * ends;
+        collisions_ = uint16_t(collisions_ + ends);
         log_ << HAL_FLASH_STR("slot ") << slot_ << HAL_FLASH_STR(" x=") << int32_t(x_) << HAL_FLASH_STR(" d=") << d_
              << HAL_FLASH_STR(" a=") << int32_t(acting_ ? action_ : 0) << HAL_FLASH_STR(" res=")
-             << (result_ == Result::Collision ? HAL_FLASH_STR("col")
+             << (ends == 2 ? HAL_FLASH_STR("col2") : ends ? HAL_FLASH_STR("col")
                                                : result_ == Result::Blocked ? HAL_FLASH_STR("blk") : HAL_FLASH_STR("ok"))
              << HAL_FLASH_STR(" te=") << t_e_;
         if (result_ != Result::Ok && closed_mm_ >= 0)
@@ -650,13 +738,14 @@ private:
     Peer peers_[kMaxRobots];
     game::Group group_ = game::Group::kEast;
     bool configured_ = false, escaped_ = false, reported_ = false, radio_off_ = false;
-    bool acting_ = false, moved_ = false, decision_sent_ = false, queue_move_ = false;
+    bool acting_ = false, moved_ = false, queue_move_ = false, occupant_back_ = false;
     int8_t move_dir_ = 0;
     uint8_t return_bumps_ = 0;
+    uint8_t hit_ = 0;   // the body's ends hit this slot: hal::kEventBumper (front) | kEventBumperRear
     uint8_t n_ = 2, self_ = 0, d_ = 0, pending_send_ = 0, due_mask_ = 0;
     int16_t x_ = -1;
     int32_t t_e_ = 0;
-    uint16_t slot_ = 0, collisions_ = 0, bumps_ = 0, late_decisions_ = 0;
+    uint16_t slot_ = 0, collisions_ = 0;
     game::VehicleType type_ = game::VehicleType::kSR;
     game::Action action_ = game::kWait;
     Phase phase_ = Phase::Idle;

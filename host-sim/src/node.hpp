@@ -52,7 +52,7 @@ public:
     // Or ADCn is read from `source` (millivolts) each time the firmware converts it, where the
     // node can do that (native nodes; false: feed set_adc_millivolts instead).
     virtual bool sample_adc_from(uint8_t /*channel*/, std::function<uint16_t()> /*source*/) { return false; }
-    // (The bumper closes PD0 to ground: drive_pin('D', 0, !pressed).)
+    // (The front bumper closes PD0 to ground: drive_pin('D', 0, !pressed); the rear one PD1.)
 
     // Called for each byte the firmware writes to UART0, with its global cycle.
     std::function<void(uint8_t byte, uint64_t global_cycle)> on_uart_byte;

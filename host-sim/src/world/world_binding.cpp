@@ -90,12 +90,13 @@ void WorldBinding::tick(double dt) {
                 l.last_mv = mv;
             }
         }
-        const int bumper = world.robot(l.robot).bumper ? 1 : 0;
-        if (bumper != l.last_bumper) {
-            l.node->drive_pin('D', 0, bumper == 0);  // the switch closes to ground
-            l.last_bumper = bumper;
-        }
-        bumpers_open_ = bumpers_open_ && bumper == 0;
+        const Robot& r = world.robot(l.robot);
+        const int bumpers = (r.bumper_front ? 1 : 0) | (r.bumper_rear ? 2 : 0);
+        // The switches close to ground: front on PD0 (INT0), rear on PD1 (INT1).
+        if (l.last_bumpers < 0 || ((bumpers ^ l.last_bumpers) & 1)) l.node->drive_pin('D', 0, !(bumpers & 1));
+        if (l.last_bumpers < 0 || ((bumpers ^ l.last_bumpers) & 2)) l.node->drive_pin('D', 1, !(bumpers & 2));
+        l.last_bumpers = bumpers;
+        bumpers_open_ = bumpers_open_ && bumpers == 0;
     }
     fed_ = true;
 }
