@@ -52,8 +52,21 @@ void Cc2420Model::reset_chip() {
     rx_overflow_ = false;
     locked_frame_ = 0;
     tx_frame_ = 0;
-    events_.clear();
+    clear_events();
     arm_wake();
+    check_channel();
+}
+
+void Cc2420Model::clear_events() {
+    events_.clear();
+    if (medium_) medium_->forget(node_);
+}
+
+void Cc2420Model::check_channel() {
+    const uint8_t ch = channel();
+    if (ch == channel_told_) return;
+    channel_told_ = ch;
+    if (medium_) medium_->retuned(node_, now());
 }
 
 void Cc2420Model::set_vreg_en(bool on) {
@@ -61,7 +74,7 @@ void Cc2420Model::set_vreg_en(bool on) {
     vreg_ = on;
     if (!on) {
         fsm_ = Fsm::Off;
-        events_.clear();
+        clear_events();
         rxfifo_.clear();
         rx_frames_.clear();
         locked_frame_ = 0;
@@ -90,7 +103,6 @@ bool Cc2420Model::osc_stable() const { return osc_on_ && now() >= osc_on_at_ + k
 
 bool Cc2420Model::rssi_valid() const { return fsm_ == Fsm::Rx && now() >= rx_on_at_ + kRssiValidUs * kUs; }
 
-bool Cc2420Model::listening(uint64_t t) const { return powered() && fsm_ == Fsm::Rx && t >= rx_on_at_; }
 
 uint8_t Cc2420Model::channel() const {
     const int freq = regs_[FSCTRL] & FSCTRL_FREQ_MASK;
@@ -113,7 +125,7 @@ uint8_t Cc2420Model::status() {
 bool Cc2420Model::cca_clear() {
     if (!rssi_valid() || !medium_) return false;
     const double thr = double(int8_t(regs_[RSSI] >> 8)) + kRssiOffset;
-    const double e = medium_->energy_dbm(node_, now());
+    const double e = energy_dbm();
     const int mode = (regs_[MDMCTRL0] >> 6) & 3;
     const bool below = e < thr;
     const bool receiving = locked_frame_ != 0;
@@ -123,6 +135,18 @@ bool Cc2420Model::cca_clear() {
     case 3: return below && !receiving;
     default: return true;   // reserved
     }
+}
+
+double Cc2420Model::energy_dbm() {
+    const uint64_t t = now();
+    const uint8_t ch = channel();
+    if (energy_.version != medium_->version() || energy_.channel != ch || t < energy_.from || t >= energy_.until) {
+        energy_.dbm = medium_->energy_dbm(node_, t, &energy_.until);
+        energy_.version = medium_->version();
+        energy_.channel = ch;
+        energy_.from = t;
+    }
+    return energy_.dbm;
 }
 
 uint8_t Cc2420Model::spi_byte(uint8_t b) {
@@ -234,6 +258,7 @@ void Cc2420Model::write_reg(uint8_t a, uint16_t v) {
     default: break;
     }
     regs_[a & 0x3F] = v;
+    if ((a & 0x3F) == FSCTRL) check_channel();
     update_pins();   // IOCFG0 polarity or threshold may have changed
 }
 

@@ -64,7 +64,9 @@ public:
     }
     void post_air_event(uint64_t at_ns, int kind, uint64_t frame_id);   // kind: Medium::AirEvent
     uint8_t channel() const;
-    bool listening(uint64_t now) const;   // RX on and calibrated: can lock on a frame
+    bool listening(uint64_t now) const { return now >= listening_from(); }   // RX on and calibrated: can lock on a frame
+    // While the state stays: listening from this time on (UINT64_MAX: not at all).
+    uint64_t listening_from() const { return powered() && fsm_ == Fsm::Rx ? rx_on_at_ : UINT64_MAX; }
     double tx_power_dbm() const;
 
     // Inspection (tests, summary)
@@ -87,6 +89,9 @@ private:
 
     uint64_t now() const { return env_.now_ns(); }
     void reset_chip();
+    void clear_events();            // drops every pending event, the medium's included
+    void check_channel();           // tells the medium when channel() changed
+    uint8_t channel_told_ = 0;
     void schedule(uint64_t at, int kind, uint64_t frame = 0);
     void cancel(int kind);
     void arm_wake();
@@ -98,6 +103,7 @@ private:
     bool osc_stable() const;
     bool rssi_valid() const;
     bool cca_clear();
+    double energy_dbm();   // the medium's energy at this node now, cached while it cannot change
     void start_rx(uint64_t at);
     void start_tx();
     void end_tx();
@@ -140,6 +146,14 @@ private:
     size_t rx_head_read_ = 0;        // bytes already read of the oldest frame
     bool rx_overflow_ = false;
     uint64_t locked_frame_ = 0;      // 0: none
+
+    // CCA is evaluated at every pin update (each RX FIFO byte read): the medium's sum is
+    // reused while the frames on air, the channel and the stretch of time it holds for stay.
+    struct EnergyCache {
+        uint64_t version = UINT64_MAX, from = 0, until = 0;
+        uint8_t channel = 0;
+        double dbm = 0;
+    } energy_;
 
     std::multimap<uint64_t, Event> events_;
     uint64_t wake_requested_ = UINT64_MAX;

@@ -93,31 +93,65 @@ uint64_t Medium::transmit(int node, uint64_t air_start, std::vector<uint8_t> mpd
     f.tx_dbm = tx_dbm;
     f.bytes = std::move(mpdu);
     ++nodes_[size_t(node)].counters.frames_sent;
-    for (size_t i = 0; i < nodes_.size(); ++i) {
-        if (int(i) == node) continue;
-        Cc2420Model* r = nodes_[i].radio;
-        r->post_air_event(f.start, kAirStart, id);
-        r->post_air_event(f.start + kSyncNs, kAirSync, id);
-        r->post_air_event(f.end, kAirEnd, id);
-    }
+    f.told.assign(nodes_.size(), false);
+    for (size_t i = 0; i < nodes_.size(); ++i)
+        if (int(i) != node && nodes_[i].radio->channel() == channel) post(id, f, int(i), 0);
     frames_.emplace(id, std::move(f));
+    ++version_;
     return id;
+}
+
+void Medium::post(uint64_t id, Frame& f, int node, uint64_t after) {
+    f.told[size_t(node)] = true;
+    Cc2420Model* r = nodes_[size_t(node)].radio;
+    if (f.start >= after) r->post_air_event(f.start, kAirStart, id);
+    if (f.start + kSyncNs >= after) r->post_air_event(f.start + kSyncNs, kAirSync, id);
+    if (f.end >= after) r->post_air_event(f.end, kAirEnd, id);
+}
+
+void Medium::retuned(int node, uint64_t t) {
+    // The events up to t found the receiver on another channel, where they do nothing.
+    const uint8_t ch = nodes_[size_t(node)].radio->channel();
+    for (auto it = frames_.lower_bound(nodes_[size_t(node)].first_frame); it != frames_.end(); ++it) {
+        Frame& f = it->second;
+        if (f.src != node && f.channel == ch && !f.told[size_t(node)]) post(it->first, f, node, t + 1);
+    }
 }
 
 void Medium::truncate(uint64_t frame, uint64_t now) {
     auto it = frames_.find(frame);
     if (it == frames_.end()) return;
     it->second.truncated = true;
+    ++version_;
     if (now < it->second.end) it->second.end = std::max(now, it->second.start);
 }
 
-double Medium::energy_dbm(int node, uint64_t t) const {
+double Medium::energy_dbm(int node, uint64_t t, uint64_t* steady_until) const {
     const uint8_t ch = nodes_[size_t(node)].radio->channel();
     double total = mw(p_.noise_dbm);
-    // Newest first (ids follow the announcements): frames are announced at most a quantum and
-    // a native node's busy-wait (~1 ms) out of time order and last at most 4.3 ms, so once a
-    // frame ended 10 ms before t no older one can be on air. The radio asks this at every
-    // pin update; with many nodes the frames of the last 20 ms are many.
+    // (The radio asks this at pin updates; with many nodes the frames of the last second are many.)
+    auto it = on_air_from(t);
+    // The sum changes only where a frame of the channel starts or ends (the frames skipped
+    // above ended long before t).
+    uint64_t until = UINT64_MAX;
+    for (; it != frames_.end(); ++it) {   // summed oldest first, as over the whole map
+        const Frame& f = it->second;
+        if (f.src == node || f.channel != ch || t >= f.end) continue;
+        if (t < f.start) {
+            until = std::min(until, f.start);
+            continue;
+        }
+        until = std::min(until, f.end);
+        total += mw(rx_power_dbm(f.src, node, f.tx_dbm));
+    }
+    if (steady_until) *steady_until = until;
+    return dbm(total);
+}
+
+// The first frame that can be on air at t or later: frames are announced at most a quantum
+// and a native node's busy-wait (~1 ms) out of time order and last at most 4.3 ms, so once
+// one (newest first) ended 10 ms before t, no older one reaches t.
+std::map<uint64_t, Medium::Frame>::const_iterator Medium::on_air_from(uint64_t t) const {
     constexpr uint64_t kOlderAllOverNs = 10000000;
     auto it = frames_.end();
     while (it != frames_.begin()) {
@@ -125,18 +159,15 @@ double Medium::energy_dbm(int node, uint64_t t) const {
         if (prev->second.end + kOlderAllOverNs < t) break;
         it = prev;
     }
-    for (; it != frames_.end(); ++it) {   // summed oldest first, as over the whole map
-        const Frame& f = it->second;
-        if (f.src == node || f.channel != ch || t < f.start || t >= f.end) continue;
-        total += mw(rx_power_dbm(f.src, node, f.tx_dbm));
-    }
-    return dbm(total);
+    return it;
 }
 
 double Medium::interference_mw(uint64_t frame, int node) const {
     const Frame& f = frames_.at(frame);
     double sum = 0;
-    for (const auto& [id, g] : frames_) {
+    for (auto it = on_air_from(f.start); it != frames_.end(); ++it) {   // summed in id order, as over the whole map
+        const uint64_t id = it->first;
+        const Frame& g = it->second;
         if (id == frame || g.src == node || g.channel != f.channel) continue;
         if (g.end <= f.start || g.start >= f.end) continue;
         sum += mw(rx_power_dbm(g.src, node, g.tx_dbm));
@@ -168,9 +199,10 @@ bool Medium::try_lock(uint64_t frame, int node, uint64_t t) {
     }
     // SINR at the SFD against whatever else is on air now.
     double others = mw(p_.noise_dbm);
-    for (const auto& [id, g] : frames_)
-        if (id != frame && g.src != node && g.channel == f.channel && t >= g.start && t < g.end)
-            others += mw(rx_power_dbm(g.src, node, g.tx_dbm));
+    for (auto g = on_air_from(t); g != frames_.end(); ++g)
+        if (g->first != frame && g->second.src != node && g->second.channel == f.channel && t >= g->second.start &&
+            t < g->second.end)
+            others += mw(rx_power_dbm(g->second.src, node, g->second.tx_dbm));
     if (p - dbm(others) < p_.capture_db) {
         ++n.counters.collisions;
         return false;

@@ -63,11 +63,20 @@ public:
 
     // From a model: a frame whose air time (preamble) starts at air_start_ns.
     uint64_t transmit(int node, uint64_t air_start_ns, std::vector<uint8_t> mpdu, double tx_dbm, uint8_t channel);
+    // A receiver hears of a frame (its air events) only while tuned to the frame's channel; on
+    // air on another channel a frame can neither be locked on nor move its CCA. A model calls
+    // retuned() when its channel changes (the air events still ahead, after t_ns, of the frames it
+    // has not heard of are posted then) and forget() when it drops its pending events (a reset).
+    void retuned(int node, uint64_t t_ns);
+    void forget(int node) { nodes_[size_t(node)].first_frame = next_id_; }
     // The transmitter stopped early (SRFOFF): the frame ends now, unreceivable.
     void truncate(uint64_t frame, uint64_t now_ns);
 
     // Energy at `node` at time t (dBm), from every other frame on air on its channel plus noise.
-    double energy_dbm(int node, uint64_t t_ns) const;
+    // With `steady_until`: the energy keeps this value for every t' in [t, *steady_until) while
+    // version() stays (no frame announced or cut short) and the node's channel stays.
+    double energy_dbm(int node, uint64_t t_ns, uint64_t* steady_until = nullptr) const;
+    uint64_t version() const { return version_; }
     double rx_power_dbm(int from, int to, double tx_dbm) const;
     // The RSSI reading's fluctuation (uniform +-1.5 dB), seeded: the firmware's entropy source.
     double rssi_noise_db(int node, uint64_t t_ns) const { return 3.0 * draw(t_ns, node, 3) - 1.5; }
@@ -104,14 +113,18 @@ private:
         bool truncated = false;
         std::vector<uint8_t> bytes;
         bool captured = false;
+        std::vector<bool> told;   // per node: its air events were posted
     };
     struct Node {
         Cc2420Model* radio;
         Position pos;
         MediumCounters counters;
+        uint64_t first_frame = 0;   // frames before this one were dropped with its events (forget)
     };
+    void post(uint64_t id, Frame& f, int node, uint64_t after_ns);
     double draw(uint64_t frame, int node, uint64_t salt) const;
     double interference_mw(uint64_t frame, int node) const;
+    std::map<uint64_t, Frame>::const_iterator on_air_from(uint64_t t) const;
     double link_loss(int from, int to) const;
 
     MediumParams p_;
@@ -119,6 +132,7 @@ private:
     std::map<uint64_t, Frame> frames_;
     std::map<std::pair<int, int>, double> link_loss_;
     uint64_t next_id_ = 1;
+    uint64_t version_ = 0;   // changes whenever the frames on air do (energy_dbm's caches)
     struct Pcap;
     std::unique_ptr<Pcap> pcap_;
 };

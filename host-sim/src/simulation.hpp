@@ -15,6 +15,8 @@
 
 namespace sim {
 
+class NativeNode;
+
 struct LogLine {
     uint64_t cycle;     // global cycle of the line's first byte
     int node;           // index in the simulation
@@ -53,6 +55,10 @@ public:
     // the quantum's length: the physics tick of the world model.
     std::function<void(double now_s, double dt_s)> on_quantum;
 
+    // The nodes that ran in the last quantum, in order (a native node asleep through it did
+    // not: its state, its radio's included, stayed as it was).
+    const std::vector<size_t>& ran_last_quantum() const { return ran_; }
+
     // A simavr node (throws SimError for a native one).
     AvrNode& node(size_t i);
     // Any node.
@@ -69,7 +75,17 @@ private:
         std::string text;
         uint64_t first_cycle = 0;
     };
+    void catch_up_sleepers();
+
     std::vector<std::unique_ptr<Node>> nodes_;
+    // Native nodes asleep through a quantum are not run for it (most of them most of the
+    // time): per node the first quantum end it must run for (NativeNode::must_run_from; 0:
+    // every quantum, which a wake-up from outside sets), and the native node itself.
+    std::vector<uint64_t> run_from_;
+    std::vector<NativeNode*> native_;
+    uint64_t prev_ = 0;   // the quantum boundary before now_
+    std::vector<size_t> ran_;   // the nodes run in the last quantum
+    uint64_t earliest_ = 0;     // no node of run_from_ is due before (a wake-up sets 0)
     std::vector<uint16_t> ids_;
     std::vector<Pending> partial_;
     std::vector<LogLine> ready_;

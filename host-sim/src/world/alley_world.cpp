@@ -11,10 +11,20 @@ namespace world {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kSensorReachMm = 800.0;
+// A coasting side slower than this stops: the rest of its exponential run-out, a geometric
+// series (< 0.1 um), is added at once instead of over the next thousands of steps.
+constexpr double kRestMmS = 1e-3;
 constexpr double kHeadOnTrackMm = 10.0;  // a queue head this far out of its bay is on the track  // beyond 80 cm the GP2Y0A21 output is flat at its floor
 }  // namespace
 
-AlleyWorld::AlleyWorld(const WorldParams& p) : p_(p), rng_(p.seed) {}
+AlleyWorld::AlleyWorld(const WorldParams& p) : p_(p), rng_(p.seed) {
+    for (int d = 0; d < 256; ++d) speed_of_duty_[d] = steady_speed_mm_s(uint8_t(d));
+    for (Heading h : {Heading::West, Heading::East}) {
+        const double line = entrance_mm(h) - int(h) * p_.cell_mm / 2;  // the entrance
+        start_[h == Heading::East] = int(h) * line;
+        end_[h == Heading::East] = start_[h == Heading::East] + p_.cells * p_.cell_mm;
+    }
+}
 
 double AlleyWorld::entrance_mm(Heading h) const {
     return h == Heading::East ? p_.cell_mm / 2 : (p_.cells - 0.5) * p_.cell_mm;
@@ -119,19 +129,59 @@ void AlleyWorld::step(double dt) {
         response_dt_ = dt;
         response_ = 1.0 - std::exp(-dt / m.time_constant_s);
     }
+    if (resting()) return;
+    contact_ = false;
     const double a = response_;
+    bool at_rest = true;
     for (int i = 0; i < size(); ++i) {
         Robot& r = robots_[size_t(i)];
         r.bumper = r.bumper_front = r.bumper_rear = false;
         if (r.place == Place::Escaped) continue;
-        const double target_l = r.drive.dir_left * steady_speed_mm_s(r.drive.duty_left);
-        const double target_r = r.drive.dir_right * steady_speed_mm_s(r.drive.duty_right);
+        const double target_l = r.drive.dir_left * speed_of_duty_[r.drive.duty_left];
+        const double target_r = r.drive.dir_right * speed_of_duty_[r.drive.duty_right];
+        if (target_l == 0 && target_r == 0 && r.speed_left == 0 && r.speed_right == 0) continue;   // adds nothing
         r.speed_left += (target_l - r.speed_left) * a;
         r.speed_right += (target_r - r.speed_right) * a;
         r.x_mm += int(r.heading) * 0.5 * (r.speed_left + r.speed_right) * dt;
+        if (target_l == 0 && target_r == 0 && std::fabs(r.speed_left) < kRestMmS && std::fabs(r.speed_right) < kRestMmS) {
+            // The run-out still to come: sum over n >= 1 of v (1 - a)^n dt.
+            r.x_mm += int(r.heading) * 0.5 * (r.speed_left + r.speed_right) * dt * (1.0 - a) / a;
+            r.speed_left = r.speed_right = 0;
+        } else {
+            at_rest = false;
+        }
     }
+    std::vector<Place> places_before;
+    if (at_rest)
+        for (const auto& r : robots_) places_before.push_back(r.place);
     resolve_contacts();
     update_queues();
+    rest_.clear();
+    if (!at_rest) return;
+    for (size_t i = 0; i < robots_.size(); ++i) {
+        const Robot& r = robots_[i];
+        if (r.bumper || r.place != places_before[i]) {
+            rest_.clear();
+            return;
+        }
+        rest_.push_back(Rest{r.drive, r.x_mm, r.place});
+    }
+    rest_touched_ = touched_;
+}
+
+bool AlleyWorld::unchanged_since_rest() const {
+    // The same drives (on_track reads the direction), positions and places, speeds still nil:
+    // anything changed from outside (the binding, a test) steps again.
+    if (rest_.size() != robots_.size()) return false;
+    for (size_t i = 0; i < robots_.size(); ++i) {
+        const Robot& r = robots_[i];
+        const Rest& q = rest_[i];
+        if (r.x_mm != q.x_mm || r.place != q.place || r.speed_left != 0 || r.speed_right != 0 ||
+            r.drive.duty_left != q.drive.duty_left || r.drive.duty_right != q.drive.duty_right ||
+            r.drive.dir_left != q.drive.dir_left || r.drive.dir_right != q.drive.dir_right)
+            return false;
+    }
+    return true;
 }
 
 void AlleyWorld::resolve_contacts() {
@@ -141,6 +191,26 @@ void AlleyWorld::resolve_contacts() {
     // its speeds, so a robot driving off is not held by the one behind it. The waiting bays lie
     // beside the track: queued robots touch only each other, never the robots
     // on the track (an escaping robot passes its opponents' bay).
+    // Most steps no two bodies are within a body length: one branch-free pass over the pairs
+    // tells, before the pass that acts on them.
+    // The closest pair is next to each other in the order by position, which the bodies keep
+    // from step to step: an insertion sort of last step's order is a pass.
+    const int n = size();
+    if (int(by_x_.size()) != n) {
+        by_x_.resize(size_t(n));
+        for (int i = 0; i < n; ++i) by_x_[size_t(i)] = i;
+    }
+    for (int k = 1; k < n; ++k) {
+        const int r = by_x_[size_t(k)];
+        const double x = robots_[size_t(r)].x_mm;
+        int m = k;
+        for (; m > 0 && robots_[size_t(by_x_[size_t(m - 1)])].x_mm > x; --m) by_x_[size_t(m)] = by_x_[size_t(m - 1)];
+        by_x_[size_t(m)] = r;
+    }
+    double closest = std::numeric_limits<double>::infinity();
+    for (int k = 1; k < n; ++k)
+        closest = std::min(closest, robots_[size_t(by_x_[size_t(k)])].x_mm - robots_[size_t(by_x_[size_t(k - 1)])].x_mm);
+    if (closest > p_.body_mm) return;   // every pair's overlap below is negative
     for (int i = 0; i < size(); ++i) {
         for (int j = i + 1; j < size(); ++j) {
             Robot& a = robots_[size_t(i)];
@@ -159,6 +229,7 @@ void AlleyWorld::resolve_contacts() {
             if (!a.bumper) ++a.contacts;
             if (!b.bumper) ++b.contacts;
             a.bumper = b.bumper = true;
+            contact_ = true;
             // The end that touched: the west body's east end, the east body's west end.
             Robot& west = a.x_mm < b.x_mm ? a : b;
             Robot& east = a.x_mm < b.x_mm ? b : a;
@@ -172,9 +243,7 @@ void AlleyWorld::update_queues() {
     for (int i = 0; i < size(); ++i) {
         Robot& r = robots_[size_t(i)];
         const double along = int(r.heading) * r.x_mm;                   // progress along the heading
-        const double line = entrance_mm(r.heading) - int(r.heading) * p_.cell_mm / 2;  // the entrance
-        const double start = int(r.heading) * line;
-        const double end = start + p_.cells * p_.cell_mm;
+        const double start = start_[r.heading == Heading::East], end = end_[r.heading == Heading::East];
         // Escaped once the centre is past the last cell's centre by most of a cell (a
         // calibrated move ends within millimetres of the exit line, on either side).
         if (r.place == Place::InAlley && along >= end - p_.cell_mm / 4) {

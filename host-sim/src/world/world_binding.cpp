@@ -1,5 +1,7 @@
 #include "world/world_binding.hpp"
 
+#include <utility>
+
 namespace world {
 
 namespace {
@@ -21,36 +23,82 @@ Drive WorldBinding::decode(const sim::Node::MotorOutputs& m) {
 
 Drive WorldBinding::read_drive(const sim::Node& node) { return decode(node.motor_outputs()); }
 
-void WorldBinding::attach(int robot_index, sim::Node& node) { links_.push_back(Link{robot_index, &node}); }
+void WorldBinding::attach(int robot_index, sim::Node& node) {
+    Link l{robot_index, &node};
+    const size_t k = links_.size();
+    if (k / 64 >= ran_.size()) {
+        ran_.push_back(0);
+        unflagged_.push_back(0);
+    }
+    if (!node.flag_outputs(&ran_[k / 64], uint64_t(1) << (k % 64))) unflagged_[k / 64] |= uint64_t(1) << (k % 64);
+    // Noise-free, the ranger's voltage follows from the bodies, which move only in tick(): a
+    // node that can computes it when its firmware converts ADC0 (5 samples per slot), the same
+    // value as fed after the last tick, not for every robot at every tick. (With noise every
+    // tick draws, as before.)
+    if (world_.params().ir_noise_mv <= 0)
+        l.ir_on_demand = node.sample_adc_from(0, [this, robot_index] { return world_.ir_millivolts(robot_index); });
+    on_demand_ += l.ir_on_demand ? 1 : 0;
+    links_.push_back(l);
+}
 
 void WorldBinding::tick(double dt) {
-    for (auto& l : links_) world_.robot(l.robot).drive = read_drive(*l.node);
+    bool drives_same = true;
+    for (size_t k = 0; k < links_.size(); ++k) {
+        const uint64_t due = ran_[k / 64] | unflagged_[k / 64];
+        if (!due) {   // none of these 64 nodes ran since
+            k |= 63;
+            continue;
+        }
+        const uint64_t bit = uint64_t(1) << (k % 64);
+        if (!(due & bit)) continue;   // its firmware has not run since
+        ran_[k / 64] &= ~bit;
+        const Link& l = links_[k];
+        const Drive d = read_drive(*l.node);
+        const Drive& now = std::as_const(world_).robot(l.robot).drive;
+        if (d.duty_left == now.duty_left && d.duty_right == now.duty_right && d.dir_left == now.dir_left &&
+            d.dir_right == now.dir_right)
+            continue;
+        drives_same = false;
+        world_.robot(l.robot).drive = d;
+    }
+    const AlleyWorld& world = world_;   // reads below (robot(i) for writing is counted)
+    // Nothing moves and nothing was changed: the step and the sensors below would change
+    // nothing (noise-free: no draws either). Most ticks of most alleys, most of the time.
+    if (drives_same && fed_ && world_.params().ir_noise_mv <= 0 && world_.resting()) return;
     world_.step(dt);
+    const bool all_on_demand = on_demand_ == links_.size();
+    if (all_on_demand && bumpers_open_ && !world_.contact()) return;   // nothing to feed
     // What the rangers see follows from every robot's position, place and drive direction
     // alone: with noise-free sensors and none of them changed since the last tick, the
     // readings are the ones already fed (robots at rest: the comm window, between moves).
+    // (Only robots fed at each tick need it: native ones compute theirs when they sample.)
     bool still = world_.params().ir_noise_mv <= 0 && int(seen_.size()) == world_.size();
-    seen_.resize(size_t(world_.size()));
-    for (int i = 0; i < world_.size(); ++i) {
-        const Robot& r = world_.robot(i);
+    if (all_on_demand) seen_.clear();
+    else seen_.resize(size_t(world_.size()));
+    for (int i = 0; i < int(seen_.size()); ++i) {
+        const Robot& r = world.robot(i);
         const Seen now{r.x_mm, r.place, r.drive.dir_left, r.drive.dir_right};
         still = still && seen_[size_t(i)] == now;
         seen_[size_t(i)] = now;
     }
+    bumpers_open_ = true;
     for (auto& l : links_) {
-        const Robot& r = world_.robot(l.robot);
-        const int bumpers = (r.bumper_front ? 1 : 0) | (r.bumper_rear ? 2 : 0);
-        if (still && l.last_mv >= 0 && bumpers == l.last_bumpers) continue;
-        const int mv = world_.ir_millivolts(l.robot);
-        if (mv != l.last_mv) {
-            l.node->set_adc_millivolts(0, uint16_t(mv));   // ADC0: the front IR ranger
-            l.last_mv = mv;
+        if (!l.ir_on_demand && !(still && l.last_mv >= 0)) {
+            const int mv = world_.ir_millivolts(l.robot);
+            if (mv != l.last_mv) {
+                l.node->set_adc_millivolts(0, uint16_t(mv));   // ADC0: the front IR ranger
+                l.last_mv = mv;
+            }
         }
+        const Robot& r = world.robot(l.robot);
+        const int bumpers = (r.bumper_front ? 1 : 0) | (r.bumper_rear ? 2 : 0);
         // The switches close to ground: front on PD0 (INT0), rear on PD1 (INT1).
         if (l.last_bumpers < 0 || ((bumpers ^ l.last_bumpers) & 1)) l.node->drive_pin('D', 0, !(bumpers & 1));
         if (l.last_bumpers < 0 || ((bumpers ^ l.last_bumpers) & 2)) l.node->drive_pin('D', 1, !(bumpers & 2));
         l.last_bumpers = bumpers;
+        bumpers_open_ = bumpers_open_ && bumpers == 0;
     }
+    fed_ = true;
 }
 
 }  // namespace world

@@ -6,6 +6,7 @@
 // (INT0) and PD1 (INT1), closing to ground. The pin map is the robot board's (firmware/boards/robot/board.hpp).
 // Any sim::Node will do: a simavr robot's registers or a native robot's host
 // HAL device (sim::Node's robot I/O).
+#include <deque>
 #include <vector>
 
 #include "node.hpp"
@@ -17,7 +18,8 @@ class WorldBinding {
 public:
     explicit WorldBinding(AlleyWorld& world) : world_(world) {}
 
-    // Robot `robot_index` of the world is driven by `node`.
+    // Robot `robot_index` of the world is driven by `node` (which then reads its ranger from
+    // this binding's world, when it can sample on demand: keep both alive while it runs).
     void attach(int robot_index, sim::Node& node);
 
     // Samples the drives, advances the world by dt seconds, updates the sensors.
@@ -33,7 +35,15 @@ private:
         sim::Node* node;
         int last_mv = -1;
         int last_bumpers = -1;   // bit 0 front, bit 1 rear closed
+        bool ir_on_demand = false;   // the node reads ADC0 from the world when it converts
     };
+    // Bit k % 64 of word k / 64: link k's node ran since its drive was read (a deque: the words
+    // stay in place as links are added).
+    std::deque<uint64_t> ran_;
+    std::deque<uint64_t> unflagged_;   // the same bits: nodes that cannot flag, read every tick
+    bool fed_ = false;   // every sensor fed once
+    size_t on_demand_ = 0;        // links whose ranger is sampled on demand
+    bool bumpers_open_ = false;   // every bumper last fed open
     struct Seen {   // what the rangers' view depends on, per robot of the world
         double x_mm;
         Place place;
