@@ -10,11 +10,11 @@ namespace world {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kSensorReachMm = 800.0;
+constexpr double kSensorReachMm = 800.0;   // beyond 80 cm the GP2Y0A21 output is flat at its floor
 // A coasting side slower than this stops: the rest of its exponential run-out, a geometric
 // series (< 0.1 um), is added at once instead of over the next thousands of steps.
 constexpr double kRestMmS = 1e-3;
-constexpr double kHeadOnTrackMm = 10.0;  // a queue head this far out of its bay is on the track  // beyond 80 cm the GP2Y0A21 output is flat at its floor
+constexpr double kHeadOnTrackMm = 10.0;  // a queue head this far out of its bay is on the track
 }  // namespace
 
 AlleyWorld::AlleyWorld(const WorldParams& p) : p_(p), rng_(p.seed) {
