@@ -214,10 +214,16 @@ public:
         if (!configured_ || escaped_) return;
         if (phase_ == Phase::Standing && moved_) {
             // Its move done, hit at the end it moved towards: that cell's occupant came back (its
-            // own move failed), so this one failed too: a collision, back to the start cell. Hit at
+            // own move failed), so this one failed too, and it drives back to its start cell: a
+            // forward move is blocked at no cost, a backward one was a bump (a collision). Hit at
             // the other end: a mate following it, no cost.
             if (!(ends & travel_end())) return;
             moved_ = false;
+            if (dir_ == drivers::Direction::Forward) {
+                occupant_back_ = true;
+                stop_and_return(now, Result::Blocked, true);
+                return;
+            }
             phase_ = Phase::Moving;
         }
         // The hits that are the contract's collisions. Going forward or waiting, a hit from behind
