@@ -126,7 +126,7 @@ public:
 private:
     void banner() {
         log_ << HAL_FLASH_STR("alley ") << core::role_name(image_role_) << HAL_FLASH_STR(" fw " ALLEY_FW_VERSION " id=")
-             << cfg_.node_id << HAL_FLASH_STR(" group=") << core::group_letter(cfg_.group) << HAL_FLASH_STR(" role=")
+             << cfg_.node_id << HAL_FLASH_STR(" group=") << game::group_letter(cfg_.group) << HAL_FLASH_STR(" role=")
              << core::role_name(cfg_.role) << HAL_FLASH_STR(" ch=") << cfg_.channel << HAL_FLASH_STR(" pan=")
              << core::hex16(cfg_.pan_id) << HAL_FLASH_STR(" level=") << core::level_name(cfg_.level)
              << HAL_FLASH_STR(" reset=") << core::reset_cause_name(reset_flags_) << HAL_FLASH_STR(" cfg=")

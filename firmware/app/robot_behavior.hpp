@@ -110,12 +110,12 @@ public:
                  << HAL_FLASH_STR(", using the paper's defaults (L=20 k=10 D=2 tau=3L w=2L, 1v1)");
             log_.end();
         }
-        group_ = cfg.group == core::Group::East ? game::Group::kEast : game::Group::kWest;
+        group_ = cfg.group;
         const bool east_index = exp_.game_index < exp_.n_east;
         configured_ = configured && cfg.role == core::Role::Robot && east_index == (group_ == game::Group::kEast);
         if (configured && !configured_) {
             log_ << HAL_FLASH_STR("exp: game index ") << exp_.game_index << HAL_FLASH_STR(" is not in group ")
-                 << core::group_letter(cfg.group) << HAL_FLASH_STR(": no motion");
+                 << game::group_letter(cfg.group) << HAL_FLASH_STR(": no motion");
             log_.end();
         }
         params_.L = exp_.L;

@@ -7,7 +7,7 @@ namespace core {
 NodeConfig default_config(Role role) {
     NodeConfig c;
     c.node_id = kUnconfiguredId;
-    c.group = Group::East;
+    c.group = game::Group::kEast;
     c.role = role;
     c.channel = kDefaultChannel;
     c.level = InfoLevel::NoComm;
@@ -51,7 +51,7 @@ ConfigStatus decode_config(const uint8_t (&in)[kConfigSize], Role default_role, 
     if (in[14] != uint8_t(crc) || in[15] != uint8_t(crc >> 8)) return ConfigStatus::BadCrc;
     NodeConfig c;
     c.node_id = uint16_t(in[2] | (in[3] << 8));
-    c.group = Group(in[4]);
+    c.group = game::Group(in[4]);
     c.role = Role(in[5]);
     c.channel = in[6];
     c.level = InfoLevel(in[7]);

@@ -13,17 +13,17 @@
 // (unconfigured id, no motion) and says why at boot.
 #include <stdint.h>
 
+#include "game/group.hpp"
 #include "hal/flash_string.hpp"
 
 namespace core {
 
-enum class Group : uint8_t { East = 0, West = 1 };
 enum class Role : uint8_t { Robot = 0, Beacon = 1 };
 enum class InfoLevel : uint8_t { Random = 0, RandomCommit = 1, NoComm = 2, Types = 3, State = 4 };
 
 struct NodeConfig {
     uint16_t node_id;
-    Group group;
+    game::Group group;
     Role role;
     uint8_t channel;
     InfoLevel level;
@@ -51,7 +51,6 @@ bool config_fields_valid(const NodeConfig& cfg);
 // Names kept in flash on the AVR (.p is a plain pointer on the host).
 hal::FlashStr status_name(ConfigStatus s);   // "ok", "blank", "bad-magic", ...
 hal::FlashStr level_name(InfoLevel l);       // "RANDOM", "RANDOM-C", "NOCOMM", "TYPES", "STATE"
-inline char group_letter(Group g) { return g == Group::East ? 'E' : 'W'; }
 inline hal::FlashStr role_name(Role r) { return r == Role::Robot ? HAL_FLASH_STR("robot") : HAL_FLASH_STR("beacon"); }
 
 }  // namespace core

@@ -3,6 +3,8 @@
 // All times are kept in half-slots (2f) so every estimate is an integer.
 #include <stdint.h>
 
+#include "game/group.hpp"
+
 namespace game {
 
 enum class Policy : uint8_t { kRandom, kRandomC, kNoComm, kTypes, kState, kCentral };
@@ -11,8 +13,6 @@ constexpr uint8_t kPolicyCount = 6;
 // Actions as the paper writes them: +1 forward, 0 wait, -1 back.
 enum Action : int8_t { kBack = -1, kWait = 0, kForward = 1 };
 
-enum class Group : uint8_t { kEast = 0, kWest = 1 };
-inline Group opposite(Group g) { return g == Group::kEast ? Group::kWest : Group::kEast; }
 
 enum class VehicleType : uint8_t { kUR = 0, kSR = 1 };  // unselfish / selfish region
 

@@ -41,7 +41,7 @@ constexpr uint8_t kSlotBodySize = 10;
 enum class VehicleType : uint8_t { UR = 0, SR = 1 };
 struct StateMsg {
     uint16_t id;
-    uint8_t group;         // core::Group: 0 E, 1 W
+    uint8_t group;         // game::Group: 0 E, 1 W
     VehicleType type;
     int8_t x;              // passed distance in cells; -(q+1) while queued
     uint16_t t_e;          // elapsed time in slots

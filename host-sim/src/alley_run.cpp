@@ -15,7 +15,7 @@
 
 #include "core/experiment_config.hpp"
 #include "game/world.hpp"
-#include "monte_carlo.hpp"
+#include "game/run_seed.hpp"
 #include "radio_world.hpp"
 #include "simulation.hpp"
 #include "space_time.hpp"
@@ -75,11 +75,11 @@ void add_setups(Alley& a, const AlleyRunOptions& o, std::vector<NodeSetup>& setu
     const Scenario& sc = *a.sc;
     AlleyRunResult& res = a.res;
     int n_east = 0, n_west = 0;
-    for (const auto& r : sc.robots) (r.group == core::Group::East ? n_east : n_west)++;
+    for (const auto& r : sc.robots) (r.group == game::Group::kEast ? n_east : n_west)++;
     static_assert(game::kMaxVehicles == core::kMaxGameRobots, "the game and the robot image number robots alike");
     if (n_east + n_west > core::kMaxGameRobots)
         throw SimError(fmt::format("the game numbers at most {} robots (core::kMaxGameRobots)", core::kMaxGameRobots));
-    const uint64_t run_seed = model::run_seed(sc.seed, o.run);
+    const uint64_t run_seed = game::run_seed(sc.seed, o.run);
     const int L = sc.cells, tau2 = 2 * sc.tau_or_default(), w2 = 2 * sc.w_or_default();
 
     std::mt19937_64 rng(sc.seed);   // power-on jitter, as alley-sim's
@@ -115,7 +115,7 @@ void add_setups(Alley& a, const AlleyRunOptions& o, std::vector<NodeSetup>& setu
         e.n_east = uint8_t(n_east);
         e.n_west = uint8_t(n_west);
         e.queue_order = uint8_t(r.order);
-        e.game_index = uint8_t(r.group == core::Group::East ? r.order : n_east + r.order);
+        e.game_index = uint8_t(r.group == game::Group::kEast ? r.order : n_east + r.order);
         e.start_slot = o.start_slot;
         e.state_hops = sc.radio.ideal ? 1 : 32;   // ideal radio: every robot hears every other directly
         if (!core::experiment_fields_valid(e))
@@ -131,7 +131,7 @@ void add_setups(Alley& a, const AlleyRunOptions& o, std::vector<NodeSetup>& setu
         setups.push_back(std::move(s));
         RobotOutcome out;
         out.id = r.id;
-        out.group = r.group == core::Group::East ? 'E' : 'W';
+        out.group = r.group == game::Group::kEast ? 'E' : 'W';
         out.order = r.order;
         out.game_index = e.game_index;
         out.level = core::level_name(cfg.level).p;
@@ -157,7 +157,7 @@ void add_setups(Alley& a, const AlleyRunOptions& o, std::vector<NodeSetup>& setu
     std::stable_sort(by_order.begin(), by_order.end(),
                      [&](size_t x, size_t y) { return sc.robots[x].order < sc.robots[y].order; });
     for (size_t i : by_order)
-        a.world_index[i] = a.world->add_robot(sc.robots[i].id, sc.robots[i].group == core::Group::East
+        a.world_index[i] = a.world->add_robot(sc.robots[i].id, sc.robots[i].group == game::Group::kEast
                                                                   ? world::Heading::East
                                                                   : world::Heading::West);
     a.last_x.resize(a.n_robots);
@@ -229,8 +229,8 @@ void on_alley_line(Alley& a, const LogLine& l, const AlleyRunOptions& o, size_t 
 std::string trace_csv(Alley& a, const AlleyRunOptions& o) {
     const Scenario& sc = *a.sc;
     int n_east = 0, n_west = 0;
-    for (const auto& r : sc.robots) (r.group == core::Group::East ? n_east : n_west)++;
-    const uint64_t run_seed = model::run_seed(sc.seed, o.run);
+    for (const auto& r : sc.robots) (r.group == game::Group::kEast ? n_east : n_west)++;
+    const uint64_t run_seed = game::run_seed(sc.seed, o.run);
     std::stable_sort(a.rows.begin(), a.rows.end(),
                      [](const Row& x, const Row& y) { return x.slot != y.slot ? x.slot < y.slot : x.vehicle < y.vehicle; });
     const core::InfoLevel lvl = o.level ? *o.level : (sc.robots.empty() ? core::InfoLevel::NoComm : sc.robots[0].level);
@@ -415,7 +415,7 @@ std::vector<AlleyRunResult> run_alleys(const std::vector<Scenario>& scenarios, c
                 "{{\n  \"scenario\": \"{}\",\n  \"seed\": {},\n  \"run\": {},\n  \"run_seed\": {},\n  \"all_escaped\": {},\n"
                 "  \"slots\": {},\n  \"simulated_s\": {:.1f},\n  \"wall_s\": {:.3f},\n  \"speed\": {:.1f},\n"
                 "  \"position_mismatches\": {},\n  \"robots\": [\n",
-                sc.name, sc.seed, o.run, model::run_seed(sc.seed, o.run), res.all_escaped ? "true" : "false", res.slots,
+                sc.name, sc.seed, o.run, game::run_seed(sc.seed, o.run), res.all_escaped ? "true" : "false", res.slots,
                 res.simulated_s, res.wall_s, res.wall_s > 0 ? res.simulated_s / res.wall_s : 0.0,
                 res.position_mismatches);
             for (size_t i = 0; i < a.n_robots; ++i) {

@@ -206,7 +206,7 @@ int main(int argc, char** argv) {
     std::mt19937_64 rng(seed);  // fixed algorithm: same seed, same jitter on every platform
     const uint32_t kCpuHz = 7372800;
     std::vector<sim::NodeSetup> setups;
-    auto add_node = [&](uint16_t id, core::Role role, core::Group group, const std::string& elf) {
+    auto add_node = [&](uint16_t id, core::Role role, game::Group group, const std::string& elf) {
         sim::NodeSetup s;
         s.elf = elf;
         s.node_id = id;
@@ -230,10 +230,10 @@ int main(int argc, char** argv) {
         const unsigned east = (nodes + 1) / 2;
         for (unsigned i = 0; i < nodes; ++i)
         {
-            add_node(uint16_t(i + 1), core::Role::Robot, i < east ? core::Group::East : core::Group::West, robot_elf);
+            add_node(uint16_t(i + 1), core::Role::Robot, i < east ? game::Group::kEast : game::Group::kWest, robot_elf);
             if (native) setups.back().runner = "native";
         }
-        if (with_beacon) add_node(254, core::Role::Beacon, core::Group::East, beacon_elf);
+        if (with_beacon) add_node(254, core::Role::Beacon, game::Group::kEast, beacon_elf);
     }
 
     try {

@@ -211,8 +211,8 @@ Scenario parse_scenario(const std::string& text, const std::string& source, cons
         r.number(t, where, "id", rb.id, 1, 0xFFFD);
         if (!ids.insert(rb.id).second) r.fail(t.get("id"), where + ".id", fmt::format("id {} is used twice", rb.id));
         const std::string g = r.string(t, where, "group", "");
-        if (g == "E") rb.group = core::Group::East;
-        else if (g == "W") rb.group = core::Group::West;
+        if (g == "E") rb.group = game::Group::kEast;
+        else if (g == "W") rb.group = game::Group::kWest;
         else r.fail(t.get("group") ? t.get("group") : &t, where + ".group", "must be \"E\" or \"W\"");
         rb.level = parse_level(r, t.get("level"), where + ".level", r.string(t, where, "level", "NOCOMM"));
         rb.order = next_order[int(rb.group)]++;
@@ -225,7 +225,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source, cons
     }
     if (ids.count(s.beacon_id)) r.fail(root.get("network"), "network.beacon_id", "collides with a robot id");
     // Queue orders must be 0..n-1 within each group, each once.
-    for (core::Group g : {core::Group::East, core::Group::West}) {
+    for (game::Group g : {game::Group::kEast, game::Group::kWest}) {
         std::set<int> orders;
         int n = 0;
         for (size_t i = 0; i < s.robots.size(); ++i) {
@@ -235,12 +235,12 @@ Scenario parse_scenario(const std::string& text, const std::string& source, cons
             const toml::node* at = robot_nodes[i]->get("order") ? robot_nodes[i]->get("order") : robot_nodes[i];
             if (!orders.insert(rb.order).second)
                 r.fail(at, fmt::format("robot[{}].order", i),
-                       fmt::format("two robots of group {} have order {}", core::group_letter(g), rb.order));
+                       fmt::format("two robots of group {} have order {}", game::group_letter(g), rb.order));
             if (rb.order >= int(std::count_if(s.robots.begin(), s.robots.end(),
                                               [&](const ScenarioRobot& o) { return o.group == g; })))
                 r.fail(at, fmt::format("robot[{}].order", i),
                        fmt::format("group {} has fewer robots than order {} needs (orders run 0..n-1)",
-                                   core::group_letter(g), rb.order));
+                                   game::group_letter(g), rb.order));
         }
     }
     if (int(s.robots.size()) > 2 * s.cells) r.fail(nullptr, "robot", "more robots than the alley can ever hold");

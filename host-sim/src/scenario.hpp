@@ -21,7 +21,7 @@ public:
 
 struct ScenarioRobot {
     uint16_t id = 0;
-    core::Group group = core::Group::East;
+    game::Group group = game::Group::kEast;
     core::InfoLevel level = core::InfoLevel::NoComm;
     int order = 0;                  // position in its group's queue, 0 = first to enter
     std::string runner = "simavr";  // "simavr" (the AVR ELF) or "native" (host build)

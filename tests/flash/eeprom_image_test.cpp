@@ -33,7 +33,7 @@ TEST(EepromImage, EveryFieldRoundTripsThroughDecodeConfig) {
         const eeprom::Decoded d = eeprom::decode_image(ihex::parse(eeprom::to_intel_hex(cfg)));
         ASSERT_EQ(d.status, core::ConfigStatus::Ok);
         EXPECT_EQ(d.config.node_id, 100 + l);
-        EXPECT_EQ(d.config.group, l % 2 ? core::Group::West : core::Group::East);
+        EXPECT_EQ(d.config.group, l % 2 ? game::Group::kWest : game::Group::kEast);
         EXPECT_EQ(d.config.role, l == 4 ? core::Role::Beacon : core::Role::Robot);
         EXPECT_EQ(d.config.channel, 11 + 3 * l);
         EXPECT_EQ(d.config.pan_id, l == 2 ? 4660 : 0xBEEF);

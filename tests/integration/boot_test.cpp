@@ -25,7 +25,7 @@ const std::string kRobotElf = std::string(ALLEY_FIRMWARE_DIR) + "/alley-robot.el
 const std::string kBeaconElf = std::string(ALLEY_FIRMWARE_DIR) + "/alley-beacon.elf";
 constexpr uint64_t kHz = 7372800;
 
-sim::NodeSetup robot(uint16_t id, core::Group group = core::Group::East, uint64_t boot_delay = 0) {
+sim::NodeSetup robot(uint16_t id, game::Group group = game::Group::kEast, uint64_t boot_delay = 0) {
     sim::NodeSetup s;
     s.elf = kRobotElf;
     s.node_id = id;
@@ -63,7 +63,7 @@ bool has(const std::vector<std::string>& v, const std::string& needle) {
 }  // namespace
 
 TEST(Boot, ThreeNodesBootWithTheirOwnIds) {
-    const auto lines = run({robot(1), robot(2, core::Group::East, 1000), robot(3, core::Group::West, 5000)}, 1.5);
+    const auto lines = run({robot(1), robot(2, game::Group::kEast, 1000), robot(3, game::Group::kWest, 5000)}, 1.5);
     for (uint16_t id : {1, 2, 3}) {
         const auto t = texts_of(lines, id);
         ASSERT_FALSE(t.empty()) << "node " << id << " printed nothing";
@@ -159,7 +159,7 @@ TEST(Boot, BeaconImageRunsTheSlots) {
 }
 
 TEST(Boot, SameInputsSameLogs) {
-    const std::vector<sim::NodeSetup> nodes = {robot(1, core::Group::East, 123), robot(2, core::Group::West, 4567)};
+    const std::vector<sim::NodeSetup> nodes = {robot(1, game::Group::kEast, 123), robot(2, game::Group::kWest, 4567)};
     const auto a = run(nodes, 3.0);
     const auto b = run(nodes, 3.0);
     ASSERT_EQ(a.size(), b.size());
@@ -172,7 +172,7 @@ TEST(Boot, SameInputsSameLogs) {
 TEST(Boot, LinesComeOutInTimeOrderAcrossNodes) {
     // A banner takes ~9 ms to send; a node that starts one just before another's
     // short line must still come first.
-    const auto lines = run({robot(1, core::Group::East, 0), robot(2, core::Group::East, 7372), robot(3, core::Group::West, 36000)}, 2.5);
+    const auto lines = run({robot(1, game::Group::kEast, 0), robot(2, game::Group::kEast, 7372), robot(3, game::Group::kWest, 36000)}, 2.5);
     ASSERT_GE(lines.size(), 9u);
     for (size_t i = 1; i < lines.size(); ++i) EXPECT_LE(lines[i - 1].cycle, lines[i].cycle) << i;
 }

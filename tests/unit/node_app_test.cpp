@@ -16,7 +16,7 @@ namespace {
 void configure(Device& d, uint16_t id, core::Role role) {
     core::NodeConfig c = core::default_config(role);
     c.node_id = id;
-    c.group = core::Group::West;
+    c.group = game::Group::kWest;
     uint8_t block[core::kConfigSize];
     core::encode_config(c, block);
     std::copy(block, block + core::kConfigSize, d.eeprom.begin() + core::kConfigAddress);

@@ -11,7 +11,7 @@ namespace {
 NodeConfig sample() {
     NodeConfig c = default_config(Role::Robot);
     c.node_id = 3;
-    c.group = Group::West;
+    c.group = game::Group::kWest;
     c.channel = 15;
     c.level = InfoLevel::State;
     c.pan_id = 0x1234;
@@ -31,7 +31,7 @@ TEST(NodeConfig, RoundTrip) {
     NodeConfig out;
     ASSERT_EQ(decode_config(block, Role::Beacon, out), ConfigStatus::Ok);
     EXPECT_EQ(out.node_id, 3);
-    EXPECT_EQ(out.group, Group::West);
+    EXPECT_EQ(out.group, game::Group::kWest);
     EXPECT_EQ(out.role, Role::Robot);
     EXPECT_EQ(out.channel, 15);
     EXPECT_EQ(out.level, InfoLevel::State);
@@ -96,7 +96,7 @@ TEST(NodeConfig, OutOfRangeFieldsWithGoodCrcAreRejected) {
     EXPECT_EQ(with([](NodeConfig& c) { c.channel = 27; }), ConfigStatus::BadField);
     EXPECT_EQ(with([](NodeConfig& c) { c.node_id = 0xFFFF; }), ConfigStatus::BadField);
     EXPECT_EQ(with([](NodeConfig& c) { c.node_id = 0; }), ConfigStatus::BadField);
-    EXPECT_EQ(with([](NodeConfig& c) { c.group = Group(2); }), ConfigStatus::BadField);
+    EXPECT_EQ(with([](NodeConfig& c) { c.group = game::Group(2); }), ConfigStatus::BadField);
     EXPECT_EQ(with([](NodeConfig& c) { c.level = InfoLevel(5); }), ConfigStatus::BadField);
     EXPECT_EQ(with([](NodeConfig& c) { c.tx_power = 32; }), ConfigStatus::BadField);
     EXPECT_EQ(with([](NodeConfig& c) { c.pan_id = 0xFFFF; }), ConfigStatus::BadField);
@@ -105,5 +105,5 @@ TEST(NodeConfig, OutOfRangeFieldsWithGoodCrcAreRejected) {
 TEST(NodeConfig, Names) {
     EXPECT_STREQ(status_name(ConfigStatus::BadCrc).p, "bad-crc");
     EXPECT_STREQ(level_name(InfoLevel::RandomCommit).p, "RANDOM-C");
-    EXPECT_EQ(group_letter(Group::West), 'W');
+    EXPECT_EQ(game::group_letter(game::Group::kWest), 'W');
 }

@@ -27,7 +27,7 @@ TEST(Scenario, ShippedExamplesLoad) {
     const auto t = sim::load_scenario(std::string(ALLEY_SOURCE_DIR) + "/scenarios/testbed-3.toml");
     ASSERT_EQ(t.robots.size(), 3u);
     EXPECT_EQ(t.robots[1].order, 1);  // the second eastbound robot queues behind the first
-    EXPECT_EQ(t.robots[2].group, core::Group::West);
+    EXPECT_EQ(t.robots[2].group, game::Group::kWest);
     EXPECT_EQ(t.robots[2].order, 0);
     EXPECT_EQ(t.robots[0].level, core::InfoLevel::State);
     EXPECT_EQ(t.tau_or_default(), 60);  // the contract's 3L

@@ -46,8 +46,8 @@ core::NodeConfig parse_config(const ConfigInput& in) {
     if (in.id.empty()) throw InputError("node id is missing");
     c.node_id = uint16_t(ranged("node id", in.id, 1, 0xFFFC, "must be 1..65532 (0 and 0xFFFD-0xFFFF are reserved)"));
     const std::string g = upper(in.group);
-    if (g == "E" || g == "EAST") c.group = core::Group::East;
-    else if (g == "W" || g == "WEST") c.group = core::Group::West;
+    if (g == "E" || g == "EAST") c.group = game::Group::kEast;
+    else if (g == "W" || g == "WEST") c.group = game::Group::kWest;
     else throw InputError(fmt::format("group '{}' is invalid: must be E or W", in.group));
     const std::string r = upper(in.role);
     if (r == "ROBOT") c.role = core::Role::Robot;
@@ -126,7 +126,7 @@ Decoded decode_file(const std::string& path) {
 
 std::string describe(const core::NodeConfig& c) {
     return fmt::format("id={} group={} role={} ch={} pan=0x{:04x} level={} tx_power={}", c.node_id,
-                       core::group_letter(c.group), core::role_name(c.role).p, c.channel, c.pan_id,
+                       game::group_letter(c.group), core::role_name(c.role).p, c.channel, c.pan_id,
                        core::level_name(c.level).p, c.tx_power);
 }
 

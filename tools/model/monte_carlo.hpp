@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "game/run_seed.hpp"
 #include "game/world.hpp"
 
 namespace model {
@@ -43,8 +44,8 @@ struct Summary {
     uint32_t deadlocks = 0;
 };
 
-// Seed of run r: splitmix64(seed + r). Each vehicle's PCG32 stream is (run seed, vehicle id).
-uint64_t run_seed(uint64_t seed, uint32_t run);
+// Seed of run r: game::run_seed (firmware/game/run_seed.hpp), shared with the simulator.
+using game::run_seed;
 
 const char* policy_name(game::Policy p);
 bool parse_policy(const std::string& name, game::Policy& out);
