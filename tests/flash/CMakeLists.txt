@@ -1,7 +1,7 @@
 # Flashing: EEPROM images, the emulated STK500v1 programmer, `alley flash`
 # end to end with the real avrdude on loopback TCP.
 add_executable(alley-flash-tests eeprom_image_test.cpp stk500_protocol_test.cpp)
-target_link_libraries(alley-flash-tests PRIVATE alley_eeprom_image alley_stk500 GTest::gtest_main)
+target_link_libraries(alley-flash-tests PRIVATE alley_eeprom_image alley_programmer GTest::gtest_main)
 gtest_discover_tests(alley-flash-tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS flash)
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)

@@ -1,8 +1,8 @@
 // The emulated STK500v1 programmer at the byte level (AVR061), and the part.
 #include <gtest/gtest.h>
 
-#include "stk500_part.hpp"
-#include "stk500_protocol.hpp"
+#include "programmer/stk500_part.hpp"
+#include "programmer/stk500_protocol.hpp"
 
 using namespace sim::stk500;
 

@@ -1,7 +1,7 @@
-# Integration tests: the real AVR firmware images under simavr (host-sim's alley_sim library).
+# Integration tests: the real AVR firmware images under simavr (host-sim libraries).
 add_executable(alley-integration-tests boot_test.cpp native_test.cpp native_alley_test.cpp radio_test.cpp
                game_avr_decisions_test.cpp)
-target_link_libraries(alley-integration-tests PRIVATE alley_sim alley_model_avr GTest::gtest_main)
+target_link_libraries(alley-integration-tests PRIVATE alley_run alley_debug alley_model_avr GTest::gtest_main)
 target_compile_definitions(alley-integration-tests PRIVATE ALLEY_FIRMWARE_DIR="${ALLEY_FIRMWARE_DIR}")
 add_dependencies(alley-integration-tests firmware-avr)
 gtest_discover_tests(alley-integration-tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS integration)

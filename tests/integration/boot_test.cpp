@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "core/node_config.hpp"
-#include "simulation.hpp"
+#include "fleet/simulation.hpp"
 #include "world/alley_world.hpp"
 #include "world/world_binding.hpp"
 

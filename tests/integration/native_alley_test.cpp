@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "alley_run.hpp"
-#include "scenario.hpp"
-#include "simulation.hpp"
+#include "run/alley_run.hpp"
+#include "scenario/scenario.hpp"
+#include "fleet/simulation.hpp"
 
 namespace {
 

@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "core/node_config.hpp"
-#include "native_node.hpp"
-#include "simulation.hpp"
+#include "native/native_node.hpp"
+#include "fleet/simulation.hpp"
 #include "world/alley_world.hpp"
 #include "world/world_binding.hpp"
 

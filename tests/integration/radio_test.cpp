@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "core/node_config.hpp"
-#include "radio_world.hpp"
-#include "simulation.hpp"
+#include "fleet/radio_world.hpp"
+#include "fleet/simulation.hpp"
 
 namespace {
 

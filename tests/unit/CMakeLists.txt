@@ -26,6 +26,6 @@ add_executable(alley-unit-tests
   space_time_test.cpp
   log_test.cpp
 )
-target_link_libraries(alley-unit-tests PRIVATE alley_fw_host alley_sim alley_radio alley_model GTest::gtest_main)
+target_link_libraries(alley-unit-tests PRIVATE alley_fw_host alley_run alley_radio alley_model GTest::gtest_main)
 target_compile_definitions(alley-unit-tests PRIVATE ALLEY_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(alley-unit-tests DISCOVERY_TIMEOUT 30)

@@ -7,10 +7,10 @@
 #include <vector>
 
 #include "board.hpp"
-#include "cc2420_model.hpp"
+#include "radio/cc2420_model.hpp"
 #include "drivers/cc2420.hpp"
 #include "hal/host/device.hpp"
-#include "medium.hpp"
+#include "radio/medium.hpp"
 
 namespace radio_test {
 

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "scenario.hpp"
+#include "scenario/scenario.hpp"
 
 using sim::parse_scenario;
 using sim::ScenarioError;

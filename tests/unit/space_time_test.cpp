@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "space_time.hpp"
+#include "report/space_time.hpp"
 #include "world/alley_world.hpp"
 
 namespace {

@@ -11,7 +11,7 @@ target_link_libraries(alley-model PRIVATE alley_model CLI11::CLI11 fmt::fmt)
 # build and its CPU cycles.
 add_library(alley_model_avr STATIC avr_decisions.cpp)
 target_include_directories(alley_model_avr PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(alley_model_avr PUBLIC alley_sim alley_fw_host)
+target_link_libraries(alley_model_avr PUBLIC alley_avr_node alley_fw_host)
 
 add_executable(alley-game-avr-bench avr_bench_main.cpp)
 target_link_libraries(alley-game-avr-bench PRIVATE alley_model_avr alley_model fmt::fmt)

@@ -7,7 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "avr_node.hpp"
+#include "avr/avr_node.hpp"
 #include "game/situations.hpp"
 
 namespace model {

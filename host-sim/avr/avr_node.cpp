@@ -1,0 +1,309 @@
+#include "avr/avr_node.hpp"
+
+#include <fmt/format.h>
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cstring>
+
+extern "C" {
+#include <avr_adc.h>
+#include <avr_eeprom.h>
+#include <avr_extint.h>
+#include <avr_ioport.h>
+#include <avr_timer.h>
+#include <avr_uart.h>
+#include <sim_avr.h>
+#include <sim_core.h>
+#include <sim_elf.h>
+#include <sim_interrupts.h>
+#include <sim_io.h>
+}
+
+namespace sim {
+
+namespace {
+// ATmega128 data-space addresses the workarounds need.
+constexpr uint16_t kSpcr = 0x2D, kSpsr = 0x2E, kSpdr = 0x2F;
+constexpr uint16_t kMcucsr = 0x54;
+constexpr uint16_t kTimsk = 0x57, kEtimsk = 0x7D, kTccr1b = 0x4E;
+
+void quiet_logger(avr_t*, const int level, const char* format, va_list ap) {
+    if (level > LOG_ERROR) return;  // simavr's chatter would break byte-identical logs
+    std::vfprintf(stderr, format, ap);
+}
+
+// The quantum's end. It stays armed (one cycle on) until run_until cancels it:
+// when it fires in the same avr_run() as a SLEEP, a one-shot timer would be
+// gone before simavr computes the sleep, and the node would jump to its next
+// timer, far past the quantum (seen as radio frames delivered 0.4 s late).
+avr_cycle_count_t stop_timer(avr_t*, avr_cycle_count_t when, void*) { return when + 1; }
+
+// One step of simavr 1.6's avr_callback_run_raw (sim_avr.c), the same operations
+// in the same order, without the two calls per instruction and with the cycle
+// timer pass left out while the CPU runs and no timer is due (the pass would
+// only compute the sleep time and run_cycle_count, done here the same way).
+// An awake robot spends most of the simulator's time in this loop.
+// Returns the cycles the CPU slept in this step (the jump of a SLEEP).
+inline avr_cycle_count_t run_one_step(avr_t* avr) {
+    avr_flashaddr_t new_pc = avr->pc;
+    if (avr->state == cpu_Running) new_pc = avr_run_one(avr);
+    avr_cycle_count_t sleep;
+    const avr_cycle_timer_slot_t* head = avr->cycle_timers.timer;
+    if (avr->state == cpu_Running && head && head->when > avr->cycle) {
+        sleep = head->when - avr->cycle;
+        avr_cycle_count_t run = sleep <= avr->run_cycle_limit ? sleep : avr->run_cycle_limit;
+        avr->run_cycle_count = run ? run : 1;
+    } else {
+        sleep = avr_cycle_timer_process(avr);
+    }
+    avr->pc = new_pc;
+    if (avr->state == cpu_Sleeping) {
+        if (!avr->sreg[S_I]) {
+            avr->state = cpu_Done;
+            return 0;
+        }
+        avr->sleep(avr, sleep);
+        avr->cycle += 1 + sleep;
+        if (avr->interrupt_state) avr_service_interrupts(avr);
+        return 1 + sleep;
+    }
+    if (avr->state == cpu_Running && avr->interrupt_state) avr_service_interrupts(avr);
+    return 0;
+}
+}  // namespace
+
+std::shared_ptr<const Firmware> Firmware::load(const std::string& path) {
+    struct stat st;
+    if (stat(path.c_str(), &st) != 0)
+        throw SimError(fmt::format("firmware ELF '{}' not found (build it with ./alley build)", path));
+    auto elf = std::shared_ptr<elf_firmware_t>(new elf_firmware_t{}, [](elf_firmware_t* f) {
+        std::free(f->flash);
+        std::free(f->eeprom);
+        delete f;
+    });
+    avr_global_logger_set(quiet_logger);
+    if (elf_read_firmware(path.c_str(), elf.get()) != 0)
+        throw SimError(fmt::format("'{}' is not a readable AVR ELF file", path));
+    auto fw = std::make_shared<Firmware>();
+    fw->path = path;
+    fw->mmcu = elf->mmcu;
+    fw->frequency = elf->frequency;
+    fw->vcc = elf->vcc;
+    fw->avcc = elf->avcc;
+    fw->aref = elf->aref;
+    if (fw->mmcu.empty() || fw->frequency == 0)
+        throw SimError(fmt::format("'{}' has no .mmcu section (mcu and frequency): link it with "
+                                   "-Wl,--section-start=.mmcu=0x910000 and AVR_MCU()", path));
+    if (fw->mmcu != "atmega128")
+        throw SimError(fmt::format("'{}' is built for {}, the robot is an atmega128", path, fw->mmcu));
+    fw->elf = elf;
+    return fw;
+}
+
+AvrNode::AvrNode(int index, std::shared_ptr<const Firmware> fw, uint64_t boot_cycle, uint8_t reset_flags)
+    : index_(index), fw_(std::move(fw)), boot_cycle_(boot_cycle) {
+    avr_ = avr_make_mcu_by_name(fw_->mmcu.c_str());
+    if (!avr_) throw SimError("simavr does not know the " + fw_->mmcu);
+    avr_init(avr_);
+    avr_->log = LOG_ERROR;
+    // simavr loads .mmcu settings from the ELF (frequency, voltages), flash and .eeprom.
+    avr_load_firmware(avr_, static_cast<elf_firmware_t*>(fw_->elf.get()));
+    if (!avr_->aref) avr_->aref = fw_->vcc ? fw_->vcc : 3300;  // unset AREF would read as 3.3 V silently
+
+    // Workaround: the default sleep callback usleep()s to keep pace with the
+    // wall clock; a SLEEP must instead jump straight to the next event.
+    avr_->sleep = reinterpret_cast<void (*)(avr_t*, avr_cycle_count_t)>(&AvrNode::sleep_hook);
+
+    // Workaround: the UART echoes to stdout and usleep()s on every RX poll by default.
+    for (char port : {'0', '1'}) {
+        uint32_t flags = 0;
+        avr_ioctl(avr_, AVR_IOCTL_UART_GET_FLAGS(port), &flags);
+        flags &= ~(AVR_UART_FLAG_STDIO | AVR_UART_FLAG_POLL_SLEEP);
+        avr_ioctl(avr_, AVR_IOCTL_UART_SET_FLAGS(port), &flags);
+    }
+    avr_irq_register_notify(avr_io_getirq(avr_, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT),
+                            &AvrNode::uart_out_hook, this);
+
+    // Workaround: with ISC at its reset (low-level) value a held-low pin makes
+    // simavr fire INTn on every cycle even after the firmware picks edges.
+    for (uint8_t n = 0; n < 8; ++n) avr_extint_set_strict_lvl_trig(avr_, n, 0);
+
+    // Workaround: simavr 1.6 completes every SPI byte 100 us after the SPDR
+    // write; re-time it to 8 SCK periods as on the chip (16 cycles at fosc/2).
+    for (avr_io_t* io = avr_->io_port; io; io = io->next)
+        if (io->kind && std::strcmp(io->kind, "spi") == 0) spi_module_ = io;
+    for (avr_io_t* io = avr_->io_port; io; io = io->next)
+        if (io->kind && std::strcmp(io->kind, "timer") == 0 && reinterpret_cast<avr_timer_t*>(io)->name == '1') timer1_ = io;
+    if (spi_module_)
+        avr_register_io_write(avr_, kSpdr, reinterpret_cast<avr_io_write_t>(&AvrNode::spdr_write_hook), this);
+
+    // simavr leaves MCUCSR clear after avr_init; the chip sets PORF on power-on.
+    avr_->data[kMcucsr] = reset_flags;
+}
+
+AvrNode::~AvrNode() {
+    if (avr_) {
+        avr_terminate(avr_);
+        std::free(avr_);
+    }
+}
+
+uint64_t AvrNode::global_cycle() const { return boot_cycle_ + avr_->cycle; }
+
+void AvrNode::sleep_hook(avr_t*, uint64_t) {}
+
+void AvrNode::spdr_write_hook(avr_t* avr, uint16_t, uint8_t, void* param) {
+    auto* self = static_cast<AvrNode*>(param);
+    // Our hook runs after the SPI module's own write handler, which has just
+    // registered its completion timer: find that timer and move it.
+    for (avr_cycle_timer_slot_t* t = avr->cycle_timers.timer; t; t = t->next) {
+        if (t->param != self->spi_module_) continue;
+        static const uint8_t kDiv[4] = {4, 16, 64, 128};
+        const uint8_t spcr = avr->data[kSpcr], spsr = avr->data[kSpsr];
+        unsigned div = kDiv[spcr & 3];
+        if (spsr & 1) div /= 2;  // SPI2X
+        avr_cycle_timer_register(avr, 8 * div, t->timer, t->param);
+        break;
+    }
+}
+
+void AvrNode::uart_out_hook(avr_irq_t*, uint32_t value, void* param) {
+    auto* self = static_cast<AvrNode*>(param);
+    if (self->on_uart_byte) self->on_uart_byte(uint8_t(value), self->global_cycle());
+}
+
+void AvrNode::write_eeprom(uint16_t addr, const std::vector<uint8_t>& bytes) {
+    avr_eeprom_desc_t d;
+    d.ee = const_cast<uint8_t*>(bytes.data());
+    d.offset = addr;
+    d.size = uint32_t(bytes.size());
+    avr_ioctl(avr_, AVR_IOCTL_EEPROM_SET, &d);  // returns -1 even on success (simavr 1.6)
+}
+
+std::vector<uint8_t> AvrNode::read_eeprom(uint16_t addr, uint16_t n) const {
+    avr_eeprom_desc_t d;
+    d.ee = nullptr;
+    d.offset = addr;
+    d.size = n;
+    avr_ioctl(avr_, AVR_IOCTL_EEPROM_GET, &d);
+    if (!d.ee) return std::vector<uint8_t>(n, 0xFF);
+    return std::vector<uint8_t>(d.ee, d.ee + n);
+}
+
+void AvrNode::drive_pin(char port, uint8_t bit, bool level) {
+    if (port < 'A' || port > 'G' || bit > 7) throw SimError(fmt::format("no pin P{}{} on the atmega128", port, bit));
+    const int i = port - 'A';
+    const uint8_t m = uint8_t(1u << bit);
+    external_mask_[i] |= m;
+    external_value_[i] = level ? uint8_t(external_value_[i] | m) : uint8_t(external_value_[i] & ~m);
+    avr_ioport_external_t ext;
+    ext.name = uint8_t(port);
+    ext.mask = external_mask_[i];
+    ext.value = external_value_[i];
+    avr_ioctl(avr_, AVR_IOCTL_IOPORT_SET_EXTERNAL(port), &ext);
+    avr_raise_irq(avr_io_getirq(avr_, AVR_IOCTL_IOPORT_GETIRQ(port), bit), level ? 1 : 0);
+}
+
+void AvrNode::inject_uart(uint64_t at, const std::string& bytes) {
+    // Kept in time order: delivery takes from the front, so an input given out
+    // of order would hold back every earlier one behind it.
+    auto pos = std::upper_bound(uart_input_.begin(), uart_input_.end(), at,
+                                [](uint64_t t, const std::pair<uint64_t, std::string>& e) { return t < e.first; });
+    uart_input_.emplace(pos, at, bytes);
+}
+
+void AvrNode::deliver_uart_input() {
+    if (uart_input_.empty() || uart_input_.front().first > global_cycle()) return;   // every quantum: keep it cheap
+    avr_irq_t* in = avr_io_getirq(avr_, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_INPUT);
+    while (!uart_input_.empty() && uart_input_.front().first <= global_cycle()) {
+        for (char c : uart_input_.front().second) avr_raise_irq(in, uint8_t(c));
+        uart_input_.pop_front();
+    }
+}
+
+// Timer1 drives only the motor PWM on the robot, and host-sim reads the duty from the
+// compare registers (motor_outputs): its waveform is three simavr events per 278 us
+// period while a robot drives, each a pass through the step loop, and they keep a
+// sleeping robot from skipping the quantum. Unless the waveform is asked for, the
+// module's cycle timers are dropped at each quantum: the firmware sees the same
+// registers, only TCNT1 and the Timer1 flags in TIFR stand still. Not while a
+// Timer1 interrupt is enabled (TIMSK TICIE1/OCIE1A/OCIE1B/TOIE1, ETIMSK OCIE1C).
+void AvrNode::drop_timer1_events() {
+    if (!timer1_ || timer1_waveform_ || !(avr_->data[kTccr1b] & 0x07)) return;   // CS1: stopped, no events
+    if ((avr_->data[kTimsk] & 0x3C) || (avr_->data[kEtimsk] & 0x01)) return;
+    for (avr_cycle_timer_slot_t* t = avr_->cycle_timers.timer; t;) {
+        avr_cycle_timer_slot_t* next = t->next;
+        if (t->param == timer1_) avr_cycle_timer_cancel(avr_, t->timer, t->param);
+        t = next;
+    }
+}
+
+void AvrNode::run_until(uint64_t target_global) {
+    if (state_ != State::Running || target_global <= boot_cycle_) return;
+    const avr_cycle_count_t target = target_global - boot_cycle_;
+    if (avr_->cycle >= target) return;
+    deliver_uart_input();
+    drop_timer1_events();
+    // Fast path: a sleeping CPU with no interrupt pending whose next timer lies
+    // beyond the quantum has nothing to do in it; move its clock on as simavr's
+    // own sleep would (its timer list is sorted by due cycle).
+    if (avr_->state == cpu_Sleeping && !avr_has_pending_interrupts(avr_)) {
+        const avr_cycle_timer_slot_t* next = avr_->cycle_timers.timer;
+        if (!next || next->when > target) {
+            sleep_cycles_ += target - avr_->cycle;
+            avr_->cycle = target;
+            return;
+        }
+    }
+    // A cycle timer at the quantum's end caps how far a SLEEP may jump.
+    avr_cycle_timer_register(avr_, target - avr_->cycle, stop_timer, this);
+    if (avr_->run == avr_callback_run_raw) {   // not under gdb (avr_callback_run_gdb)
+        avr_t* const avr = avr_;
+        while (avr->cycle < target) {
+            sleep_cycles_ += run_one_step(avr);
+            if (avr->state == cpu_Done || avr->state == cpu_Crashed) break;
+        }
+    } else {
+        while (avr_->cycle < target) {
+            const avr_cycle_count_t before = avr_->cycle;
+            const bool was_sleeping = avr_->state == cpu_Sleeping;
+            avr_run(avr_);
+            if (was_sleeping) sleep_cycles_ += avr_->cycle - before;
+            if (avr_->state == cpu_Done || avr_->state == cpu_Crashed) break;
+        }
+    }
+    if (avr_->state == cpu_Done) {
+        state_ = State::Stopped;
+        stop_reason_ = "stopped (sleep with interrupts off)";
+    } else if (avr_->state == cpu_Crashed) {
+        state_ = State::Crashed;
+        stop_reason_ = fmt::format("crashed at pc=0x{:05x}", avr_->pc);
+    }
+    avr_cycle_timer_cancel(avr_, stop_timer, this);
+    if (avr_->cycle > target) max_overshoot_ = std::max<uint64_t>(max_overshoot_, avr_->cycle - target);
+}
+
+// ATmega128 data-space addresses (iom128.h + 0x20) of the motor outputs.
+namespace {
+constexpr uint16_t kTccr1a = 0x4F, kOcr1al = 0x4A, kOcr1bl = 0x48, kPortc = 0x35, kDdrc = 0x34;
+constexpr uint8_t kCom1a1 = 1u << 7, kCom1b1 = 1u << 5;
+}  // namespace
+
+Node::MotorOutputs AvrNode::motor_outputs() const {
+    const uint8_t* d = avr_->data;
+    MotorOutputs m;
+    // simavr 1.6 implements fast PWM but not every mode; the duty is read from
+    // the compare registers, as on the chip the waveform follows them.
+    m.duty[0] = (d[kTccr1a] & kCom1a1) ? d[kOcr1al] : 0;
+    m.duty[1] = (d[kTccr1a] & kCom1b1) ? d[kOcr1bl] : 0;
+    m.portc = d[kPortc];
+    m.ddrc = d[kDdrc];
+    return m;
+}
+
+void AvrNode::set_adc_millivolts(uint8_t channel, uint16_t mv) {
+    avr_raise_irq(avr_io_getirq(avr_, AVR_IOCTL_ADC_GETIRQ, ADC_IRQ_ADC0 + (channel & 7)), uint32_t(mv));
+}
+
+}  // namespace sim

@@ -1,0 +1,99 @@
+#pragma once
+// One simulated ATmega128 running a firmware ELF under simavr, with the
+// workarounds for simavr 1.6 that our firmware can hit (docs/simavr-workarounds.md).
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "timeline/node.hpp"
+#include "timeline/sim_error.hpp"
+
+struct avr_t;
+struct avr_irq_t;
+
+namespace sim {
+
+// The loaded image, shared by every node that runs it (read once from disk).
+struct Firmware {
+    std::string path;
+    std::string mmcu;
+    uint32_t frequency = 0;
+    uint32_t vcc = 0, avcc = 0, aref = 0;
+    std::shared_ptr<void> elf;  // elf_firmware_t, opaque here
+    static std::shared_ptr<const Firmware> load(const std::string& path);
+};
+
+class AvrNode : public Node {
+public:
+    // `index` is the node's place in the simulation (0-based), `boot_cycle`
+    // the global cycle at which it powers on, `reset_flags` the MCUCSR bits the
+    // firmware finds at its first boot (PORF for a power-on).
+    AvrNode(int index, std::shared_ptr<const Firmware> fw, uint64_t boot_cycle, uint8_t reset_flags = 0x01);
+    ~AvrNode();
+    AvrNode(const AvrNode&) = delete;
+    AvrNode& operator=(const AvrNode&) = delete;
+
+    int index() const { return index_; }
+    uint32_t frequency() const { return fw_->frequency; }
+    uint64_t boot_cycle() const { return boot_cycle_; }
+    // The node's time on the global timeline, in CPU cycles.
+    uint64_t global_cycle() const;
+
+    void write_eeprom(uint16_t addr, const std::vector<uint8_t>& bytes);
+    std::vector<uint8_t> read_eeprom(uint16_t addr, uint16_t n) const;
+
+    // Drives an input pin from the outside world (a bumper, a radio's FIFOP).
+    // Uses simavr's "external" port state so a later PORTx write (pull-up on)
+    // cannot override the level, as simavr 1.6 otherwise does.
+    void drive_pin(char port, uint8_t bit, bool level);
+
+    // Bytes typed into UART0 at global cycle `at`.
+    void inject_uart(uint64_t at, const std::string& bytes);
+
+    // Runs the node until the global timeline reaches `global_cycle`.
+    void run_until(uint64_t global_cycle);
+
+    State state() const { return state_; }
+    const std::string& stop_reason() const { return stop_reason_; }
+    uint64_t sleep_cycles() const { return sleep_cycles_; }
+    // The most cycles a quantum ran past its end (an instruction's worth at most).
+    uint64_t max_overshoot() const { return max_overshoot_; }
+
+    const char* kind() const { return "simavr"; }
+
+    // The robot I/O read from and fed into simavr's registers and IRQs.
+    MotorOutputs motor_outputs() const override;
+    void set_adc_millivolts(uint8_t channel, uint16_t mv) override;
+
+    avr_t* avr() { return avr_; }
+    // Simulate Timer1's output waveform (off by default: see drop_timer1_events), e.g.
+    // for a VCD trace of PB5/PB6 or a debugger looking at TCNT1.
+    void simulate_timer1_waveform(bool on) { timer1_waveform_ = on; }
+
+private:
+    static void uart_out_hook(avr_irq_t* irq, uint32_t value, void* param);
+    static void spdr_write_hook(avr_t* avr, uint16_t addr, uint8_t v, void* param);
+    static void sleep_hook(avr_t* avr, uint64_t how_long);
+    void deliver_uart_input();
+    void drop_timer1_events();
+
+    int index_;
+    std::shared_ptr<const Firmware> fw_;
+    uint64_t boot_cycle_;
+    avr_t* avr_ = nullptr;
+    void* spi_module_ = nullptr;
+    void* timer1_ = nullptr;   // simavr's Timer1 module (avr_io_t)
+    bool timer1_waveform_ = false;
+    State state_ = State::Running;
+    std::string stop_reason_;
+    uint64_t sleep_cycles_ = 0;
+    uint64_t max_overshoot_ = 0;
+    std::deque<std::pair<uint64_t, std::string>> uart_input_;
+    uint8_t external_mask_[7] = {}, external_value_[7] = {};
+};
+
+}  // namespace sim

@@ -1,0 +1,19 @@
+# cli: the command-line programs alley-sim, alley-plot and alley-programmer; may include every host-sim folder.
+# The programs land in build/host-sim/, where the docs and tools look for them.
+set(ALLEY_CLI_DIR ${CMAKE_BINARY_DIR}/host-sim)
+
+add_executable(alley-sim alley_sim_main.cpp)
+target_link_libraries(alley-sim PRIVATE alley_run alley_debug CLI11::CLI11)
+target_compile_definitions(alley-sim PRIVATE ALLEY_FIRMWARE_DIR="${ALLEY_FIRMWARE_DIR}")
+add_dependencies(alley-sim firmware-avr)
+
+# The emulated STK500v1 programmer (avrdude over loopback TCP) and the simulated robot that
+# boots what it flashed.
+add_executable(alley-programmer alley_programmer_main.cpp)
+target_link_libraries(alley-programmer PRIVATE alley_programmer alley_fleet alley_debug CLI11::CLI11)
+
+# The space-time diagram of any trace (alley-model --trace or a run's trace.csv): ./alley plot.
+add_executable(alley-plot alley_plot_main.cpp)
+target_link_libraries(alley-plot PRIVATE alley_report CLI11::CLI11)
+
+set_target_properties(alley-sim alley-programmer alley-plot PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${ALLEY_CLI_DIR})

@@ -1,0 +1,47 @@
+// alley-plot: the space-time diagram (SVG) of a slot-by-slot trace (docs/trace-format.md),
+// from alley-model --trace or an alley-sim run's trace.csv, drawn by the same code that
+// writes every alley-sim run's space-time.svg, so model and firmware diagrams compare 1:1.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "report/space_time.hpp"
+
+int main(int argc, char** argv) {
+    CLI::App cli{"alley-plot: the space-time diagram (SVG) of a trace from alley-model --trace or alley-sim's trace.csv"};
+    std::string trace_path, out_path, title;
+    cli.add_option("trace", trace_path, "trace CSV (docs/trace-format.md)")->required();
+    cli.add_option("-o,--out", out_path, "SVG file to write (default: the trace's name with .svg)");
+    cli.add_option("--title", title, "title (default: from the trace's parameters)");
+    CLI11_PARSE(cli, argc, argv);
+    std::ifstream in(trace_path, std::ios::binary);
+    if (!in) {
+        std::fprintf(stderr, "alley-plot: cannot read %s\n", trace_path.c_str());
+        return 1;
+    }
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (out_path.empty()) {
+        out_path = trace_path;
+        if (auto dot = out_path.rfind('.'); dot != std::string::npos && out_path.find('/', dot) == std::string::npos)
+            out_path.erase(dot);
+        out_path += ".svg";
+    }
+    try {
+        const sim::Trace t = sim::parse_trace(text.str(), trace_path);
+        std::ofstream out(out_path, std::ios::binary);
+        out << sim::space_time_svg(t, title);
+        if (!out.flush()) {
+            std::fprintf(stderr, "alley-plot: cannot write %s\n", out_path.c_str());
+            return 1;
+        }
+        std::printf("alley-plot: %s (%zu rows) -> %s\n", trace_path.c_str(), t.rows.size(), out_path.c_str());
+    } catch (const sim::TraceError& e) {
+        std::fprintf(stderr, "alley-plot: %s\n", e.what());
+        return 1;
+    }
+    return 0;
+}

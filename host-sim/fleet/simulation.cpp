@@ -1,0 +1,70 @@
+#include "fleet/simulation.hpp"
+
+#include <fmt/format.h>
+
+#include <map>
+
+#include "core/node_config.hpp"
+#include "native/native_node.hpp"
+
+namespace sim {
+
+namespace {
+
+using ImageCache = std::map<std::string, std::shared_ptr<const Firmware>>;
+
+std::unique_ptr<Node> make_node(const NodeSetup& s, int index, ImageCache& images) {
+    if (s.runner == "native") return std::make_unique<NativeNode>(s.native_role, s.boot_delay_cycles, s.reset_flags);
+    if (s.runner != "simavr")
+        throw SimError(fmt::format("node {}: unknown runner '{}' (simavr or native)", s.node_id, s.runner));
+    std::shared_ptr<const Firmware> fw = s.firmware;
+    if (!fw) {
+        auto& cached = images[s.elf];
+        if (!cached) cached = Firmware::load(s.elf);
+        fw = cached;
+    }
+    if (fw->frequency != Timeline::kTimelineHz)
+        throw SimError(fmt::format("'{}' runs at {} Hz: the robots' timeline runs at {} Hz",
+                                   fw->path.empty() ? s.elf : fw->path, fw->frequency, Timeline::kTimelineHz));
+    return std::make_unique<AvrNode>(index, fw, s.boot_delay_cycles, s.reset_flags);
+}
+
+// Every node built and loaded (EEPROM, console input), in setup order.
+std::vector<std::unique_ptr<Node>> make_nodes(const std::vector<NodeSetup>& setups) {
+    ImageCache images;
+    std::vector<std::unique_ptr<Node>> nodes;
+    for (size_t i = 0; i < setups.size(); ++i) {
+        const NodeSetup& s = setups[i];
+        std::unique_ptr<Node> node = make_node(s, int(i), images);
+        if (!s.eeprom_block.empty()) node->write_eeprom(core::kConfigAddress, s.eeprom_block);
+        for (const auto& [addr, bytes] : s.eeprom_extra) node->write_eeprom(addr, bytes);
+        for (const auto& [t, bytes] : s.uart_input) node->inject_uart(uint64_t(t * Timeline::kTimelineHz), bytes);
+        nodes.push_back(std::move(node));
+    }
+    return nodes;
+}
+
+std::vector<uint16_t> ids_of(const std::vector<NodeSetup>& setups) {
+    std::vector<uint16_t> ids;
+    for (const NodeSetup& s : setups) ids.push_back(s.node_id);
+    return ids;
+}
+
+}  // namespace
+
+Simulation::Simulation(const std::vector<NodeSetup>& setups, uint32_t quantum_us)
+    : Timeline(make_nodes(setups), ids_of(setups), quantum_us) {}
+
+std::vector<uint8_t> config_block(const core::NodeConfig& cfg) {
+    uint8_t block[core::kConfigSize];
+    core::encode_config(cfg, block);
+    return std::vector<uint8_t>(block, block + core::kConfigSize);
+}
+
+AvrNode& Simulation::node(size_t i) {
+    auto* n = dynamic_cast<AvrNode*>(&base(i));
+    if (!n) throw SimError(fmt::format("node {} is a native node, not a simavr one", id(i)));
+    return *n;
+}
+
+}  // namespace sim

@@ -1,0 +1,42 @@
+#pragma once
+// A simulation of a fleet: each node described by a NodeSetup (what runs it, its image, its
+// id, its EEPROM contents, its power-on time, what is typed into its console) and built as a
+// simavr ATmega128 (avr/) or the same firmware on the host HAL (native/), then run on one
+// timeline (timeline/timeline.hpp). Mixed fleets share the timeline.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "avr/avr_node.hpp"
+#include "core/node_config.hpp"
+#include "timeline/timeline.hpp"
+
+namespace sim {
+
+struct NodeSetup {
+    std::string runner = "simavr";       // or "native": the host build of the firmware
+    std::string elf;                     // simavr: the firmware image
+    std::shared_ptr<const Firmware> firmware;  // simavr: an image already in memory (e.g. what a programmer flashed); overrides `elf`
+    core::Role native_role = core::Role::Robot;  // native: which application it runs
+    uint16_t node_id = 0;
+    std::vector<uint8_t> eeprom_block;  // written at core::kConfigAddress (empty: leave as the ELF has it)
+    std::vector<std::pair<uint16_t, std::vector<uint8_t>>> eeprom_extra;  // more blocks (address, bytes), e.g. the experiment block
+    uint64_t boot_delay_cycles = 0;
+    uint8_t reset_flags = 0x01;  // MCUCSR at the first boot: PORF (power-on); 0x04 BORF for a brown-out
+    std::vector<std::pair<double, std::string>> uart_input;  // (simulated seconds, bytes)
+};
+
+// The node configuration block as NodeSetup::eeprom_block holds it.
+std::vector<uint8_t> config_block(const core::NodeConfig& cfg);
+
+class Simulation : public Timeline {
+public:
+    Simulation(const std::vector<NodeSetup>& nodes, uint32_t quantum_us);
+
+    // A simavr node (throws SimError for a native one).
+    AvrNode& node(size_t i);
+};
+
+}  // namespace sim

@@ -1,0 +1,293 @@
+#include "radio/medium.hpp"
+
+#include <pcap/pcap.h>
+
+#include <algorithm>
+#include <iterator>
+#include <cmath>
+
+#include "radio/cc2420_model.hpp"
+#include "drivers/cc2420_definitions.hpp"
+
+namespace sim {
+
+namespace {
+constexpr uint64_t kByteNs = cc2420::kByteUs * 1000ull;
+constexpr uint64_t kSyncNs = cc2420::kSyncHeaderBytes * kByteNs;
+
+inline double mw(double dbm) { return std::pow(10.0, dbm / 10.0); }
+inline double dbm(double mw_) { return 10.0 * std::log10(mw_); }
+
+uint64_t splitmix(uint64_t x) {
+    x += 0x9E3779B97F4A7C15ull;
+    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+    x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+    return x ^ (x >> 31);
+}
+}  // namespace
+
+double pa_level_dbm(uint8_t level) {
+    // Datasheet table 9: PA_LEVEL -> output power.
+    static const struct { int level; double dbm; } kTable[] = {{3, -25}, {7, -15}, {11, -10}, {15, -7},
+                                                               {19, -5}, {23, -3}, {27, -1}, {31, 0}};
+    if (level <= 3) return -25.0;
+    for (size_t i = 1; i < sizeof kTable / sizeof kTable[0]; ++i) {
+        if (level <= kTable[i].level) {
+            const double f = double(level - kTable[i - 1].level) / (kTable[i].level - kTable[i - 1].level);
+            return kTable[i - 1].dbm + f * (kTable[i].dbm - kTable[i - 1].dbm);
+        }
+    }
+    return 0.0;
+}
+
+struct Medium::Pcap {
+    pcap_t* handle = nullptr;
+    pcap_dumper_t* dumper = nullptr;
+    ~Pcap() {
+        if (dumper) pcap_dump_close(dumper);
+        if (handle) pcap_close(handle);
+    }
+};
+
+Medium::Medium(MediumParams p) : p_(p) {}
+Medium::~Medium() { flush(); }
+
+int Medium::attach(Cc2420Model* radio, Position pos) {
+    nodes_.push_back(Node{radio, pos, {}});
+    const int id = int(nodes_.size() - 1);
+    radio->attach(this, id);
+    return id;
+}
+
+bool Medium::open_pcap(const std::string& path, std::string& error) {
+    auto pc = std::make_unique<Pcap>();
+    pc->handle = pcap_open_dead(DLT_IEEE802_15_4_WITHFCS, 256);   // LINKTYPE 195
+    if (!pc->handle) {
+        error = "pcap_open_dead failed";
+        return false;
+    }
+    pc->dumper = pcap_dump_open(pc->handle, path.c_str());
+    if (!pc->dumper) {
+        error = pcap_geterr(pc->handle);
+        return false;
+    }
+    pcap_ = std::move(pc);
+    return true;
+}
+
+double Medium::rx_power_dbm(int from, int to, double tx_dbm) const {
+    const Position a = nodes_[size_t(from)].pos, b = nodes_[size_t(to)].pos;
+    const double d = std::max(0.1, std::hypot(a.x - b.x, a.y - b.y));
+    return tx_dbm - (p_.ref_loss_db + 10.0 * p_.path_loss_exponent * std::log10(d));
+}
+
+uint64_t Medium::transmit(int node, uint64_t air_start, std::vector<uint8_t> mpdu, double tx_dbm, uint8_t channel) {
+    constexpr uint64_t kCaptureLagNs = 1000000000;   // far more than a quantum: every earlier frame is announced
+    if (air_start > kCaptureLagNs) collect(air_start - kCaptureLagNs);
+    const uint64_t id = next_id_++;
+    Frame f;
+    f.src = node;
+    f.channel = channel;
+    f.start = air_start;
+    f.end = air_start + (cc2420::kSyncHeaderBytes + 1 + mpdu.size()) * kByteNs;
+    f.tx_dbm = tx_dbm;
+    f.bytes = std::move(mpdu);
+    ++nodes_[size_t(node)].counters.frames_sent;
+    f.told.assign(nodes_.size(), false);
+    for (size_t i = 0; i < nodes_.size(); ++i)
+        if (int(i) != node && nodes_[i].radio->channel() == channel) post(id, f, int(i), 0);
+    frames_.emplace(id, std::move(f));
+    ++version_;
+    return id;
+}
+
+void Medium::post(uint64_t id, Frame& f, int node, uint64_t after) {
+    f.told[size_t(node)] = true;
+    Cc2420Model* r = nodes_[size_t(node)].radio;
+    if (f.start >= after) r->post_air_event(f.start, kAirStart, id);
+    if (f.start + kSyncNs >= after) r->post_air_event(f.start + kSyncNs, kAirSync, id);
+    if (f.end >= after) r->post_air_event(f.end, kAirEnd, id);
+}
+
+void Medium::retuned(int node, uint64_t t) {
+    // The events up to t found the receiver on another channel, where they do nothing.
+    const uint8_t ch = nodes_[size_t(node)].radio->channel();
+    for (auto it = frames_.lower_bound(nodes_[size_t(node)].first_frame); it != frames_.end(); ++it) {
+        Frame& f = it->second;
+        if (f.src != node && f.channel == ch && !f.told[size_t(node)]) post(it->first, f, node, t + 1);
+    }
+}
+
+void Medium::truncate(uint64_t frame, uint64_t now) {
+    auto it = frames_.find(frame);
+    if (it == frames_.end()) return;
+    it->second.truncated = true;
+    ++version_;
+    if (now < it->second.end) it->second.end = std::max(now, it->second.start);
+}
+
+double Medium::energy_dbm(int node, uint64_t t, uint64_t* steady_until) const {
+    const uint8_t ch = nodes_[size_t(node)].radio->channel();
+    double total = mw(p_.noise_dbm);
+    // (The radio asks this at pin updates; with many nodes the frames of the last second are many.)
+    auto it = on_air_from(t);
+    // The sum changes only where a frame of the channel starts or ends (the frames skipped
+    // above ended long before t).
+    uint64_t until = UINT64_MAX;
+    for (; it != frames_.end(); ++it) {   // summed oldest first, as over the whole map
+        const Frame& f = it->second;
+        if (f.src == node || f.channel != ch || t >= f.end) continue;
+        if (t < f.start) {
+            until = std::min(until, f.start);
+            continue;
+        }
+        until = std::min(until, f.end);
+        total += mw(rx_power_dbm(f.src, node, f.tx_dbm));
+    }
+    if (steady_until) *steady_until = until;
+    return dbm(total);
+}
+
+// The first frame that can be on air at t or later: frames are announced at most a quantum
+// and a native node's busy-wait (~1 ms) out of time order and last at most 4.3 ms, so once
+// one (newest first) ended 10 ms before t, no older one reaches t.
+std::map<uint64_t, Medium::Frame>::const_iterator Medium::on_air_from(uint64_t t) const {
+    constexpr uint64_t kOlderAllOverNs = 10000000;
+    auto it = frames_.end();
+    while (it != frames_.begin()) {
+        auto prev = std::prev(it);
+        if (prev->second.end + kOlderAllOverNs < t) break;
+        it = prev;
+    }
+    return it;
+}
+
+double Medium::interference_mw(uint64_t frame, int node) const {
+    const Frame& f = frames_.at(frame);
+    double sum = 0;
+    for (auto it = on_air_from(f.start); it != frames_.end(); ++it) {   // summed in id order, as over the whole map
+        const uint64_t id = it->first;
+        const Frame& g = it->second;
+        if (id == frame || g.src == node || g.channel != f.channel) continue;
+        if (g.end <= f.start || g.start >= f.end) continue;
+        sum += mw(rx_power_dbm(g.src, node, g.tx_dbm));
+    }
+    return sum;
+}
+
+double Medium::link_loss(int from, int to) const {
+    auto it = link_loss_.find({from, to});
+    const double l = it == link_loss_.end() ? 0.0 : it->second;
+    return 1.0 - (1.0 - l) * (1.0 - p_.extra_loss);
+}
+
+double Medium::draw(uint64_t frame, int node, uint64_t salt) const {
+    const uint64_t h = splitmix(p_.seed ^ splitmix(frame * 0x100000001B3ull ^ splitmix(uint64_t(node) * 31 + salt)));
+    return double(h >> 11) * (1.0 / 9007199254740992.0);
+}
+
+bool Medium::try_lock(uint64_t frame, int node, uint64_t t) {
+    auto it = frames_.find(frame);
+    if (it == frames_.end()) return false;
+    const Frame& f = it->second;
+    Node& n = nodes_[size_t(node)];
+    if (f.channel != n.radio->channel() || f.truncated) return false;
+    const double p = rx_power_dbm(f.src, node, f.tx_dbm);
+    if (p < p_.sensitivity_dbm) {
+        ++n.counters.below_sensitivity;
+        return false;
+    }
+    // SINR at the SFD against whatever else is on air now.
+    double others = mw(p_.noise_dbm);
+    for (auto g = on_air_from(t); g != frames_.end(); ++g)
+        if (g->first != frame && g->second.src != node && g->second.channel == f.channel && t >= g->second.start &&
+            t < g->second.end)
+            others += mw(rx_power_dbm(g->second.src, node, g->second.tx_dbm));
+    if (p - dbm(others) < p_.capture_db) {
+        ++n.counters.collisions;
+        return false;
+    }
+    if (draw(frame, node, 1) < link_loss(f.src, node)) {
+        ++n.counters.link_losses;
+        return false;
+    }
+    ++n.counters.locked;
+    return true;
+}
+
+double Medium::oqpsk_ber(double sinr) {
+    // BER = 8/15 * 1/16 * sum_{k=2}^{16} (-1)^k C(16,k) exp(20 SINR (1/k - 1))
+    double sum = 0;
+    double c = 16;   // C(16,1)
+    for (int k = 2; k <= 16; ++k) {
+        c = c * (16 - k + 1) / k;
+        sum += ((k % 2) ? -1.0 : 1.0) * c * std::exp(20.0 * sinr * (1.0 / k - 1.0));
+    }
+    return std::clamp(8.0 / 15.0 / 16.0 * sum, 0.0, 0.5);
+}
+
+double Medium::packet_error_rate(double sinr_db, size_t bytes) {
+    const double ber = oqpsk_ber(std::pow(10.0, sinr_db / 10.0));
+    return 1.0 - std::pow(1.0 - ber, 8.0 * double(bytes));
+}
+
+Medium::Reception Medium::finish(uint64_t frame, int node) {
+    Reception r{false, false, 0, 0};
+    auto it = frames_.find(frame);
+    if (it == frames_.end()) return r;
+    const Frame& f = it->second;
+    Node& n = nodes_[size_t(node)];
+    if (f.truncated) {
+        ++n.counters.collisions;
+        return r;
+    }
+    const double p = mw(rx_power_dbm(f.src, node, f.tx_dbm));
+    const double i = interference_mw(frame, node);
+    r.sinr_db = dbm(p) - dbm(mw(p_.noise_dbm) + i);
+    r.rssi_dbm = dbm(p + i + mw(p_.noise_dbm));
+    if (r.sinr_db < p_.capture_db) {
+        ++n.counters.collisions;
+        return r;
+    }
+    r.ok = true;
+    const double per = packet_error_rate(r.sinr_db, f.bytes.size() + 1);
+    r.bit_errors = draw(frame, node, 2) < per;
+    if (r.bit_errors) ++n.counters.bit_errors;
+    else ++n.counters.delivered;
+    return r;
+}
+
+const std::vector<uint8_t>* Medium::frame_bytes(uint64_t frame) const {
+    auto it = frames_.find(frame);
+    return it == frames_.end() ? nullptr : &it->second.bytes;
+}
+
+void Medium::collect(uint64_t t) {
+    // Frames are announced up to a quantum out of time order; capture the ones
+    // that started before t in (start, id) order, then forget those long over.
+    std::vector<std::pair<uint64_t, uint64_t>> due;
+    for (auto& [id, f] : frames_)
+        if (!f.captured && f.start < t) due.emplace_back(f.start, id);
+    std::sort(due.begin(), due.end());
+    for (auto& [start, id] : due) {
+        Frame& f = frames_.at(id);
+        f.captured = true;
+        if (pcap_ && !f.bytes.empty()) {
+            pcap_pkthdr h{};
+            h.ts.tv_sec = long(start / 1000000000ull);
+            h.ts.tv_usec = long((start % 1000000000ull) / 1000);
+            h.caplen = h.len = uint32_t(f.bytes.size());
+            pcap_dump(reinterpret_cast<u_char*>(pcap_->dumper), &h, f.bytes.data());
+        }
+    }
+    constexpr uint64_t kKeepNs = 20000000;   // longer than any frame and any overlap check
+    for (auto it = frames_.begin(); it != frames_.end();)
+        it = (it->second.captured && it->second.end + kKeepNs < t) ? frames_.erase(it) : std::next(it);
+}
+
+void Medium::flush() {
+    collect(UINT64_MAX);
+    if (pcap_) pcap_dump_flush(pcap_->dumper);
+}
+
+}  // namespace sim

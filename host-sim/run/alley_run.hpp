@@ -1,0 +1,80 @@
+#pragma once
+// One scenario end to end on the real firmware: the robots (the AVR ELF under simavr, or the
+// same firmware built for the host HAL: each robot's `runner`, mixed fleets allowed) in the
+// physical alley (world/alley_world, bound per quantum), the assistance node, the radio
+// (CC2420 models on one medium; "ideal": every node in range, nothing lost). Writes to one
+// directory: summary.json and summary.txt (per robot: escape time in slots, collisions,
+// messages sent and heard, CPU awake and radio-on fractions), trace.csv in the model
+// runner's trace format (docs/trace-format.md), radio.pcap, uart.log and node-ID.log, and the
+// space-time diagrams space-time.svg (from trace.csv) and positions.svg (bodies in mm; space_time.hpp).
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/node_config.hpp"
+#include "scenario/scenario.hpp"
+
+namespace sim {
+
+struct AlleyRunOptions {
+    std::string out_dir;                      // empty: no files
+    std::string robot_elf, beacon_elf;
+    uint32_t run = 0;                         // the model's run index: run seed = splitmix64(seed + run)
+    std::optional<core::InfoLevel> level;     // overrides every robot's level
+    double duration_s = -1;                   // < 0: the scenario's time limit
+    uint16_t start_slot = 2;                  // the beacon slot that is the game's slot 1
+    uint32_t quantum_us = 160;
+    bool print_lines = false;                 // every UART line on stdout
+    bool progress = true;                     // progress on stderr
+    std::vector<uint16_t> blank_eeprom;       // these robots get erased EEPROM (unconfigured)
+    std::string runner;                       // "simavr" or "native" for every node; empty: as the scenario says
+};
+
+struct RobotOutcome {
+    uint16_t id = 0;
+    char group = 'E';
+    int order = 0, game_index = 0;
+    std::string level;
+    std::string runner;        // "simavr" or "native"
+    bool escaped = false;
+    int escape_slot = 0;       // the slot it escaped in
+    int elapsed = 0;           // t_e at escape (slots, collisions priced at k)
+    int collisions = 0;
+    int slots_logged = 0;
+    unsigned sent = 0, heard = 0;
+    double cpu_awake = 0, radio_on = 0;
+    int stack_unused = -1;     // bytes of painted RAM the stack never reached (reported at escape)
+    double max_offset_mm = 0;  // farthest its body stood from its cell's centre at a slot boundary (in the alley)
+};
+
+struct AlleyRunResult {
+    std::vector<RobotOutcome> robots;
+    bool all_escaped = false;
+    int slots = 0;
+    double simulated_s = 0, wall_s = 0;
+    double cpu_s = 0;              // the process's CPU time for the run (less sensitive to other jobs than wall_s)
+    int position_mismatches = 0;   // world cell vs the robot's own x at slot boundaries
+    std::string trace_csv;
+};
+
+// Throws SimError / ScenarioError on a bad set-up.
+AlleyRunResult run_alley(const Scenario& sc, const AlleyRunOptions& o);
+
+// Several alleys side by side in one simulation: one process, one timeline, one radio medium;
+// each scenario its own robots, assistance node and world (for fleets beyond the game's 16
+// vehicles, and to show that nodes in one process share no state). Node ids must differ across
+// the alleys and their channels should (alleys on one channel hear each other's frames). With
+// out_dir, alley K writes into out_dir/alley-K (one alley: into out_dir); uart.log and
+// radio.pcap are shared. Runs until every alley is done or the longest time limit.
+std::vector<AlleyRunResult> run_alleys(const std::vector<Scenario>& alleys, const AlleyRunOptions& o);
+
+// `n` copies of a scenario for run_alleys: copy k (0 = the scenario itself) has its node ids
+// (robots and the assistance node) + 1000 k, seed + k, name "NAME#k" and the k-th radio channel
+// after the scenario's (of 11-26), so no two of at most 16 copies share a channel.
+std::vector<Scenario> side_by_side(const Scenario& sc, int n);
+
+// The per-robot table (what ./alley sim prints).
+std::string format_table(const Scenario& sc, const AlleyRunResult& r);
+
+}  // namespace sim

@@ -1,0 +1,258 @@
+#include "scenario/scenario.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <functional>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <toml++/toml.h>
+
+namespace sim {
+
+namespace {
+
+class Reader {
+public:
+    Reader(const toml::table& root, std::string source) : root_(root), source_(std::move(source)) {}
+
+    [[noreturn]] void fail(const toml::node* at, const std::string& key, const std::string& what) const {
+        // A value given on the command line (--set) has no line in the file.
+        if (at && !at->source().begin.line && overridden)
+            throw ScenarioError(fmt::format("{}: {}: {} (a --set value)", source_, key, what));
+        if (at && at->source().begin.line)
+            throw ScenarioError(fmt::format("{}:{}: {}: {}", source_, at->source().begin.line, key, what));
+        throw ScenarioError(fmt::format("{}: {}: {}", source_, key, what));
+    }
+
+    // Rejects keys the format does not know (a typo must not pass silently).
+    void only(const toml::table& t, const std::string& where, std::initializer_list<const char*> keys) const {
+        const std::set<std::string> known(keys.begin(), keys.end());
+        for (const auto& [k, v] : t)
+            if (!known.count(std::string(k.str())))
+                fail(&v, where.empty() ? std::string(k.str()) : where + "." + std::string(k.str()), "unknown key");
+    }
+
+    template <class T>
+    void number(const toml::table& t, const std::string& where, const char* key, T& out, double lo, double hi) const {
+        const toml::node* n = t.get(key);
+        if (!n) return;
+        const std::string name = where.empty() ? key : where + "." + key;
+        double v;
+        if (auto i = n->as_integer()) v = double(i->get());
+        else if (auto f = n->as_floating_point()) v = f->get();
+        else fail(n, name, "must be a number");
+        if (std::is_integral<T>::value && v != double(int64_t(v))) fail(n, name, "must be a whole number");
+        if (v < lo || v > hi) fail(n, name, fmt::format("{} is out of range [{}, {}]", v, lo, hi));
+        out = T(v);
+    }
+
+    void boolean(const toml::table& t, const std::string& where, const char* key, bool& out) const {
+        const toml::node* n = t.get(key);
+        if (!n) return;
+        if (auto b = n->as_boolean()) out = b->get();
+        else fail(n, where + "." + key, "must be true or false");
+    }
+
+    std::string string(const toml::table& t, const std::string& where, const char* key, const std::string& dflt) const {
+        const toml::node* n = t.get(key);
+        if (!n) return dflt;
+        if (auto s = n->as_string()) return s->get();
+        fail(n, where.empty() ? key : where + "." + key, "must be a string");
+    }
+
+    const toml::table* table(const toml::table& t, const char* key) const {
+        const toml::node* n = t.get(key);
+        if (!n) return nullptr;
+        if (auto tb = n->as_table()) return tb;
+        fail(n, key, "must be a table ([" + std::string(key) + "])");
+    }
+
+    const toml::table& root_;
+    std::string source_;
+    bool overridden = false;   // --set values were applied
+};
+
+core::InfoLevel parse_level(const Reader& r, const toml::node* n, const std::string& key, const std::string& s) {
+    static const std::pair<const char*, core::InfoLevel> levels[] = {
+        {"RANDOM", core::InfoLevel::Random}, {"RANDOM-C", core::InfoLevel::RandomCommit},
+        {"NOCOMM", core::InfoLevel::NoComm}, {"TYPES", core::InfoLevel::Types}, {"STATE", core::InfoLevel::State}};
+    for (const auto& [name, l] : levels)
+        if (s == name) return l;
+    r.fail(n, key, "'" + s + "' is not one of RANDOM, RANDOM-C, NOCOMM, TYPES, STATE");
+}
+
+// One --set KEY=VALUE into the parsed file: KEY is dotted (game.k, radio.ideal), an array
+// element by index or every element by * (robot.0.level, robot.*.runner); VALUE is TOML (5,
+// 0.5, true, "E") or, if it does not parse as TOML, a bare string (STATE). Tables on the way
+// are created; an index past the end or a step into a value is an error.
+void apply_override(toml::table& root, const std::string& assignment) {
+    const std::string where = "--set " + assignment;
+    const auto eq = assignment.find('=');
+    if (eq == std::string::npos || eq == 0) throw ScenarioError(where + ": expected KEY=VALUE");
+    const std::string key = assignment.substr(0, eq), text = assignment.substr(eq + 1);
+    toml::table value_doc;
+    try {
+        value_doc = toml::parse("v = " + text, where);
+    } catch (const toml::parse_error&) {
+        value_doc = toml::parse("v = \"\"", where);
+        value_doc.insert_or_assign("v", text);
+    }
+    std::vector<std::string> parts;
+    for (size_t at = 0;;) {
+        const size_t dot = key.find('.', at);
+        parts.push_back(key.substr(at, dot == std::string::npos ? std::string::npos : dot - at));
+        if (dot == std::string::npos) break;
+        at = dot + 1;
+    }
+    for (const auto& p : parts)
+        if (p.empty()) throw ScenarioError(where + ": empty part in the key");
+    // Walks the path from `node`, assigning at the end; '*' fans out over an array.
+    std::function<void(toml::node&, size_t)> walk = [&](toml::node& node, size_t i) {
+        const std::string& part = parts[i];
+        const bool last = i + 1 == parts.size();
+        if (auto* t = node.as_table()) {
+            if (last) {
+                t->insert_or_assign(part, *value_doc.get("v"));
+                return;
+            }
+            if (!t->get(part)) t->insert_or_assign(part, toml::table{});
+            walk(*t->get(part), i + 1);
+        } else if (auto* a = node.as_array()) {
+            if (last) throw ScenarioError(where + ": '" + part + "' would replace an element of an array");
+            if (part == "*") {
+                for (auto& e : *a) walk(e, i + 1);
+                return;
+            }
+            char* end = nullptr;
+            const unsigned long idx = std::strtoul(part.c_str(), &end, 10);
+            if (*end || idx >= a->size())
+                throw ScenarioError(fmt::format("{}: '{}': no such element (the array has {})", where, part, a->size()));
+            walk(*a->get(idx), i + 1);
+        } else {
+            throw ScenarioError(where + ": '" + parts[i - 1] + "' is a value, not a table");
+        }
+    };
+    walk(root, 0);
+}
+
+}  // namespace
+
+Scenario parse_scenario(const std::string& text, const std::string& source, const std::vector<std::string>& overrides) {
+    toml::table root;
+    try {
+        root = toml::parse(text, source);
+    } catch (const toml::parse_error& e) {
+        throw ScenarioError(fmt::format("{}:{}: not valid TOML: {}", source, e.source().begin.line, e.description()));
+    }
+    for (const auto& o : overrides) apply_override(root, o);
+    Reader r(root, source);
+    r.overridden = !overrides.empty();
+    Scenario s;
+    s.source = source;
+    r.only(root, "", {"name", "seed", "time_limit_s", "slot_cap", "alley", "game", "sensors", "radio", "network",
+                      "robot"});
+    s.name = r.string(root, "", "name", source);
+    r.number(root, "", "seed", s.seed, 0, 9.0e15);
+    r.number(root, "", "time_limit_s", s.time_limit_s, 1, 1e7);
+    r.number(root, "", "slot_cap", s.slot_cap, 1, 1e6);
+
+    if (auto t = r.table(root, "alley")) {
+        r.only(*t, "alley", {"cells", "cell_mm", "body_mm"});
+        r.number(*t, "alley", "cells", s.cells, 2, 200);
+        r.number(*t, "alley", "cell_mm", s.cell_mm, 100, 5000);
+        r.number(*t, "alley", "body_mm", s.body_mm, 50, 5000);
+        if (s.body_mm >= s.cell_mm) r.fail(t->get("body_mm"), "alley.body_mm", "a robot must be shorter than a cell");
+    }
+    if (auto t = r.table(root, "game")) {
+        r.only(*t, "game", {"k", "D", "tau", "w"});
+        r.number(*t, "game", "k", s.k, 0, 1000);
+        r.number(*t, "game", "D", s.sense_cells, 1, 10);
+        r.number(*t, "game", "tau", s.tau, 0, 100000);
+        r.number(*t, "game", "w", s.w, 1, 100000);
+    }
+    if (auto t = r.table(root, "sensors")) {
+        r.only(*t, "sensors", {"ir_noise_mv"});
+        r.number(*t, "sensors", "ir_noise_mv", s.ir_noise_mv, 0, 1000);
+    }
+    if (auto t = r.table(root, "network")) {
+        r.only(*t, "network", {"channel", "pan_id", "beacon_id", "beacon_runner"});
+        r.number(*t, "network", "channel", s.channel, 11, 26);
+        r.number(*t, "network", "pan_id", s.pan_id, 0, 0xFFFE);
+        r.number(*t, "network", "beacon_id", s.beacon_id, 1, 0xFFFD);
+        s.beacon_runner = r.string(*t, "network", "beacon_runner", "simavr");
+        if (s.beacon_runner != "simavr" && s.beacon_runner != "native")
+            r.fail(t->get("beacon_runner"), "network.beacon_runner", "must be \"simavr\" or \"native\"");
+    }
+    if (auto t = r.table(root, "radio")) {
+        r.only(*t, "radio", {"ideal", "path_loss_exponent", "reference_loss_db", "tx_power_dbm", "extra_loss"});
+        r.boolean(*t, "radio", "ideal", s.radio.ideal);
+        r.number(*t, "radio", "path_loss_exponent", s.radio.path_loss_exponent, 1.0, 6.0);
+        r.number(*t, "radio", "reference_loss_db", s.radio.reference_loss_db, 0, 120);
+        r.number(*t, "radio", "tx_power_dbm", s.radio.tx_power_dbm, -25, 0);  // the CC2420's range
+        r.number(*t, "radio", "extra_loss", s.radio.extra_loss, 0, 1);
+    }
+
+    const toml::node* robots = root.get("robot");
+    if (!robots) r.fail(nullptr, "robot", "no robots: add [[robot]] tables");
+    const toml::array* arr = robots->as_array();
+    if (!arr || !arr->is_array_of_tables()) r.fail(robots, "robot", "must be an array of tables ([[robot]])");
+    std::set<uint16_t> ids;
+    std::vector<const toml::table*> robot_nodes;
+    int next_order[2] = {0, 0};
+    for (size_t i = 0; i < arr->size(); ++i) {
+        const toml::table& t = *arr->get(i)->as_table();
+        const std::string where = fmt::format("robot[{}]", i);
+        r.only(t, where, {"id", "group", "level", "order", "runner"});
+        ScenarioRobot rb;
+        if (!t.get("id")) r.fail(&t, where + ".id", "missing");
+        r.number(t, where, "id", rb.id, 1, 0xFFFD);
+        if (!ids.insert(rb.id).second) r.fail(t.get("id"), where + ".id", fmt::format("id {} is used twice", rb.id));
+        const std::string g = r.string(t, where, "group", "");
+        if (g == "E") rb.group = game::Group::kEast;
+        else if (g == "W") rb.group = game::Group::kWest;
+        else r.fail(t.get("group") ? t.get("group") : &t, where + ".group", "must be \"E\" or \"W\"");
+        rb.level = parse_level(r, t.get("level"), where + ".level", r.string(t, where, "level", "NOCOMM"));
+        rb.order = next_order[int(rb.group)]++;
+        r.number(t, where, "order", rb.order, 0, 10000);
+        rb.runner = r.string(t, where, "runner", "simavr");
+        if (rb.runner != "simavr" && rb.runner != "native")
+            r.fail(t.get("runner"), where + ".runner", "must be \"simavr\" or \"native\"");
+        s.robots.push_back(rb);
+        robot_nodes.push_back(&t);
+    }
+    if (ids.count(s.beacon_id)) r.fail(root.get("network"), "network.beacon_id", "collides with a robot id");
+    // Queue orders must be 0..n-1 within each group, each once.
+    for (game::Group g : {game::Group::kEast, game::Group::kWest}) {
+        std::set<int> orders;
+        int n = 0;
+        for (size_t i = 0; i < s.robots.size(); ++i) {
+            const ScenarioRobot& rb = s.robots[i];
+            if (rb.group != g) continue;
+            ++n;
+            const toml::node* at = robot_nodes[i]->get("order") ? robot_nodes[i]->get("order") : robot_nodes[i];
+            if (!orders.insert(rb.order).second)
+                r.fail(at, fmt::format("robot[{}].order", i),
+                       fmt::format("two robots of group {} have order {}", game::group_letter(g), rb.order));
+            if (rb.order >= int(std::count_if(s.robots.begin(), s.robots.end(),
+                                              [&](const ScenarioRobot& o) { return o.group == g; })))
+                r.fail(at, fmt::format("robot[{}].order", i),
+                       fmt::format("group {} has fewer robots than order {} needs (orders run 0..n-1)",
+                                   game::group_letter(g), rb.order));
+        }
+    }
+    if (int(s.robots.size()) > 2 * s.cells) r.fail(nullptr, "robot", "more robots than the alley can ever hold");
+    return s;
+}
+
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+    std::ifstream in(path);
+    if (!in) throw ScenarioError(fmt::format("{}: cannot read the scenario file", path));
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return parse_scenario(ss.str(), path, overrides);
+}
+
+}  // namespace sim

@@ -1,0 +1,260 @@
+#include "world/alley_world.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "drivers/gp2y0a21_curve.hpp"
+
+namespace world {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kSensorReachMm = 800.0;   // beyond 80 cm the GP2Y0A21 output is flat at its floor
+// A coasting side slower than this stops: the rest of its exponential run-out, a geometric
+// series (< 0.1 um), is added at once instead of over the next thousands of steps.
+constexpr double kRestMmS = 1e-3;
+constexpr double kHeadOnTrackMm = 10.0;  // a queue head this far out of its bay is on the track
+}  // namespace
+
+AlleyWorld::AlleyWorld(const WorldParams& p) : p_(p), rng_(p.seed) {
+    for (int d = 0; d < 256; ++d) speed_of_duty_[d] = steady_speed_mm_s(uint8_t(d));
+    for (Heading h : {Heading::West, Heading::East}) {
+        const double line = entrance_mm(h) - int(h) * p_.cell_mm / 2;  // the entrance
+        start_[h == Heading::East] = int(h) * line;
+        end_[h == Heading::East] = start_[h == Heading::East] + p_.cells * p_.cell_mm;
+    }
+}
+
+double AlleyWorld::entrance_mm(Heading h) const {
+    return h == Heading::East ? p_.cell_mm / 2 : (p_.cells - 0.5) * p_.cell_mm;
+}
+
+double AlleyWorld::bay_mm(Heading h, int q) const {
+    // The q-th waiting position (0 = the head, in the virtual cell outside the entrance).
+    const double d = (q + 1) * p_.cell_mm;
+    return entrance_mm(h) - int(h) * d;
+}
+
+int AlleyWorld::add_robot(int id, Heading heading) {
+    Robot r;
+    r.id = id;
+    r.heading = heading;
+    int q = 0;
+    for (const auto& o : robots_)
+        if (o.heading == heading && o.place == Place::Queued) ++q;
+    r.x_mm = bay_mm(heading, q);
+    robots_.push_back(r);
+    return int(robots_.size()) - 1;
+}
+
+double AlleyWorld::steady_speed_mm_s(uint8_t duty) const {
+    const MotorParams& m = p_.motor;
+    const double rpm = m.no_load_rpm * (duty / 255.0 - m.load_torque_kgcm / m.stall_torque_kgcm);
+    return std::max(0.0, rpm) / 60.0 * kPi * m.wheel_diameter_mm;
+}
+
+int AlleyWorld::cell_of(int i) const {
+    const Robot& r = robot(i);
+    return int(std::floor(r.x_mm / p_.cell_mm));
+}
+
+int AlleyWorld::passed_distance(int i) const {
+    const Robot& r = robot(i);
+    if (r.place == Place::Escaped) return p_.cells;
+    if (r.place == Place::Queued) {
+        int q = 0;  // position in the queue: how many queued robots of the group are nearer the entrance
+        for (const auto& o : robots_)
+            if (&o != &r && o.heading == r.heading && o.place == Place::Queued &&
+                int(r.heading) * (o.x_mm - r.x_mm) > 0)
+                ++q;
+        return -(q + 1);
+    }
+    const int c = cell_of(i);
+    return r.heading == Heading::East ? c : p_.cells - 1 - c;
+}
+
+bool AlleyWorld::on_track(int i) const {
+    const Robot& r = robot(i);
+    if (r.place == Place::InAlley) return true;
+    if (r.place != Place::Queued) return false;
+    const bool driving_in = r.drive.dir_left > 0 || r.drive.dir_right > 0;
+    const double out_of_bay = int(r.heading) * (r.x_mm - bay_mm(r.heading, 0));
+    // The queue head only; its place in the queue (a pass over the robots) last, as the
+    // cheap tests settle most calls (this runs for every pair of robots at every physics tick).
+    // Out of its bay by more than a return's error, it stands in the entrance: a robot backing
+    // out of the alley meets it there (the contract's entrance swap). 60 mm let the backing
+    // robot pass through a head that had stopped 20 mm out, and both ended ~40 mm off.
+    return (driving_in || out_of_bay > kHeadOnTrackMm) && passed_distance(i) == -1;
+}
+
+double AlleyWorld::gap_ahead_mm(int i) const {
+    const Robot& me = robot(i);
+    if (me.place == Place::Escaped) return -1.0;
+    const double front = me.x_mm + int(me.heading) * p_.body_mm / 2;
+    double best = std::numeric_limits<double>::infinity();
+    for (int j = 0; j < size(); ++j) {
+        const Robot& o = robot(j);
+        // Robots on the track; in a waiting bay also the queued robot ahead in the same bay.
+        // Other queued robots and escaped ones are out of view.
+        if (j == i) continue;
+        const double near_face = o.x_mm - int(me.heading) * p_.body_mm / 2;
+        const double gap = int(me.heading) * (near_face - front);
+        if (!(gap >= -p_.body_mm && gap < best)) continue;   // the cheap test first: most robots are not nearer
+        const bool bay_mate = me.place == Place::Queued && o.place == Place::Queued && o.heading == me.heading;
+        if (!(on_track(j) || bay_mate)) continue;
+        best = std::max(0.0, gap);
+    }
+    return std::isinf(best) ? -1.0 : best;
+}
+
+uint16_t AlleyWorld::ir_millivolts(int i) {
+    const double gap = gap_ahead_mm(i);
+    double mv;
+    if (gap < 0 || gap > kSensorReachMm) {
+        mv = drivers::gp2y0a21::millivolts_at(800) - 60;  // nothing in range: below the 80 cm level
+    } else if (gap >= 100) {
+        mv = drivers::gp2y0a21::millivolts_at(uint16_t(gap));
+    } else {
+        // Closer than 10 cm the output peaks (about 3.1 V near 6 cm) and then falls.
+        mv = gap >= 60 ? 3100 - (gap - 60) * (3100 - 2300) / 40.0 : 3100 * gap / 60.0;
+    }
+    if (p_.ir_noise_mv > 0) mv += p_.ir_noise_mv * noise_(rng_);
+    return uint16_t(std::clamp(mv, 0.0, 5000.0));
+}
+
+void AlleyWorld::step(double dt) {
+    const MotorParams& m = p_.motor;
+    if (dt != response_dt_) {   // the same quantum every step: exp() once
+        response_dt_ = dt;
+        response_ = 1.0 - std::exp(-dt / m.time_constant_s);
+    }
+    if (resting()) return;
+    contact_ = false;
+    const double a = response_;
+    bool at_rest = true;
+    for (int i = 0; i < size(); ++i) {
+        Robot& r = robots_[size_t(i)];
+        r.bumper = r.bumper_front = r.bumper_rear = false;
+        if (r.place == Place::Escaped) continue;
+        const double target_l = r.drive.dir_left * speed_of_duty_[r.drive.duty_left];
+        const double target_r = r.drive.dir_right * speed_of_duty_[r.drive.duty_right];
+        if (target_l == 0 && target_r == 0 && r.speed_left == 0 && r.speed_right == 0) continue;   // adds nothing
+        r.speed_left += (target_l - r.speed_left) * a;
+        r.speed_right += (target_r - r.speed_right) * a;
+        r.x_mm += int(r.heading) * 0.5 * (r.speed_left + r.speed_right) * dt;
+        if (target_l == 0 && target_r == 0 && std::fabs(r.speed_left) < kRestMmS && std::fabs(r.speed_right) < kRestMmS) {
+            // The run-out still to come: sum over n >= 1 of v (1 - a)^n dt.
+            r.x_mm += int(r.heading) * 0.5 * (r.speed_left + r.speed_right) * dt * (1.0 - a) / a;
+            r.speed_left = r.speed_right = 0;
+        } else {
+            at_rest = false;
+        }
+    }
+    std::vector<Place> places_before;
+    if (at_rest)
+        for (const auto& r : robots_) places_before.push_back(r.place);
+    resolve_contacts();
+    update_queues();
+    rest_.clear();
+    if (!at_rest) return;
+    for (size_t i = 0; i < robots_.size(); ++i) {
+        const Robot& r = robots_[i];
+        if (r.bumper || r.place != places_before[i]) {
+            rest_.clear();
+            return;
+        }
+        rest_.push_back(Rest{r.drive, r.x_mm, r.place});
+    }
+    rest_touched_ = touched_;
+}
+
+bool AlleyWorld::unchanged_since_rest() const {
+    // The same drives (on_track reads the direction), positions and places, speeds still nil:
+    // anything changed from outside (the binding, a test) steps again.
+    if (rest_.size() != robots_.size()) return false;
+    for (size_t i = 0; i < robots_.size(); ++i) {
+        const Robot& r = robots_[i];
+        const Rest& q = rest_[i];
+        if (r.x_mm != q.x_mm || r.place != q.place || r.speed_left != 0 || r.speed_right != 0 ||
+            r.drive.duty_left != q.drive.duty_left || r.drive.duty_right != q.drive.duty_right ||
+            r.drive.dir_left != q.drive.dir_left || r.drive.dir_right != q.drive.dir_right)
+            return false;
+    }
+    return true;
+}
+
+void AlleyWorld::resolve_contacts() {
+    // Bodies cannot overlap: a pair that touches is pushed back to touching and
+    // both bumpers close. A pair that was closing in stops dead (geared motors are
+    // not back-driven: an inelastic bump); a pair touching without closing in keeps
+    // its speeds, so a robot driving off is not held by the one behind it. The waiting bays lie
+    // beside the track: queued robots touch only each other, never the robots
+    // on the track (an escaping robot passes its opponents' bay).
+    // Most steps no two bodies are within a body length: one branch-free pass over the pairs
+    // tells, before the pass that acts on them.
+    // The closest pair is next to each other in the order by position, which the bodies keep
+    // from step to step: an insertion sort of last step's order is a pass.
+    const int n = size();
+    if (int(by_x_.size()) != n) {
+        by_x_.resize(size_t(n));
+        for (int i = 0; i < n; ++i) by_x_[size_t(i)] = i;
+    }
+    for (int k = 1; k < n; ++k) {
+        const int r = by_x_[size_t(k)];
+        const double x = robots_[size_t(r)].x_mm;
+        int m = k;
+        for (; m > 0 && robots_[size_t(by_x_[size_t(m - 1)])].x_mm > x; --m) by_x_[size_t(m)] = by_x_[size_t(m - 1)];
+        by_x_[size_t(m)] = r;
+    }
+    double closest = std::numeric_limits<double>::infinity();
+    for (int k = 1; k < n; ++k)
+        closest = std::min(closest, robots_[size_t(by_x_[size_t(k)])].x_mm - robots_[size_t(by_x_[size_t(k - 1)])].x_mm);
+    if (closest > p_.body_mm) return;   // every pair's overlap below is negative
+    for (int i = 0; i < size(); ++i) {
+        for (int j = i + 1; j < size(); ++j) {
+            Robot& a = robots_[size_t(i)];
+            Robot& b = robots_[size_t(j)];
+            const double overlap = p_.body_mm - std::fabs(a.x_mm - b.x_mm);
+            if (overlap < 0) continue;   // the cheap test first: most pairs are apart
+            const bool same_bay = a.place == Place::Queued && b.place == Place::Queued && a.heading == b.heading;
+            if (!(on_track(i) && on_track(j)) && !same_bay) continue;
+            const double dir = a.x_mm < b.x_mm ? -1.0 : 1.0;
+            a.x_mm += dir * overlap / 2;
+            b.x_mm -= dir * overlap / 2;
+            const double va = int(a.heading) * 0.5 * (a.speed_left + a.speed_right);   // mm/s, eastwards
+            const double vb = int(b.heading) * 0.5 * (b.speed_left + b.speed_right);
+            if (dir * (va - vb) < 0)   // closing in (dir: the side of b that a is on)
+                a.speed_left = a.speed_right = b.speed_left = b.speed_right = 0;
+            if (!a.bumper) ++a.contacts;
+            if (!b.bumper) ++b.contacts;
+            a.bumper = b.bumper = true;
+            contact_ = true;
+            // The end that touched: the west body's east end, the east body's west end.
+            Robot& west = a.x_mm < b.x_mm ? a : b;
+            Robot& east = a.x_mm < b.x_mm ? b : a;
+            (west.heading == Heading::East ? west.bumper_front : west.bumper_rear) = true;
+            (east.heading == Heading::West ? east.bumper_front : east.bumper_rear) = true;
+        }
+    }
+}
+
+void AlleyWorld::update_queues() {
+    for (int i = 0; i < size(); ++i) {
+        Robot& r = robots_[size_t(i)];
+        const double along = int(r.heading) * r.x_mm;                   // progress along the heading
+        const double start = start_[r.heading == Heading::East], end = end_[r.heading == Heading::East];
+        // Escaped once the centre is past the last cell's centre by most of a cell (a
+        // calibrated move ends within millimetres of the exit line, on either side).
+        if (r.place == Place::InAlley && along >= end - p_.cell_mm / 4) {
+            r.place = Place::Escaped;
+            r.speed_left = r.speed_right = 0;
+        } else if (r.place == Place::InAlley && along < start) {
+            r.place = Place::Queued;  // backed out: the head of its queue again
+        } else if (r.place == Place::Queued && along >= start) {
+            r.place = Place::InAlley;
+        }
+    }
+}
+
+}  // namespace world
