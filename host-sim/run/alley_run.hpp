@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/node_config.hpp"
+#include "report/summary.hpp"
 #include "scenario/scenario.hpp"
 
 namespace sim {
@@ -31,38 +32,11 @@ struct AlleyRunOptions {
     std::string runner;                       // "simavr" or "native" for every node; empty: as the scenario says
 };
 
-struct RobotOutcome {
-    uint16_t id = 0;
-    char group = 'E';
-    int order = 0, game_index = 0;
-    std::string level;
-    std::string runner;        // "simavr" or "native"
-    bool escaped = false;
-    int escape_slot = 0;       // the slot it escaped in
-    int elapsed = 0;           // t_e at escape (slots, collisions priced at k)
-    int collisions = 0;
-    int slots_logged = 0;
-    unsigned sent = 0, heard = 0;
-    double cpu_awake = 0, radio_on = 0;
-    int stack_unused = -1;     // bytes of painted RAM the stack never reached (reported at escape)
-    double max_offset_mm = 0;  // farthest its body stood from its cell's centre at a slot boundary (in the alley)
-};
-
-struct AlleyRunResult {
-    std::vector<RobotOutcome> robots;
-    bool all_escaped = false;
-    int slots = 0;
-    double simulated_s = 0, wall_s = 0;
-    double cpu_s = 0;              // the process's CPU time for the run (less sensitive to other jobs than wall_s)
-    int position_mismatches = 0;   // world cell vs the robot's own x at slot boundaries
-    std::string trace_csv;
-};
-
 // Throws SimError / ScenarioError on a bad set-up.
 AlleyRunResult run_alley(const Scenario& sc, const AlleyRunOptions& o);
 
 // Several alleys side by side in one simulation: one process, one timeline, one radio medium;
-// each scenario its own robots, assistance node and world (for fleets beyond the game's 16
+// each scenario its own robots, assistance node and world (for fleets beyond the game's 32
 // vehicles, and to show that nodes in one process share no state). Node ids must differ across
 // the alleys and their channels should (alleys on one channel hear each other's frames). With
 // out_dir, alley K writes into out_dir/alley-K (one alley: into out_dir); uart.log and
@@ -73,8 +47,5 @@ std::vector<AlleyRunResult> run_alleys(const std::vector<Scenario>& alleys, cons
 // (robots and the assistance node) + 1000 k, seed + k, name "NAME#k" and the k-th radio channel
 // after the scenario's (of 11-26), so no two of at most 16 copies share a channel.
 std::vector<Scenario> side_by_side(const Scenario& sc, int n);
-
-// The per-robot table (what ./alley sim prints).
-std::string format_table(const Scenario& sc, const AlleyRunResult& r);
 
 }  // namespace sim

@@ -1,0 +1,83 @@
+#include "report/summary.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+#include "game/group.hpp"
+#include "game/run_seed.hpp"
+
+namespace sim {
+
+namespace {
+
+std::string half(int h2) { return h2 % 2 ? fmt::format("{}.5", h2 / 2) : fmt::format("{}", h2 / 2); }
+
+const char* policy_of(core::InfoLevel l) {
+    switch (l) {
+        case core::InfoLevel::Random: return "random";
+        case core::InfoLevel::RandomCommit: return "random-c";
+        case core::InfoLevel::NoComm: return "nocomm";
+        case core::InfoLevel::Types: return "types";
+        case core::InfoLevel::State: return "state";
+    }
+    return "?";
+}
+
+std::string robot_json(const RobotOutcome& r, const std::string& radio_json) {
+    return fmt::format(
+        "    {{\"id\": {}, \"group\": \"{}\", \"order\": {}, \"vehicle\": {}, \"level\": \"{}\", \"runner\": \"{}\", \"escaped\": {}, "
+        "\"escape_slot\": {}, \"elapsed\": {}, \"collisions\": {}, \"states_sent\": {}, \"states_heard\": {}, "
+        "\"cpu_awake\": {:.4f}, \"radio_on\": {:.4f}, \"stack_unused_bytes\": {}, \"max_offset_mm\": {:.1f}, \"radio\": {}}}",
+        r.id, r.group, r.order, r.game_index, r.level, r.runner, r.escaped ? "true" : "false", r.escape_slot,
+        r.elapsed, r.collisions, r.sent, r.heard, r.cpu_awake, r.radio_on, r.stack_unused, r.max_offset_mm, radio_json);
+}
+
+}  // namespace
+
+std::string trace_csv(const Scenario& sc, std::vector<TraceRow>& rows, core::InfoLevel level, uint32_t run) {
+    int n_east = 0, n_west = 0;
+    for (const auto& r : sc.robots) (r.group == game::Group::kEast ? n_east : n_west)++;
+    std::stable_sort(rows.begin(), rows.end(), [](const TraceRow& x, const TraceRow& y) {
+        return x.slot != y.slot ? x.slot < y.slot : x.vehicle < y.vehicle;
+    });
+    std::string csv = fmt::format(
+        "# alley trace v1: policy={} L={} k={} D={} tau={} w={} east={} west={} seed={} run={} run_seed={} cap={}\n",
+        policy_of(level), sc.cells, sc.k, sc.sense_cells, half(2 * sc.tau_or_default()), half(2 * sc.w_or_default()),
+        n_east, n_west, sc.seed, run, game::run_seed(sc.seed, run), sc.slot_cap);
+    csv += "slot,vehicle,group,x,action,collision,t_e\n";
+    for (const TraceRow& r : rows)
+        csv += fmt::format("{},{},{},{},{},{},{}\n", r.slot, r.vehicle, r.group, r.x, r.action, r.collision, r.t_e);
+    return csv;
+}
+
+std::string summary_json(const Scenario& sc, uint32_t run, const AlleyRunResult& res,
+                         const std::vector<std::string>& radio_json) {
+    std::string json = fmt::format(
+        "{{\n  \"scenario\": \"{}\",\n  \"seed\": {},\n  \"run\": {},\n  \"run_seed\": {},\n  \"all_escaped\": {},\n"
+        "  \"slots\": {},\n  \"simulated_s\": {:.1f},\n  \"wall_s\": {:.3f},\n  \"speed\": {:.1f},\n"
+        "  \"position_mismatches\": {},\n  \"robots\": [\n",
+        sc.name, sc.seed, run, game::run_seed(sc.seed, run), res.all_escaped ? "true" : "false", res.slots,
+        res.simulated_s, res.wall_s, res.wall_s > 0 ? res.simulated_s / res.wall_s : 0.0, res.position_mismatches);
+    for (size_t i = 0; i < res.robots.size(); ++i)
+        json += robot_json(res.robots[i], radio_json[i]) + (i + 1 < res.robots.size() ? ",\n" : "\n");
+    json += "  ]\n}\n";
+    return json;
+}
+
+std::string format_table(const Scenario& sc, const AlleyRunResult& r) {
+    std::string s = fmt::format("{}: {} robots, {}, {} slots, {:.0f} simulated s in {:.1f} wall s ({:.0f}x real time)\n",
+                                sc.name, r.robots.size(), r.all_escaped ? "all escaped" : "NOT all escaped", r.slots,
+                                r.simulated_s, r.wall_s, r.wall_s > 0 ? r.simulated_s / r.wall_s : 0.0);
+    s += "robot group order level     escaped  elapsed  collisions  sent  heard  cpu-awake  radio-on  stack-unused\n";
+    for (const auto& x : r.robots)
+        s += fmt::format("{:>5} {:>5} {:>5} {:<9} {:>7}  {:>7}  {:>10}  {:>4}  {:>5}  {:>8.2f}%  {:>7.1f}%  {:>10}\n",
+                         x.id, x.group, x.order, x.level, x.escaped ? fmt::format("slot {}", x.escape_slot) : "no",
+                         x.escaped ? fmt::format("{}", x.elapsed) : "-", x.collisions, x.sent, x.heard,
+                         100 * x.cpu_awake, 100 * x.radio_on,
+                         x.escaped && x.stack_unused >= 0 ? fmt::format("{} B", x.stack_unused) : "-");
+    if (r.position_mismatches) s += fmt::format("WARNING: {} world/robot position mismatches\n", r.position_mismatches);
+    return s;
+}
+
+}  // namespace sim

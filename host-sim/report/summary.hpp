@@ -1,0 +1,54 @@
+#pragma once
+// What a scenario run found, and the files that say it: summary.json and summary.txt (per
+// robot: escape slot, elapsed time with collisions priced at k, collisions, state messages
+// sent and heard, CPU awake and radio-on fractions, stack never reached) and trace.csv in the
+// model runner's trace format (docs/trace-format.md).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/node_config.hpp"
+#include "report/space_time.hpp"
+#include "scenario/scenario.hpp"
+
+namespace sim {
+
+struct RobotOutcome {
+    uint16_t id = 0;
+    char group = 'E';
+    int order = 0, game_index = 0;
+    std::string level;
+    std::string runner;        // "simavr" or "native"
+    bool escaped = false;
+    int escape_slot = 0;       // the slot it escaped in
+    int elapsed = 0;           // t_e at escape (slots, collisions priced at k)
+    int collisions = 0;
+    int slots_logged = 0;
+    unsigned sent = 0, heard = 0;
+    double cpu_awake = 0, radio_on = 0;
+    int stack_unused = -1;     // bytes of painted RAM the stack never reached (reported at escape)
+    double max_offset_mm = 0;  // farthest its body stood from its cell's centre at a slot boundary (in the alley)
+};
+
+struct AlleyRunResult {
+    std::vector<RobotOutcome> robots;
+    bool all_escaped = false;
+    int slots = 0;
+    double simulated_s = 0, wall_s = 0;
+    double cpu_s = 0;              // the process's CPU time for the run (less sensitive to other jobs than wall_s)
+    int position_mismatches = 0;   // world cell vs the robot's own x at slot boundaries
+    std::string trace_csv;
+};
+
+// The trace in the model runner's format and order (slot, then vehicle): `rows` as the robots
+// logged them (sorted here); `level` the robots' information level, `run` the model's run index.
+std::string trace_csv(const Scenario& sc, std::vector<TraceRow>& rows, core::InfoLevel level, uint32_t run);
+
+// summary.json; radio_json[i]: robot i's radio counters as a JSON object.
+std::string summary_json(const Scenario& sc, uint32_t run, const AlleyRunResult& r,
+                         const std::vector<std::string>& radio_json);
+
+// The per-robot table (what ./alley sim prints, and summary.txt).
+std::string format_table(const Scenario& sc, const AlleyRunResult& r);
+
+}  // namespace sim

@@ -1,0 +1,81 @@
+// What a run reads from its nodes' UART lines: the assistance node's slot boundaries (where
+// every body's world cell is checked against the robot's own x), each robot's slot records
+// and its escape report.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "run/alley.hpp"
+
+namespace sim {
+
+namespace {
+
+// A slot boundary: every robot's world cell must agree with its own x.
+void check_positions(Alley& a, unsigned beacon_slot) {
+    const Scenario& sc = *a.sc;
+    AlleyRunResult& res = a.res;
+    for (size_t i = 0; i < a.n_robots; ++i) {
+        if (res.robots[i].escaped) continue;
+        // How far from its cell's centre the body stands (the firmware's dead reckoning).
+        const world::Robot& body = a.world->robot(a.world_index[i]);
+        if (body.place == world::Place::InAlley) {
+            const double in_cell = body.x_mm - sc.cell_mm * std::floor(body.x_mm / sc.cell_mm);
+            res.robots[i].max_offset_mm = std::max(res.robots[i].max_offset_mm, std::fabs(in_cell - sc.cell_mm / 2));
+        }
+        const int wx = a.world->passed_distance(a.world_index[i]);
+        if (wx != a.last_x[i] && !(wx < 0 && a.last_x[i] < 0)) {
+            ++res.position_mismatches;
+            std::fprintf(stderr, "alley-sim: %s: beacon slot %u: robot %u thinks x=%d, the world has x=%d\n",
+                         sc.name.c_str(), beacon_slot, sc.robots[i].id, a.last_x[i], wx);
+        }
+    }
+}
+
+void on_beacon_line(Alley& a, const LogLine& l, const AlleyRunOptions& o) {
+    unsigned bs = 0;
+    if (std::sscanf(l.text.c_str(), "slot %u", &bs) != 1 || l.text.find(' ', 5) != std::string::npos) return;
+    if (int(bs) >= o.start_slot && a.positions)
+        a.positions->on_slot(int(bs) - o.start_slot + 1, double(l.cycle) / Simulation::kTimelineHz);
+    if (int(bs) >= o.start_slot + 1) check_positions(a, bs);
+}
+
+void on_robot_line(Alley& a, const LogLine& l, size_t local, bool& stop) {
+    const Scenario& sc = *a.sc;
+    RobotOutcome& r = a.res.robots[local];
+    int s, x, d, act, te;
+    char what[8] = {};
+    if (std::sscanf(l.text.c_str(), "slot %d x=%d d=%d a=%d res=%7s te=%d", &s, &x, &d, &act, what, &te) == 6) {
+        const std::string res = what;   // ok, blk, col (hit at one end) or col2 (at both ends)
+        const int col = res == "col2" ? 2 : res == "col" ? 1 : 0;
+        a.rows.push_back(TraceRow{s, r.game_index, r.group, x, act, col, te});
+        a.last_x[local] = x;
+        ++r.slots_logged;
+        r.collisions += unsigned(col);
+        a.last_slot = std::max(a.last_slot, s);
+        if (x >= sc.cells && !r.escaped) {
+            r.escaped = true;
+            r.escape_slot = s;
+            r.elapsed = te;
+            ++a.escaped;
+        }
+        if (r.slots_logged >= sc.slot_cap) stop = true;
+    }
+    unsigned es = 0, ete = 0, ec = 0, sent = 0, heard = 0, stack = 0;
+    const int got = std::sscanf(l.text.c_str(), "escaped slot %u te=%u collisions=%u sent=%u heard=%u stack_unused=%u",
+                                &es, &ete, &ec, &sent, &heard, &stack);
+    if (got >= 5) {
+        r.sent = sent;
+        r.heard = heard;
+        if (got == 6 && r.runner != "native") r.stack_unused = int(stack);   // the stack paint is the AVR's
+    }
+}
+
+}  // namespace
+
+void on_alley_line(Alley& a, const LogLine& l, const AlleyRunOptions& o, size_t local, bool& stop) {
+    if (local == a.n_robots) on_beacon_line(a, l, o);
+    else on_robot_line(a, l, local, stop);
+}
+
+}  // namespace sim
