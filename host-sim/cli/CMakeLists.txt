@@ -2,7 +2,7 @@
 # The programs land in build/host-sim/, where the docs and tools look for them.
 set(ALLEY_CLI_DIR ${CMAKE_BINARY_DIR}/host-sim)
 
-add_executable(alley-sim alley_sim_main.cpp)
+add_executable(alley-sim alley_sim_main.cpp alley_sim_options.cpp)
 target_link_libraries(alley-sim PRIVATE alley_run alley_debug CLI11::CLI11)
 target_compile_definitions(alley-sim PRIVATE ALLEY_FIRMWARE_DIR="${ALLEY_FIRMWARE_DIR}")
 add_dependencies(alley-sim firmware-avr)

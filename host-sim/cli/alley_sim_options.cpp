@@ -1,0 +1,73 @@
+#include "cli/alley_sim_options.hpp"
+
+namespace cli {
+
+namespace {
+
+// What runs: plain nodes or a scenario, for how long, with which images and EEPROM.
+void add_run_options(CLI::App& cli, SimOptions& o) {
+    cli.add_option("-n,--nodes", o.nodes, "number of robot nodes (ids 1..N; the first half group E, the rest W)")
+        ->check(CLI::Range(1u, 200u));
+    cli.add_option("-d,--duration", o.duration, "simulated seconds to run")->check(CLI::PositiveNumber);
+    cli.add_option("-s,--seed", o.seed, "run seed (power-on jitter; later the radio medium and sensors)");
+    cli.add_option("-o,--out", o.out_dir, "output directory: uart.log, node-ID.log, summary.json");
+    cli.add_option("--firmware", o.robot_elf, "robot firmware ELF");
+    cli.add_option("--beacon-firmware", o.beacon_elf, "assistance node firmware ELF");
+    cli.add_flag("--beacon", o.with_beacon, "add the assistance (beacon) node, id 254");
+    cli.add_option("--quantum-us", o.quantum_us, "lock-step quantum in simulated microseconds")
+        ->check(CLI::Range(1u, 100000u));
+    cli.add_option("--boot-jitter-ms", o.boot_jitter_ms, "nodes power on at a random time in [0, this)")
+        ->check(CLI::NonNegativeNumber);
+    cli.add_option("--corrupt-eeprom", o.corrupt, "flip a byte of this node's configuration block");
+    cli.add_option("--blank-eeprom", o.blank, "leave this node's EEPROM erased");
+    cli.add_option("--uart", o.uart_args, "type into a node's console: ID@SECONDS:TEXT");
+    cli.add_option("--level", o.level_name, "information level written to the robots' EEPROM")
+        ->check(CLI::IsMember({"RANDOM", "RANDOM-C", "NOCOMM", "TYPES", "STATE"}));
+    cli.add_option("--channel", o.channel, "radio channel written to EEPROM")->check(CLI::Range(11u, 26u));
+    cli.add_option("--alleys", o.alley_copies,
+                   "scenario: run N copies side by side in one simulation, each on its own channel (ids + 1000 k, "
+                   "seed + k): fleets beyond one alley (the game numbers at most 32 robots)")
+        ->check(CLI::Range(1, 16));
+    cli.add_option("--set", o.scenario_sets,
+                   "scenario: change a key before the run, KEY=VALUE (game.k=5, radio.ideal=false, robot.*.runner=native)");
+    cli.add_option("--scenario", o.scenario_path,
+                   "scenario TOML (scenarios/*.toml): robots, groups, levels, seed, time limit, network; "
+                   "replaces --nodes/--level/--channel and adds the assistance node")
+        ->check(CLI::ExistingFile);
+    cli.add_option("--run", o.run_index, "scenario: the model's run index (run seed = splitmix64(seed + run), as alley-model)");
+    cli.add_flag("--native", o.native, "run the firmware built for the host HAL instead of under simavr: "
+                                     "the robots, and with --scenario the assistance node too");
+    cli.add_flag("-q,--quiet", o.quiet, "do not print the log lines");
+    cli.add_flag("--speed", o.speed, "print simulated seconds per wall second on stderr at the end");
+}
+
+// Attaching to one node (docs/debugging.md), and the radio of plain nodes.
+void add_attach_and_radio_options(CLI::App& cli, SimOptions& o) {
+    cli.add_option("--pty", o.pty_args, "node ID's UART0 on a pseudo-terminal: ID or ID=LINK (LINK: a symlink to it)");
+    cli.add_flag("--realtime", o.realtime, "pace simulated time to the wall clock (for a monitor on --pty)");
+    cli.add_option("--gdb", o.gdb_arg, "open simavr's gdb server for node ID on PORT (ID:PORT); the node waits for gdb");
+    cli.add_option("--vcd", o.vcd_path, "write a VCD trace of --vcd-pins of --vcd-node to this file (GTKWave)");
+    cli.add_option("--vcd-node", o.vcd_node, "node id traced by --vcd")->capture_default_str();
+    cli.add_option("--vcd-pins", o.vcd_pins, "pins (PB4) or ports (PORTB) traced by --vcd")->delimiter(',');
+    cli.add_option("--radio", o.radio_layout, "attach CC2420 radios, nodes placed in a line or a grid (in id order, "
+                                            "the beacon last)")
+        ->check(CLI::IsMember({"none", "line", "grid"}));
+    cli.add_option("--spacing", o.spacing, "radio: metres between neighbours")->check(CLI::PositiveNumber);
+    cli.add_option("--pcap", o.pcap_path, "radio: write every frame on air to this pcap file (LINKTYPE 195)");
+    cli.add_option("--extra-loss", o.extra_loss, "radio: probability that a receiver misses a frame, every link")
+        ->check(CLI::Range(0.0, 1.0));
+    cli.add_option("--link-loss", o.link_loss_args, "radio: loss on one directed link, FROM_ID:TO_ID:P");
+    cli.add_option("--path-loss-exp", o.medium_params.path_loss_exponent, "radio: log-distance path loss exponent");
+    cli.add_option("--ref-loss-db", o.medium_params.ref_loss_db, "radio: path loss at 1 m in dB");
+}
+
+}  // namespace
+
+void add_sim_options(CLI::App& cli, SimOptions& o, const std::string& firmware_dir) {
+    o.robot_elf = firmware_dir + "/alley-robot.elf";
+    o.beacon_elf = firmware_dir + "/alley-beacon.elf";
+    add_run_options(cli, o);
+    add_attach_and_radio_options(cli, o);
+}
+
+}  // namespace cli

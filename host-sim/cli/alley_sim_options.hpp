@@ -1,0 +1,52 @@
+#pragma once
+// alley-sim's command line: every option, its default and its help text, in one place.
+#include <CLI/CLI.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/node_config.hpp"
+#include "radio/medium.hpp"
+
+namespace cli {
+
+struct SimOptions {
+    // Plain nodes (no scenario): how many, what they boot, for how long.
+    unsigned nodes = 3;
+    double duration = 10.0;
+    uint64_t seed = 1;
+    std::string out_dir;
+    std::string robot_elf, beacon_elf;
+    bool with_beacon = false;
+    uint32_t quantum_us = 1000;
+    double boot_jitter_ms = 50.0;
+    std::vector<uint16_t> corrupt, blank;
+    std::vector<std::string> uart_args;
+    bool quiet = false, speed = false;
+    std::string level_name = "NOCOMM";
+    unsigned channel = core::kDefaultChannel;
+    bool native = false;
+    // A scenario.
+    std::string scenario_path;
+    std::vector<std::string> scenario_sets;
+    int alley_copies = 1;
+    uint32_t run_index = 0;
+    // Attaching to one node (docs/debugging.md): its UART on a pty, gdb, VCD pin traces.
+    std::vector<std::string> pty_args;
+    bool realtime = false;
+    std::string gdb_arg, vcd_path;
+    uint16_t vcd_node = 1;
+    std::vector<std::string> vcd_pins;
+    // Radio: a CC2420 model per node on a shared medium.
+    std::string radio_layout = "none";
+    double spacing = 30.0, extra_loss = 0.0;
+    std::string pcap_path;
+    std::vector<std::string> link_loss_args;
+    sim::MediumParams medium_params;
+};
+
+// Declares every option on `cli`, bound to `o`; `firmware_dir` holds the default images.
+void add_sim_options(CLI::App& cli, SimOptions& o, const std::string& firmware_dir);
+
+}  // namespace cli
