@@ -7,18 +7,18 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
+#include <memory>
+#include <thread>
 
 #include "core/node_config.hpp"
 #include "fleet/simulation.hpp"
 #include "programmer/stk500_boot.hpp"
 #include "programmer/stk500_server.hpp"
 #include "debug/uart_pty.hpp"
-
-#include <chrono>
-#include <thread>
 
 namespace {
 std::atomic<bool> g_stop{false};  // SIGINT/SIGTERM: end without booting
@@ -30,57 +30,126 @@ void on_signal(int sig) {
 }
 
 uint32_t parse_number(const std::string& s) { return uint32_t(std::stoul(s, nullptr, 0)); }
-}  // namespace
 
-int main(int argc, char** argv) {
-    CLI::App cli{"alley-programmer: an emulated STK500v1 programmer wired to a simulated ATmega128 robot"};
+struct Options {
     uint16_t port = 0;
     std::string port_file, signature = "0x1E9702", fuses, corrupt_at, corrupt_ee_at;
     unsigned sessions = 1;
     double boot_seconds = 3.0;
     bool no_boot = false, no_target = false, trace = false;
-    cli.add_option("-p,--port", port, "TCP port on 127.0.0.1 (0: chosen by the OS, printed)")->capture_default_str();
-    cli.add_option("--port-file", port_file, "also write the port number to this file");
-    cli.add_option("--sessions", sessions,
-                   "boot after this many avrdude sessions (0: serve until SIGUSR1 boots, SIGINT ends)")
-        ->capture_default_str();
-    cli.add_option("--boot-seconds", boot_seconds, "simulated seconds to run the robot after booting")
-        ->check(CLI::PositiveNumber)->capture_default_str();
-    cli.add_flag("--no-boot", no_boot, "do not boot after the sessions, just report the part's state");
-    cli.add_option("--signature", signature, "signature bytes the part reports (test a wrong part)")->capture_default_str();
-    cli.add_option("--fuses", fuses, "initial fuses LFUSE:HFUSE:EFUSE (default: factory 0xE1:0x99:0xFD)");
-    cli.add_option("--corrupt-flash-at", corrupt_at, "fault: this flash byte address keeps bit 0 flipped after writes");
-    cli.add_option("--corrupt-eeprom-at", corrupt_ee_at, "fault: this EEPROM byte keeps bit 0 flipped after writes");
-    cli.add_flag("--no-target", no_target, "fault: nothing on the ISP header (ENTER_PROGMODE answers NODEVICE)");
-    cli.add_flag("--trace", trace, "print every STK500 command on stderr");
     std::string pty_link;
     bool realtime = false;
-    cli.add_option("--pty", pty_link, "after booting, also put the robot's UART0 on a pty, symlinked here "
-                                      "(./alley monitor --port LINK)");
-    cli.add_flag("--realtime", realtime, "run the booted robot at wall-clock pace");
+};
+
+void add_options(CLI::App& cli, Options& o) {
+    cli.add_option("-p,--port", o.port, "TCP port on 127.0.0.1 (0: chosen by the OS, printed)")->capture_default_str();
+    cli.add_option("--port-file", o.port_file, "also write the port number to this file");
+    cli.add_option("--sessions", o.sessions,
+                   "boot after this many avrdude sessions (0: serve until SIGUSR1 boots, SIGINT ends)")
+        ->capture_default_str();
+    cli.add_option("--boot-seconds", o.boot_seconds, "simulated seconds to run the robot after booting")
+        ->check(CLI::PositiveNumber)->capture_default_str();
+    cli.add_flag("--no-boot", o.no_boot, "do not boot after the sessions, just report the part's state");
+    cli.add_option("--signature", o.signature, "signature bytes the part reports (test a wrong part)")->capture_default_str();
+    cli.add_option("--fuses", o.fuses, "initial fuses LFUSE:HFUSE:EFUSE (default: factory 0xE1:0x99:0xFD)");
+    cli.add_option("--corrupt-flash-at", o.corrupt_at, "fault: this flash byte address keeps bit 0 flipped after writes");
+    cli.add_option("--corrupt-eeprom-at", o.corrupt_ee_at, "fault: this EEPROM byte keeps bit 0 flipped after writes");
+    cli.add_flag("--no-target", o.no_target, "fault: nothing on the ISP header (ENTER_PROGMODE answers NODEVICE)");
+    cli.add_flag("--trace", o.trace, "print every STK500 command on stderr");
+    cli.add_option("--pty", o.pty_link, "after booting, also put the robot's UART0 on a pty, symlinked here "
+                                        "(./alley monitor --port LINK)");
+    cli.add_flag("--realtime", o.realtime, "run the booted robot at wall-clock pace");
+}
+
+// The part as the options set it up; false on a malformed value.
+bool set_up_part(const Options& o, sim::stk500::Atmega128Part& part) {
+    try {
+        const uint32_t sig = parse_number(o.signature);
+        part.signature[0] = uint8_t(sig >> 16);
+        part.signature[1] = uint8_t(sig >> 8);
+        part.signature[2] = uint8_t(sig);
+        if (!o.fuses.empty()) {
+            const auto c1 = o.fuses.find(':'), c2 = o.fuses.rfind(':');
+            if (c1 == std::string::npos || c1 == c2) throw std::invalid_argument("fuses");
+            part.lfuse = uint8_t(parse_number(o.fuses.substr(0, c1)));
+            part.hfuse = uint8_t(parse_number(o.fuses.substr(c1 + 1, c2 - c1 - 1)));
+            part.efuse = uint8_t(parse_number(o.fuses.substr(c2 + 1)) | 0xFC);
+        }
+        if (!o.corrupt_at.empty()) part.corrupt_flash_at = parse_number(o.corrupt_at);
+        if (!o.corrupt_ee_at.empty()) part.corrupt_eeprom_at = parse_number(o.corrupt_ee_at);
+        return true;
+    } catch (const std::exception&) {
+        return false;
+    }
+}
+
+void write_port_file(const std::string& path, uint16_t port) {
+    std::ofstream f(path + ".tmp");
+    f << port << '\n';
+    f.close();
+    std::rename((path + ".tmp").c_str(), path.c_str());  // readers never see half a number
+}
+
+// Serves avrdude sessions until the count, a signal or an error ends them.
+void serve(sim::stk500::Server& server, sim::stk500::Atmega128Part& part, unsigned sessions) {
+    while (sessions == 0 || server.sessions() < sessions) {
+        if (!server.serve_session(g_any)) break;
+        std::printf("alley-programmer: session %u ended: %s\n", server.sessions(), part.fuse_summary().c_str());
+    }
+}
+
+// Boots what was flashed and runs it; 3 if it did not keep running.
+int boot_flashed(const Options& o, const sim::stk500::Atmega128Part& part) {
+    uint8_t block[core::kConfigSize];
+    std::copy_n(part.eeprom.begin() + core::kConfigAddress, core::kConfigSize, block);
+    core::NodeConfig cfg;
+    const core::ConfigStatus st = core::decode_config(block, core::Role::Robot, cfg);
+    std::printf("alley-programmer: booting the flashed robot (EEPROM config %s) for %.1f simulated s\n",
+                core::status_name(st).p, o.boot_seconds);
+    std::signal(SIGINT, SIG_DFL);  // from here on Ctrl-C simply ends the run
+    std::signal(SIGTERM, SIG_DFL);
+    sim::NodeSetup setup;
+    setup.firmware = sim::stk500::firmware_from_part(part);
+    setup.node_id = cfg.node_id;
+    sim::Simulation simulation({setup}, 1000);
+    simulation.on_line = [&](const sim::LogLine& l) { std::printf("%s\n", simulation.format_line(l).c_str()); };
+    std::unique_ptr<sim::UartPty> pty;
+    if (!o.pty_link.empty()) {
+        pty = std::make_unique<sim::UartPty>(o.pty_link);
+        pty->attach(simulation.node(0));
+        std::printf("alley-programmer: robot UART0 on %s (%s)\n", pty->path().c_str(), o.pty_link.c_str());
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    double next_poll = 0;
+    simulation.on_quantum = [&](double now_s, double) {
+        if (now_s < next_poll) return;
+        next_poll = now_s + 0.01;  // every 10 simulated ms: typed input, wall-clock pace
+        if (pty) pty->poll_input();
+        if (o.realtime) std::this_thread::sleep_until(t0 + std::chrono::duration<double>(now_s));
+    };
+    simulation.run(o.boot_seconds);
+    auto& node = simulation.node(0);
+    if (node.state() != sim::AvrNode::State::Running) {
+        std::printf("alley-programmer: robot %s\n", node.stop_reason().c_str());
+        return 3;
+    }
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App cli{"alley-programmer: an emulated STK500v1 programmer wired to a simulated ATmega128 robot"};
+    Options o;
+    add_options(cli, o);
     CLI11_PARSE(cli, argc, argv);
     std::setvbuf(stdout, nullptr, _IOLBF, 0);
 
     sim::stk500::Atmega128Part part;
-    try {
-        const uint32_t sig = parse_number(signature);
-        part.signature[0] = uint8_t(sig >> 16);
-        part.signature[1] = uint8_t(sig >> 8);
-        part.signature[2] = uint8_t(sig);
-        if (!fuses.empty()) {
-            const auto c1 = fuses.find(':'), c2 = fuses.rfind(':');
-            if (c1 == std::string::npos || c1 == c2) throw std::invalid_argument("fuses");
-            part.lfuse = uint8_t(parse_number(fuses.substr(0, c1)));
-            part.hfuse = uint8_t(parse_number(fuses.substr(c1 + 1, c2 - c1 - 1)));
-            part.efuse = uint8_t(parse_number(fuses.substr(c2 + 1)) | 0xFC);
-        }
-        if (!corrupt_at.empty()) part.corrupt_flash_at = parse_number(corrupt_at);
-        if (!corrupt_ee_at.empty()) part.corrupt_eeprom_at = parse_number(corrupt_ee_at);
-    } catch (const std::exception&) {
+    if (!set_up_part(o, part)) {
         std::fprintf(stderr, "alley-programmer: bad --signature, --fuses (L:H:E) or --corrupt-*-at value\n");
         return 2;
     }
-
     struct sigaction sa {};
     sa.sa_handler = on_signal;
     sigaction(SIGINT, &sa, nullptr);
@@ -89,68 +158,25 @@ int main(int argc, char** argv) {
     std::signal(SIGPIPE, SIG_IGN);
 
     try {
-        sim::stk500::Server server(part, port);
-        server.target_connected = !no_target;
-        if (trace) server.on_trace = [](const std::string& l) { std::fprintf(stderr, "stk500: %s\n", l.c_str()); };
-        if (!port_file.empty()) {
-            std::ofstream f(port_file + ".tmp");
-            f << server.port() << '\n';
-            f.close();
-            std::rename((port_file + ".tmp").c_str(), port_file.c_str());  // readers never see half a number
-        }
+        sim::stk500::Server server(part, o.port);
+        server.target_connected = !o.no_target;
+        if (o.trace) server.on_trace = [](const std::string& l) { std::fprintf(stderr, "stk500: %s\n", l.c_str()); };
+        if (!o.port_file.empty()) write_port_file(o.port_file, server.port());
         std::printf("alley-programmer: STK500v1 with an ATmega128 (signature %02X %02X %02X) on 127.0.0.1:%u\n",
                     part.signature[0], part.signature[1], part.signature[2], unsigned(server.port()));
-        while (sessions == 0 || server.sessions() < sessions) {
-            if (!server.serve_session(g_any)) break;
-            std::printf("alley-programmer: session %u ended: %s\n", server.sessions(), part.fuse_summary().c_str());
-        }
+        serve(server, part, o.sessions);
         if (g_stop) {
             std::printf("alley-programmer: stopped\n");
             return 0;
         }
         if (part.unknown_isp) std::printf("alley-programmer: %u unknown ISP instructions\n", part.unknown_isp);
-        if (no_boot) return 0;
-
+        if (o.no_boot) return 0;
         for (const auto& w : sim::stk500::fuse_warnings(part)) std::printf("alley-programmer: warning: %s\n", w.c_str());
         if (std::all_of(part.flash.begin(), part.flash.end(), [](uint8_t b) { return b == 0xFF; })) {
             std::printf("alley-programmer: not booting: the flash is erased\n");
             return 3;
         }
-        uint8_t block[core::kConfigSize];
-        std::copy_n(part.eeprom.begin() + core::kConfigAddress, core::kConfigSize, block);
-        core::NodeConfig cfg;
-        const core::ConfigStatus st = core::decode_config(block, core::Role::Robot, cfg);
-        std::printf("alley-programmer: booting the flashed robot (EEPROM config %s) for %.1f simulated s\n",
-                    core::status_name(st).p, boot_seconds);
-
-        std::signal(SIGINT, SIG_DFL);  // from here on Ctrl-C simply ends the run
-        std::signal(SIGTERM, SIG_DFL);
-        sim::NodeSetup setup;
-        setup.firmware = sim::stk500::firmware_from_part(part);
-        setup.node_id = cfg.node_id;
-        sim::Simulation simulation({setup}, 1000);
-        simulation.on_line = [&](const sim::LogLine& l) { std::printf("%s\n", simulation.format_line(l).c_str()); };
-        std::unique_ptr<sim::UartPty> pty;
-        if (!pty_link.empty()) {
-            pty = std::make_unique<sim::UartPty>(pty_link);
-            pty->attach(simulation.node(0));
-            std::printf("alley-programmer: robot UART0 on %s (%s)\n", pty->path().c_str(), pty_link.c_str());
-        }
-        const auto t0 = std::chrono::steady_clock::now();
-        double next_poll = 0;
-        simulation.on_quantum = [&](double now_s, double) {
-            if (now_s < next_poll) return;
-            next_poll = now_s + 0.01;  // every 10 simulated ms: typed input, wall-clock pace
-            if (pty) pty->poll_input();
-            if (realtime) std::this_thread::sleep_until(t0 + std::chrono::duration<double>(now_s));
-        };
-        simulation.run(boot_seconds);
-        auto& node = simulation.node(0);
-        if (node.state() != sim::AvrNode::State::Running) {
-            std::printf("alley-programmer: robot %s\n", node.stop_reason().c_str());
-            return 3;
-        }
-        return 0;
+        return boot_flashed(o, part);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "alley-programmer: %s\n", e.what());
         return 2;
