@@ -1,4 +1,4 @@
-// Native robots in the alley world (host-sim/src/alley_run.hpp): several alleys of native
+// Native robots in the alley world (host-sim/run/alley_run.hpp): several alleys of native
 // nodes in one process give each the trace it gives alone, so no firmware state is shared
 // between nodes (a driver or the application keeping a global would mix the robots' data:
 // ranger samples, slot clocks, radio queues, game memory).

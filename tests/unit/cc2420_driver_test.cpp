@@ -1,5 +1,5 @@
 // The CC2420 driver (firmware/drivers/cc2420.hpp) on the host HAL against the
-// CC2420 model (host-sim/src/cc2420_model.*) and the radio medium.
+// CC2420 model (host-sim/radio/cc2420_model.*) and the radio medium.
 #include <gtest/gtest.h>
 
 #include "net/fcs.hpp"
