@@ -1,3 +1,4 @@
+# firmware: the node firmware, built for the ATmega128 and for the host from the same sources; may include hal.
 # The firmware is built twice from the same sources:
 #  - for the ATmega128 (this file under cmake/avr-toolchain.cmake, driven by the
 #    top-level build as an ExternalProject): the .elf/.hex/.eep images;

@@ -1,3 +1,4 @@
+# tests: every test CTest runs; may include anything.
 include(GoogleTest)
 add_subdirectory(unit)
 add_subdirectory(integration)

@@ -1,3 +1,4 @@
+# tools/eeprom: alley-eeprom and the EEPROM image library (node and experiment blocks, Intel HEX); may include firmware, hal.
 # The EEPROM configuration image: a library (also used by the emulated
 # programmer and the tests) and the alley-eeprom command.
 add_library(alley_eeprom_image STATIC intel_hex.cpp eeprom_image.cpp)

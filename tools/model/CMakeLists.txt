@@ -1,3 +1,4 @@
+# tools/model: alley-model, the Monte Carlo runner of the game model, and the decision's AVR bench; may include firmware, hal, host-sim.
 # alley-model: the Monte Carlo runner of the game model (firmware/game, host build).
 add_library(alley_model STATIC monte_carlo.cpp)
 target_include_directories(alley_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
