@@ -138,93 +138,119 @@ void apply_override(toml::table& root, const std::string& assignment) {
     walk(root, 0);
 }
 
-}  // namespace
-
-Scenario parse_scenario(const std::string& text, const std::string& source, const std::vector<std::string>& overrides) {
-    toml::table root;
+toml::table parse_toml(const std::string& text, const std::string& source) {
     try {
-        root = toml::parse(text, source);
+        return toml::parse(text, source);
     } catch (const toml::parse_error& e) {
         throw ScenarioError(fmt::format("{}:{}: not valid TOML: {}", source, e.source().begin.line, e.description()));
     }
-    for (const auto& o : overrides) apply_override(root, o);
-    Reader r(root, source);
-    r.overridden = !overrides.empty();
-    Scenario s;
-    s.source = source;
+}
+
+// The top-level keys: name, seed and the limits (the tables are read by the functions below).
+void read_top_level(const Reader& r, const toml::table& root, const std::string& source, Scenario& s) {
     r.only(root, "", {"name", "seed", "time_limit_s", "slot_cap", "alley", "game", "sensors", "radio", "network",
                       "robot"});
     s.name = r.string(root, "", "name", source);
     r.number(root, "", "seed", s.seed, 0, 9.0e15);
     r.number(root, "", "time_limit_s", s.time_limit_s, 1, 1e7);
     r.number(root, "", "slot_cap", s.slot_cap, 1, 1e6);
+}
 
-    if (auto t = r.table(root, "alley")) {
-        r.only(*t, "alley", {"cells", "cell_mm", "body_mm"});
-        r.number(*t, "alley", "cells", s.cells, 2, 200);
-        r.number(*t, "alley", "cell_mm", s.cell_mm, 100, 5000);
-        r.number(*t, "alley", "body_mm", s.body_mm, 50, 5000);
-        if (s.body_mm >= s.cell_mm) r.fail(t->get("body_mm"), "alley.body_mm", "a robot must be shorter than a cell");
-    }
-    if (auto t = r.table(root, "game")) {
-        r.only(*t, "game", {"k", "D", "tau", "w"});
-        r.number(*t, "game", "k", s.k, 0, 1000);
-        r.number(*t, "game", "D", s.sense_cells, 1, 10);
-        r.number(*t, "game", "tau", s.tau, 0, 100000);
-        r.number(*t, "game", "w", s.w, 1, 100000);
-    }
-    if (auto t = r.table(root, "sensors")) {
-        r.only(*t, "sensors", {"ir_noise_mv"});
-        r.number(*t, "sensors", "ir_noise_mv", s.ir_noise_mv, 0, 1000);
-    }
-    if (auto t = r.table(root, "network")) {
-        r.only(*t, "network", {"channel", "pan_id", "beacon_id", "beacon_runner"});
-        r.number(*t, "network", "channel", s.channel, 11, 26);
-        r.number(*t, "network", "pan_id", s.pan_id, 0, 0xFFFE);
-        r.number(*t, "network", "beacon_id", s.beacon_id, 1, 0xFFFD);
-        s.beacon_runner = r.string(*t, "network", "beacon_runner", "simavr");
-        if (s.beacon_runner != "simavr" && s.beacon_runner != "native")
-            r.fail(t->get("beacon_runner"), "network.beacon_runner", "must be \"simavr\" or \"native\"");
-    }
-    if (auto t = r.table(root, "radio")) {
-        r.only(*t, "radio", {"ideal", "path_loss_exponent", "reference_loss_db", "tx_power_dbm", "extra_loss"});
-        r.boolean(*t, "radio", "ideal", s.radio.ideal);
-        r.number(*t, "radio", "path_loss_exponent", s.radio.path_loss_exponent, 1.0, 6.0);
-        r.number(*t, "radio", "reference_loss_db", s.radio.reference_loss_db, 0, 120);
-        r.number(*t, "radio", "tx_power_dbm", s.radio.tx_power_dbm, -25, 0);  // the CC2420's range
-        r.number(*t, "radio", "extra_loss", s.radio.extra_loss, 0, 1);
-    }
+void read_alley(const Reader& r, const toml::table& root, Scenario& s) {
+    auto t = r.table(root, "alley");
+    if (!t) return;
+    r.only(*t, "alley", {"cells", "cell_mm", "body_mm"});
+    r.number(*t, "alley", "cells", s.cells, 2, 200);
+    r.number(*t, "alley", "cell_mm", s.cell_mm, 100, 5000);
+    r.number(*t, "alley", "body_mm", s.body_mm, 50, 5000);
+    if (s.body_mm >= s.cell_mm) r.fail(t->get("body_mm"), "alley.body_mm", "a robot must be shorter than a cell");
+}
 
+void read_game(const Reader& r, const toml::table& root, Scenario& s) {
+    auto t = r.table(root, "game");
+    if (!t) return;
+    r.only(*t, "game", {"k", "D", "tau", "w"});
+    r.number(*t, "game", "k", s.k, 0, 1000);
+    r.number(*t, "game", "D", s.sense_cells, 1, 10);
+    r.number(*t, "game", "tau", s.tau, 0, 100000);
+    r.number(*t, "game", "w", s.w, 1, 100000);
+}
+
+void read_sensors(const Reader& r, const toml::table& root, Scenario& s) {
+    auto t = r.table(root, "sensors");
+    if (!t) return;
+    r.only(*t, "sensors", {"ir_noise_mv"});
+    r.number(*t, "sensors", "ir_noise_mv", s.ir_noise_mv, 0, 1000);
+}
+
+void read_network(const Reader& r, const toml::table& root, Scenario& s) {
+    auto t = r.table(root, "network");
+    if (!t) return;
+    r.only(*t, "network", {"channel", "pan_id", "beacon_id", "beacon_runner"});
+    r.number(*t, "network", "channel", s.channel, 11, 26);
+    r.number(*t, "network", "pan_id", s.pan_id, 0, 0xFFFE);
+    r.number(*t, "network", "beacon_id", s.beacon_id, 1, 0xFFFD);
+    s.beacon_runner = r.string(*t, "network", "beacon_runner", "simavr");
+    if (s.beacon_runner != "simavr" && s.beacon_runner != "native")
+        r.fail(t->get("beacon_runner"), "network.beacon_runner", "must be \"simavr\" or \"native\"");
+}
+
+void read_radio(const Reader& r, const toml::table& root, Scenario& s) {
+    auto t = r.table(root, "radio");
+    if (!t) return;
+    r.only(*t, "radio", {"ideal", "path_loss_exponent", "reference_loss_db", "tx_power_dbm", "extra_loss"});
+    r.boolean(*t, "radio", "ideal", s.radio.ideal);
+    r.number(*t, "radio", "path_loss_exponent", s.radio.path_loss_exponent, 1.0, 6.0);
+    r.number(*t, "radio", "reference_loss_db", s.radio.reference_loss_db, 0, 120);
+    r.number(*t, "radio", "tx_power_dbm", s.radio.tx_power_dbm, -25, 0);  // the CC2420's range
+    r.number(*t, "radio", "extra_loss", s.radio.extra_loss, 0, 1);
+}
+
+// The [[robot]] tables read so far: their nodes (for the lines of later errors), the ids
+// taken and the next default queue order of each group.
+struct RobotTables {
+    std::vector<const toml::table*> nodes;
+    std::set<uint16_t> ids;
+    int next_order[2] = {0, 0};
+};
+
+// One [[robot]] table, robot[i]; its order defaults to the next free one of its group.
+ScenarioRobot read_robot(const Reader& r, const toml::table& t, size_t i, RobotTables& seen) {
+    const std::string where = fmt::format("robot[{}]", i);
+    r.only(t, where, {"id", "group", "level", "order", "runner"});
+    ScenarioRobot rb;
+    if (!t.get("id")) r.fail(&t, where + ".id", "missing");
+    r.number(t, where, "id", rb.id, 1, 0xFFFD);
+    if (!seen.ids.insert(rb.id).second) r.fail(t.get("id"), where + ".id", fmt::format("id {} is used twice", rb.id));
+    const std::string g = r.string(t, where, "group", "");
+    if (g == "E") rb.group = game::Group::kEast;
+    else if (g == "W") rb.group = game::Group::kWest;
+    else r.fail(t.get("group") ? t.get("group") : &t, where + ".group", "must be \"E\" or \"W\"");
+    rb.level = parse_level(r, t.get("level"), where + ".level", r.string(t, where, "level", "NOCOMM"));
+    rb.order = seen.next_order[int(rb.group)]++;
+    r.number(t, where, "order", rb.order, 0, 10000);
+    rb.runner = r.string(t, where, "runner", "simavr");
+    if (rb.runner != "simavr" && rb.runner != "native")
+        r.fail(t.get("runner"), where + ".runner", "must be \"simavr\" or \"native\"");
+    return rb;
+}
+
+RobotTables read_robots(const Reader& r, const toml::table& root, Scenario& s) {
     const toml::node* robots = root.get("robot");
     if (!robots) r.fail(nullptr, "robot", "no robots: add [[robot]] tables");
     const toml::array* arr = robots->as_array();
     if (!arr || !arr->is_array_of_tables()) r.fail(robots, "robot", "must be an array of tables ([[robot]])");
-    std::set<uint16_t> ids;
-    std::vector<const toml::table*> robot_nodes;
-    int next_order[2] = {0, 0};
+    RobotTables seen;
     for (size_t i = 0; i < arr->size(); ++i) {
         const toml::table& t = *arr->get(i)->as_table();
-        const std::string where = fmt::format("robot[{}]", i);
-        r.only(t, where, {"id", "group", "level", "order", "runner"});
-        ScenarioRobot rb;
-        if (!t.get("id")) r.fail(&t, where + ".id", "missing");
-        r.number(t, where, "id", rb.id, 1, 0xFFFD);
-        if (!ids.insert(rb.id).second) r.fail(t.get("id"), where + ".id", fmt::format("id {} is used twice", rb.id));
-        const std::string g = r.string(t, where, "group", "");
-        if (g == "E") rb.group = game::Group::kEast;
-        else if (g == "W") rb.group = game::Group::kWest;
-        else r.fail(t.get("group") ? t.get("group") : &t, where + ".group", "must be \"E\" or \"W\"");
-        rb.level = parse_level(r, t.get("level"), where + ".level", r.string(t, where, "level", "NOCOMM"));
-        rb.order = next_order[int(rb.group)]++;
-        r.number(t, where, "order", rb.order, 0, 10000);
-        rb.runner = r.string(t, where, "runner", "simavr");
-        if (rb.runner != "simavr" && rb.runner != "native")
-            r.fail(t.get("runner"), where + ".runner", "must be \"simavr\" or \"native\"");
-        s.robots.push_back(rb);
-        robot_nodes.push_back(&t);
+        s.robots.push_back(read_robot(r, t, i, seen));
+        seen.nodes.push_back(&t);
     }
-    if (ids.count(s.beacon_id)) r.fail(root.get("network"), "network.beacon_id", "collides with a robot id");
-    // Queue orders must be 0..n-1 within each group, each once.
+    return seen;
+}
+
+// Queue orders must be 0..n-1 within each group, each once.
+void check_orders(const Reader& r, const Scenario& s, const std::vector<const toml::table*>& robot_nodes) {
     for (game::Group g : {game::Group::kEast, game::Group::kWest}) {
         std::set<int> orders;
         int n = 0;
@@ -243,6 +269,26 @@ Scenario parse_scenario(const std::string& text, const std::string& source, cons
                                    game::group_letter(g), rb.order));
         }
     }
+}
+
+}  // namespace
+
+Scenario parse_scenario(const std::string& text, const std::string& source, const std::vector<std::string>& overrides) {
+    toml::table root = parse_toml(text, source);
+    for (const auto& o : overrides) apply_override(root, o);
+    Reader r(root, source);
+    r.overridden = !overrides.empty();
+    Scenario s;
+    s.source = source;
+    read_top_level(r, root, source, s);
+    read_alley(r, root, s);
+    read_game(r, root, s);
+    read_sensors(r, root, s);
+    read_network(r, root, s);
+    read_radio(r, root, s);
+    const RobotTables robots = read_robots(r, root, s);
+    if (robots.ids.count(s.beacon_id)) r.fail(root.get("network"), "network.beacon_id", "collides with a robot id");
+    check_orders(r, s, robots.nodes);
     if (int(s.robots.size()) > 2 * s.cells) r.fail(nullptr, "robot", "more robots than the alley can ever hold");
     return s;
 }
