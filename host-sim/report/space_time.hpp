@@ -21,6 +21,11 @@ class AlleyWorld;
 
 namespace sim {
 
+namespace svg {
+struct Frame;
+struct Markers;
+}  // namespace svg
+
 class TraceError : public std::runtime_error {
 public:
     using std::runtime_error::runtime_error;
@@ -62,6 +67,13 @@ private:
         uint8_t place;   // world::Place
         bool bump;       // a contact began since the previous sample
     };
+    // The pieces of svg():
+    double t_end() const;   // the time axis' end (s)
+    svg::Frame svg_frame() const;
+    std::string svg_background(const svg::Frame& f) const;
+    std::string svg_slots(const svg::Frame& f) const;
+    std::string svg_track(const svg::Frame& f, int i, char group, const std::string& colour,
+                          svg::Markers& bumps) const;
     const world::AlleyWorld& w_;
     double interval_s_, next_s_ = 0;
     std::vector<double> t_;
