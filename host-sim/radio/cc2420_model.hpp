@@ -20,6 +20,9 @@
 // Simplification: a received frame enters the RX FIFO whole at its last byte
 // (the FIFO pin rises then, not after the first byte), which is what FIFOP-
 // driven drivers (threshold 127) see anyway.
+//
+// The definitions: cc2420_model.cpp (power, status, CCA, pins, events), cc2420_spi.cpp
+// (SPI, registers, RAM, strobes), cc2420_frames.cpp (TX, RX, address recognition).
 #include <cstdint>
 #include <deque>
 #include <functional>
