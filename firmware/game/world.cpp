@@ -4,7 +4,141 @@ namespace game {
 
 namespace {
 enum : uint8_t { kPending = 0, kMoved = 1, kFailed = 2, kStays = 3 };
+
+// The steps of World::resolve(), in order. Free functions in this unnamed namespace, given
+// the world's parts they need, not members: with internal linkage and one caller each, GCC
+// folds them back into resolve() and keeps the moves a local it can track. As private
+// members they stayed out of line and the model ran 10-20% slower (1v1 nocomm, central).
+
+// One slot's moves while they are resolved: where each vehicle is and wants to go, its
+// action as resolved, how far its move got and the collisions it was in.
+struct Moves {
+    int16_t from[kMaxVehicles], to[kMaxVehicles];
+    Action a[kMaxVehicles];
+    uint8_t status[kMaxVehicles], coll[kMaxVehicles];
+    uint8_t occupant[kMaxL];  // the vehicle in each alley cell at slot start, kNone if empty
+
+    void collide(uint8_t i) {
+        ++coll[i];
+        status[i] = kFailed;
+    }
+};
+
+// Every vehicle's move from the actions (rec: the world's slot records, started here).
+void plan_moves(const World& w, const Action* actions, SlotRecord* rec, Moves& m) {
+    for (int16_t c = 0; c < w.params().L; ++c) m.occupant[c] = World::kNone;
+    for (uint8_t i = 0; i < w.size(); ++i) {
+        const Vehicle& v = w.vehicle(i);
+        rec[i] = SlotRecord{!v.escaped, w.acting(v), kWait, 0, 0, false};
+        m.coll[i] = 0;
+        m.a[i] = w.acting(v) ? actions[i] : kWait;
+        if (v.x == -1 && m.a[i] == kBack) m.a[i] = kWait;  // a queue head has no -1
+        rec[i].action = m.a[i];
+        m.from[i] = w.cell_of(v);
+        m.to[i] = int16_t(m.from[i] + (v.group == Group::kEast ? m.a[i] : -m.a[i]));
+        m.status[i] = m.a[i] == kWait ? kStays : kPending;
+        if (w.in_alley(v)) m.occupant[m.from[i]] = i;
+    }
 }
+
+// Swaps (queue head entering while the entrance occupant leaves through it included).
+// Returns the collision events.
+uint32_t collide_swaps(Moves& m, uint8_t n) {
+    uint32_t events = 0;
+    for (uint8_t i = 0; i < n; ++i)
+        for (uint8_t j = uint8_t(i + 1); j < n; ++j)
+            if (m.status[i] == kPending && m.status[j] == kPending && m.to[i] == m.from[j] &&
+                m.to[j] == m.from[i]) {
+                m.collide(i);
+                m.collide(j);
+                ++events;
+            }
+    return events;
+}
+
+// Two or more movers into a cell that was empty at slot start. Returns the collision events.
+uint32_t move_into_empty_cells(Moves& m, uint8_t n, int16_t L) {
+    uint32_t events = 0;
+    for (uint8_t i = 0; i < n; ++i) {
+        if (m.status[i] != kPending || m.to[i] < 0 || m.to[i] >= L || m.occupant[m.to[i]] != World::kNone)
+            continue;
+        bool first = true, shared = false;
+        for (uint8_t j = 0; j < n; ++j) {
+            if (j == i || m.status[j] != kPending || m.to[j] != m.to[i]) continue;
+            shared = true;
+            if (j < i) first = false;
+        }
+        if (!shared) {
+            m.status[i] = kMoved;
+        } else if (first) {
+            const int16_t cell = m.to[i];
+            for (uint8_t j = 0; j < n; ++j)
+                if (m.status[j] == kPending && m.to[j] == cell) m.collide(j);
+            ++events;
+        }
+    }
+    return events;
+}
+
+// Moves into occupied cells: succeed iff the occupant moves away successfully (chains).
+// Returns the collision events.
+uint32_t move_into_occupied_cells(Moves& m, uint8_t n) {
+    uint32_t events = 0;
+    for (bool changed = true; changed;) {
+        changed = false;
+        for (uint8_t i = 0; i < n; ++i) {
+            if (m.status[i] != kPending) continue;
+            const uint8_t occ = m.occupant[m.to[i]];
+            if (m.status[occ] == kPending) continue;
+            changed = true;
+            if (m.status[occ] == kMoved) {
+                m.status[i] = kMoved;
+            } else if (m.a[i] == kBack) {  // backward into the vehicle behind: a bump
+                m.collide(i);
+                ++m.coll[occ];
+                ++events;
+            } else {
+                m.status[i] = kFailed;  // forward move blocked, no cost
+            }
+        }
+    }
+    return events;
+}
+
+// Elapsed time for everyone not yet escaped (queued vehicles included), then the moves
+// (rec: the world's slot records, finished here). Returns the number of vehicles that escaped.
+uint8_t apply_moves(World& w, const Moves& m, SlotRecord* rec) {
+    const Params& p = w.params();
+    uint8_t escapes = 0;
+    bool entered[2] = {false, false}, returned[2] = {false, false};
+    for (uint8_t i = 0; i < w.size(); ++i) {
+        Vehicle& v = w.vehicle_mut(i);
+        if (v.escaped) continue;
+        v.t_e += 1 + int32_t(p.k) * m.coll[i];
+        v.collisions = uint16_t(v.collisions + m.coll[i]);
+        rec[i].collided = m.coll[i];
+        if (m.status[i] != kMoved) continue;
+        rec[i].moved = true;
+        const uint8_t g = uint8_t(v.group);
+        if (v.x == -1 && m.a[i] == kForward) entered[g] = true;
+        if (v.x == 0 && m.a[i] == kBack) returned[g] = true;
+        v.x = int16_t(v.x + m.a[i]);
+        if (v.x >= p.L) {
+            v.escaped = true;
+            ++escapes;
+        }
+    }
+    // The queues move up behind a head that entered, back behind one that returned.
+    for (uint8_t i = 0; i < w.size(); ++i) {
+        Vehicle& v = w.vehicle_mut(i);
+        if (v.escaped || rec[i].moved || v.x >= 0) continue;
+        const uint8_t g = uint8_t(v.group);
+        if (entered[g]) ++v.x;
+        if (returned[g]) --v.x;
+    }
+    return escapes;
+}
+}  // namespace
 
 bool World::reset(const Params& p, uint8_t n_east, uint8_t n_west, uint64_t run_seed) {
     n_ = remaining_ = 0;
@@ -237,101 +371,15 @@ bool World::step() {
 }
 
 void World::resolve(const Action* actions) {
-    int16_t from[kMaxVehicles], to[kMaxVehicles];
-    Action a[kMaxVehicles];
-    uint8_t status[kMaxVehicles], coll[kMaxVehicles];
-    uint8_t occupant[kMaxL];
-    for (int16_t c = 0; c < p_.L; ++c) occupant[c] = kNone;
-    for (uint8_t i = 0; i < n_; ++i) {
-        const Vehicle& v = v_[i];
-        rec_[i] = SlotRecord{!v.escaped, acting(v), kWait, 0, 0, false};
-        coll[i] = 0;
-        a[i] = acting(v) ? actions[i] : kWait;
-        if (v.x == -1 && a[i] == kBack) a[i] = kWait;  // a queue head has no -1
-        rec_[i].action = a[i];
-        from[i] = cell_of(v);
-        to[i] = int16_t(from[i] + (v.group == Group::kEast ? a[i] : -a[i]));
-        status[i] = a[i] == kWait ? kStays : kPending;
-        if (in_alley(v)) occupant[from[i]] = i;
-    }
-    const auto collide = [&](uint8_t i) {
-        ++coll[i];
-        status[i] = kFailed;
-    };
-    // Swaps (queue head entering while the entrance occupant leaves through it included).
-    for (uint8_t i = 0; i < n_; ++i)
-        for (uint8_t j = uint8_t(i + 1); j < n_; ++j)
-            if (status[i] == kPending && status[j] == kPending && to[i] == from[j] && to[j] == from[i]) {
-                collide(i);
-                collide(j);
-                ++collision_events_;
-            }
-    // Two or more movers into a cell that was empty at slot start.
-    for (uint8_t i = 0; i < n_; ++i) {
-        if (status[i] != kPending || to[i] < 0 || to[i] >= p_.L || occupant[to[i]] != kNone) continue;
-        bool first = true, shared = false;
-        for (uint8_t j = 0; j < n_; ++j) {
-            if (j == i || status[j] != kPending || to[j] != to[i]) continue;
-            shared = true;
-            if (j < i) first = false;
-        }
-        if (!shared) {
-            status[i] = kMoved;
-        } else if (first) {
-            const int16_t cell = to[i];
-            for (uint8_t j = 0; j < n_; ++j)
-                if (status[j] == kPending && to[j] == cell) collide(j);
-            ++collision_events_;
-        }
-    }
+    Moves m;
+    plan_moves(*this, actions, rec_, m);
+    collision_events_ += collide_swaps(m, n_);
+    collision_events_ += move_into_empty_cells(m, n_, p_.L);
     // Escapes and returns to the queue leave through virtual cells: free unless swapped.
     for (uint8_t i = 0; i < n_; ++i)
-        if (status[i] == kPending && (to[i] < 0 || to[i] >= p_.L)) status[i] = kMoved;
-    // Moves into occupied cells: succeed iff the occupant moves away successfully (chains).
-    for (bool changed = true; changed;) {
-        changed = false;
-        for (uint8_t i = 0; i < n_; ++i) {
-            if (status[i] != kPending) continue;
-            const uint8_t occ = occupant[to[i]];
-            if (status[occ] == kPending) continue;
-            changed = true;
-            if (status[occ] == kMoved) {
-                status[i] = kMoved;
-            } else if (a[i] == kBack) {  // backward into the vehicle behind: a bump
-                collide(i);
-                ++coll[occ];
-                ++collision_events_;
-            } else {
-                status[i] = kFailed;  // forward move blocked, no cost
-            }
-        }
-    }
-    // Elapsed time for everyone not yet escaped (queued vehicles included), then the moves.
-    bool entered[2] = {false, false}, returned[2] = {false, false};
-    for (uint8_t i = 0; i < n_; ++i) {
-        Vehicle& v = v_[i];
-        if (v.escaped) continue;
-        v.t_e += 1 + int32_t(p_.k) * coll[i];
-        v.collisions = uint16_t(v.collisions + coll[i]);
-        rec_[i].collided = coll[i];
-        if (status[i] != kMoved) continue;
-        rec_[i].moved = true;
-        const uint8_t g = uint8_t(v.group);
-        if (v.x == -1 && a[i] == kForward) entered[g] = true;
-        if (v.x == 0 && a[i] == kBack) returned[g] = true;
-        v.x = int16_t(v.x + a[i]);
-        if (v.x >= p_.L) {
-            v.escaped = true;
-            --remaining_;
-        }
-    }
-    for (uint8_t i = 0; i < n_; ++i) {
-        Vehicle& v = v_[i];
-        if (v.escaped || rec_[i].moved || v.x >= 0) continue;
-        const uint8_t g = uint8_t(v.group);
-        if (entered[g]) ++v.x;
-        if (returned[g]) --v.x;
-    }
+        if (m.status[i] == kPending && (m.to[i] < 0 || m.to[i] >= p_.L)) m.status[i] = kMoved;
+    collision_events_ += move_into_occupied_cells(m, n_);
+    remaining_ = uint8_t(remaining_ - apply_moves(*this, m, rec_));
 }
 
 }  // namespace game
