@@ -107,120 +107,165 @@ int run_bench(const model::Config& base, const std::vector<game::Policy>& polici
     return 0;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-    CLI::App app{"alley-model: Monte Carlo runs of the narrow-alley game (shared/spec/game-model.md)"};
+// The command line as given (validated into a model::Config by make_config).
+struct Options {
     int L = 20, k = 10, D = 2, east = 1, west = 1, cap = game::kDefaultSlotCap;
     std::string tau = "3L", w = "2L", policy_list = "all", out_dir, trace_path;
     uint64_t seed = 1;
     uint32_t runs = 10000, trace_run = 0;
     unsigned threads = std::max(1u, std::thread::hardware_concurrency());
     bool bench = false, quiet = false;
-    app.add_option("-L,--length", L, "alley length in cells")->check(CLI::Range(2, int(game::kMaxL)));
-    app.add_option("-k,--collision-cost", k, "collision cost k in slots")->check(CLI::Range(0, int(game::kMaxK)));
-    app.add_option("-D,--range", D, "sensing range in cells")->check(CLI::Range(1, int(game::kMaxL)));
-    app.add_option("--tau", tau, "end of the utility block: slots or a multiple of L (60, 1.5L)")->capture_default_str();
-    app.add_option("--w", w, "width of the utility's triangle leg: slots or a multiple of L")->capture_default_str();
-    app.add_option("-e,--east", east, "eastbound group size")->check(CLI::Range(0, int(game::kMaxVehicles)));
-    app.add_option("-w,--west", west, "westbound group size")->check(CLI::Range(0, int(game::kMaxVehicles)));
-    app.add_option("-p,--policy", policy_list,
+    int tau2 = 0, w2 = 0;  // --tau and --w in half-slots, set by make_config
+};
+
+void add_options(CLI::App& app, Options& o) {
+    app.add_option("-L,--length", o.L, "alley length in cells")->check(CLI::Range(2, int(game::kMaxL)));
+    app.add_option("-k,--collision-cost", o.k, "collision cost k in slots")->check(CLI::Range(0, int(game::kMaxK)));
+    app.add_option("-D,--range", o.D, "sensing range in cells")->check(CLI::Range(1, int(game::kMaxL)));
+    app.add_option("--tau", o.tau, "end of the utility block: slots or a multiple of L (60, 1.5L)")->capture_default_str();
+    app.add_option("--w", o.w, "width of the utility's triangle leg: slots or a multiple of L")->capture_default_str();
+    app.add_option("-e,--east", o.east, "eastbound group size")->check(CLI::Range(0, int(game::kMaxVehicles)));
+    app.add_option("-w,--west", o.west, "westbound group size")->check(CLI::Range(0, int(game::kMaxVehicles)));
+    app.add_option("-p,--policy", o.policy_list,
                    "comma list of random,random-c,nocomm,types,state,central, or all")->capture_default_str();
-    app.add_option("-r,--runs", runs, "runs per policy")->check(CLI::Range(1u, 100000000u));
-    app.add_option("-s,--seed", seed, "base seed (run r uses splitmix64(seed + r))");
-    app.add_option("--cap", cap, "slot cap: a run reaching it is a deadlock")->check(CLI::Range(1, 60000));
-    app.add_option("-j,--threads", threads, "worker threads (results do not depend on it)")->check(CLI::Range(1u, 256u));
-    app.add_option("-o,--out", out_dir, "directory for runs.csv, summary.csv, summary.json");
-    app.add_option("--trace", trace_path, "write one run's slot-by-slot trace (docs/trace-format.md) to this CSV");
-    app.add_option("--trace-run", trace_run, "run index of the trace");
-    app.add_flag("--bench", bench, "print one-vs-one runs per second on 1 and on all threads");
-    app.add_flag("-q,--quiet", quiet, "no progress on stderr");
+    app.add_option("-r,--runs", o.runs, "runs per policy")->check(CLI::Range(1u, 100000000u));
+    app.add_option("-s,--seed", o.seed, "base seed (run r uses splitmix64(seed + r))");
+    app.add_option("--cap", o.cap, "slot cap: a run reaching it is a deadlock")->check(CLI::Range(1, 60000));
+    app.add_option("-j,--threads", o.threads, "worker threads (results do not depend on it)")->check(CLI::Range(1u, 256u));
+    app.add_option("-o,--out", o.out_dir, "directory for runs.csv, summary.csv, summary.json");
+    app.add_option("--trace", o.trace_path, "write one run's slot-by-slot trace (docs/trace-format.md) to this CSV");
+    app.add_option("--trace-run", o.trace_run, "run index of the trace");
+    app.add_flag("--bench", o.bench, "print one-vs-one runs per second on 1 and on all threads");
+    app.add_flag("-q,--quiet", o.quiet, "no progress on stderr");
+}
+
+// The checks CLI11 cannot do on its own (throws CLI::ValidationError); sets o.tau2 and o.w2.
+model::Config make_config(Options& o) {
+    model::Config c;
+    c.params = game::default_params(game::Policy::kRandom, int16_t(o.L));
+    c.params.k = int16_t(o.k);
+    c.params.D = int16_t(o.D);
+    o.tau2 = parse_half_slots(o.tau, o.L, "--tau");
+    o.w2 = parse_half_slots(o.w, o.L, "--w");
+    if (o.tau2 > game::kMaxTau2) throw CLI::ValidationError("--tau", "too large");
+    if (o.w2 < 1 || o.w2 > game::kMaxW2)
+        throw CLI::ValidationError("--w", fmt::format("must be 0.5 .. {} slots", game::kMaxW2 / 2));
+    if (o.D > o.L) throw CLI::ValidationError("--range", "must not exceed the alley length");
+    if (o.east + o.west < 1 || o.east + o.west > game::kMaxVehicles)
+        throw CLI::ValidationError("--east/--west", fmt::format("1 .. {} vehicles in total", game::kMaxVehicles));
+    c.params.tau2 = int16_t(o.tau2);
+    c.params.w2 = int16_t(o.w2);
+    c.east = uint8_t(o.east);
+    c.west = uint8_t(o.west);
+    c.seed = o.seed;
+    c.runs = o.runs;
+    c.cap = uint16_t(o.cap);
+    return c;
+}
+
+std::vector<game::Policy> parse_policies(const std::string& list) {
+    std::vector<game::Policy> policies;
+    std::stringstream ss(list == "all" ? "random,random-c,nocomm,types,state,central" : list);
+    for (std::string name; std::getline(ss, name, ',');) {
+        game::Policy pol;
+        if (!model::parse_policy(name, pol)) throw CLI::ValidationError("--policy", "unknown policy '" + name + "'");
+        policies.push_back(pol);
+    }
+    if (policies.empty()) throw CLI::ValidationError("--policy", "no policy given");
+    return policies;
+}
+
+// The runs of one policy, with progress on stderr once it takes more than 2 s (unless quiet).
+std::vector<model::RunResult> run_policy(const model::Config& c, game::Policy pol, unsigned threads, bool quiet) {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto progress = [&](uint32_t done) {
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (!quiet && s > 2) fmt::print(stderr, "\ralley-model: {} {}/{} runs", model::policy_name(pol), done, c.runs);
+    };
+    auto runs = model::run_batch(c, pol, threads, progress);
+    if (!quiet && std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > 2)
+        fmt::print(stderr, "\n");
+    return runs;
+}
+
+void print_summaries(const Options& o, const model::Config& c, const std::vector<model::Summary>& summaries) {
+    fmt::print("L={} k={} D={} tau={} w={} east={} west={} seed={} runs={} cap={}\n", c.params.L, c.params.k,
+               c.params.D, fmt_half(o.tau2), fmt_half(o.w2), o.east, o.west, o.seed, o.runs, o.cap);
+    fmt::print("{:<9} {:>18} {:>18} {:>11} {:>9}\n", "policy", "mean elapsed", "makespan", "collisions",
+               "deadlocks");
+    for (const auto& s : summaries)
+        fmt::print("{:<9} {:>10.3f} ±{:>6.3f} {:>10.3f} ±{:>6.3f} {:>11.3f} {:>9}\n", model::policy_name(s.policy),
+                   s.mean_elapsed.mean, s.mean_elapsed.ci95, s.makespan.mean, s.makespan.ci95,
+                   s.collisions.mean, s.deadlocks);
+}
+
+void write_runs_csv(std::ostream& rc, const std::vector<game::Policy>& policies,
+                    const std::vector<std::vector<model::RunResult>>& all) {
+    fmt::print(rc, "policy,run,run_seed,mean_elapsed,makespan,collisions,slots,deadlock\n");
+    for (size_t i = 0; i < policies.size(); ++i)
+        for (const auto& r : all[i])
+            fmt::print(rc, "{},{},{},{:.6f},{},{},{},{}\n", model::policy_name(policies[i]), r.run, r.run_seed,
+                       r.mean_elapsed, r.makespan, r.collisions, r.slots, r.deadlock ? 1 : 0);
+}
+
+void write_summary_csv(std::ostream& sc, const Options& o, const std::vector<model::Summary>& summaries) {
+    fmt::print(sc, "policy,L,k,D,tau,w,east,west,seed,runs,cap,mean_elapsed,mean_elapsed_ci95,makespan,"
+                   "makespan_ci95,collisions,collisions_ci95,deadlocks\n");
+    for (const auto& s : summaries)
+        fmt::print(sc, "{},{},{},{},{},{},{},{},{},{},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{}\n",
+                   model::policy_name(s.policy), o.L, o.k, o.D, fmt_half(o.tau2), fmt_half(o.w2), o.east, o.west,
+                   o.seed, o.runs, o.cap, s.mean_elapsed.mean, s.mean_elapsed.ci95, s.makespan.mean, s.makespan.ci95,
+                   s.collisions.mean, s.collisions.ci95, s.deadlocks);
+}
+
+void write_summary_json(std::ostream& js, const model::Config& c, unsigned threads,
+                        const std::vector<model::Summary>& summaries) {
+    fmt::print(js, "{{\n  \"tool\": \"alley-model\",\n");
+    write_params_json(js, c, threads);
+    fmt::print(js, ",\n  \"policies\": [\n");
+    for (size_t i = 0; i < summaries.size(); ++i) {
+        const auto& s = summaries[i];
+        fmt::print(js,
+                   "    {{\"policy\": \"{}\", \"runs\": {}, \"mean_elapsed\": {}, \"makespan\": {}, "
+                   "\"collisions\": {}, \"slots\": {}, \"deadlocks\": {}}}{}\n",
+                   model::policy_name(s.policy), s.runs, stat_json(s.mean_elapsed), stat_json(s.makespan),
+                   stat_json(s.collisions), stat_json(s.slots), s.deadlocks, i + 1 < summaries.size() ? "," : "");
+    }
+    fmt::print(js, "  ]\n}}\n");
+}
+
+// The batch mode: every policy's runs, the summary table on stdout, the files into -o.
+int run_batches(const Options& o, const model::Config& c, const std::vector<game::Policy>& policies) {
+    std::vector<model::Summary> summaries;
+    std::vector<std::vector<model::RunResult>> all;
+    for (const auto pol : policies) {
+        all.push_back(run_policy(c, pol, o.threads, o.quiet));
+        summaries.push_back(model::summarize(pol, all.back()));
+    }
+    print_summaries(o, c, summaries);
+    if (o.out_dir.empty()) return 0;
+    std::filesystem::create_directories(o.out_dir);
+    std::ofstream rc(o.out_dir + "/runs.csv"), sc(o.out_dir + "/summary.csv"), js(o.out_dir + "/summary.json");
+    if (!rc || !sc || !js) throw std::runtime_error("cannot write into " + o.out_dir);
+    write_runs_csv(rc, policies, all);
+    write_summary_csv(sc, o, summaries);
+    write_summary_json(js, c, o.threads, summaries);
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"alley-model: Monte Carlo runs of the narrow-alley game (shared/spec/game-model.md)"};
+    Options o;
+    add_options(app, o);
     try {
         app.parse(argc, argv);
-        model::Config c;
-        c.params = game::default_params(game::Policy::kRandom, int16_t(L));
-        c.params.k = int16_t(k);
-        c.params.D = int16_t(D);
-        const int tau2 = parse_half_slots(tau, L, "--tau"), w2 = parse_half_slots(w, L, "--w");
-        if (tau2 > game::kMaxTau2) throw CLI::ValidationError("--tau", "too large");
-        if (w2 < 1 || w2 > game::kMaxW2)
-            throw CLI::ValidationError("--w", fmt::format("must be 0.5 .. {} slots", game::kMaxW2 / 2));
-        if (D > L) throw CLI::ValidationError("--range", "must not exceed the alley length");
-        if (east + west < 1 || east + west > game::kMaxVehicles)
-            throw CLI::ValidationError("--east/--west", fmt::format("1 .. {} vehicles in total", game::kMaxVehicles));
-        c.params.tau2 = int16_t(tau2);
-        c.params.w2 = int16_t(w2);
-        c.east = uint8_t(east);
-        c.west = uint8_t(west);
-        c.seed = seed;
-        c.runs = runs;
-        c.cap = uint16_t(cap);
-        std::vector<game::Policy> policies;
-        std::stringstream ss(policy_list == "all" ? "random,random-c,nocomm,types,state,central" : policy_list);
-        for (std::string name; std::getline(ss, name, ',');) {
-            game::Policy pol;
-            if (!model::parse_policy(name, pol)) throw CLI::ValidationError("--policy", "unknown policy '" + name + "'");
-            policies.push_back(pol);
-        }
-        if (policies.empty()) throw CLI::ValidationError("--policy", "no policy given");
-
-        if (!trace_path.empty()) return run_trace(c, policies.front(), trace_run, trace_path);
-        if (bench) return run_bench(c, policies, threads);
-
-        std::vector<model::Summary> summaries;
-        std::vector<std::vector<model::RunResult>> all;
-        for (const auto pol : policies) {
-            const auto t0 = std::chrono::steady_clock::now();
-            auto progress = [&](uint32_t done) {
-                const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-                if (!quiet && s > 2) fmt::print(stderr, "\ralley-model: {} {}/{} runs", model::policy_name(pol), done, runs);
-            };
-            all.push_back(model::run_batch(c, pol, threads, progress));
-            if (!quiet && std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > 2)
-                fmt::print(stderr, "\n");
-            summaries.push_back(model::summarize(pol, all.back()));
-        }
-
-        fmt::print("L={} k={} D={} tau={} w={} east={} west={} seed={} runs={} cap={}\n", c.params.L, c.params.k,
-                   c.params.D, fmt_half(tau2), fmt_half(w2), east, west, seed, runs, cap);
-        fmt::print("{:<9} {:>18} {:>18} {:>11} {:>9}\n", "policy", "mean elapsed", "makespan", "collisions",
-                   "deadlocks");
-        for (const auto& s : summaries)
-            fmt::print("{:<9} {:>10.3f} ±{:>6.3f} {:>10.3f} ±{:>6.3f} {:>11.3f} {:>9}\n", model::policy_name(s.policy),
-                       s.mean_elapsed.mean, s.mean_elapsed.ci95, s.makespan.mean, s.makespan.ci95,
-                       s.collisions.mean, s.deadlocks);
-
-        if (!out_dir.empty()) {
-            std::filesystem::create_directories(out_dir);
-            std::ofstream rc(out_dir + "/runs.csv"), sc(out_dir + "/summary.csv"), js(out_dir + "/summary.json");
-            if (!rc || !sc || !js) throw std::runtime_error("cannot write into " + out_dir);
-            fmt::print(rc, "policy,run,run_seed,mean_elapsed,makespan,collisions,slots,deadlock\n");
-            for (size_t i = 0; i < policies.size(); ++i)
-                for (const auto& r : all[i])
-                    fmt::print(rc, "{},{},{},{:.6f},{},{},{},{}\n", model::policy_name(policies[i]), r.run, r.run_seed,
-                               r.mean_elapsed, r.makespan, r.collisions, r.slots, r.deadlock ? 1 : 0);
-            fmt::print(sc, "policy,L,k,D,tau,w,east,west,seed,runs,cap,mean_elapsed,mean_elapsed_ci95,makespan,"
-                           "makespan_ci95,collisions,collisions_ci95,deadlocks\n");
-            for (const auto& s : summaries)
-                fmt::print(sc, "{},{},{},{},{},{},{},{},{},{},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{}\n",
-                           model::policy_name(s.policy), L, k, D, fmt_half(tau2), fmt_half(w2), east, west, seed,
-                           runs, cap, s.mean_elapsed.mean, s.mean_elapsed.ci95, s.makespan.mean, s.makespan.ci95,
-                           s.collisions.mean, s.collisions.ci95, s.deadlocks);
-            fmt::print(js, "{{\n  \"tool\": \"alley-model\",\n");
-            write_params_json(js, c, threads);
-            fmt::print(js, ",\n  \"policies\": [\n");
-            for (size_t i = 0; i < summaries.size(); ++i) {
-                const auto& s = summaries[i];
-                fmt::print(js,
-                           "    {{\"policy\": \"{}\", \"runs\": {}, \"mean_elapsed\": {}, \"makespan\": {}, "
-                           "\"collisions\": {}, \"slots\": {}, \"deadlocks\": {}}}{}\n",
-                           model::policy_name(s.policy), s.runs, stat_json(s.mean_elapsed), stat_json(s.makespan),
-                           stat_json(s.collisions), stat_json(s.slots), s.deadlocks,
-                           i + 1 < summaries.size() ? "," : "");
-            }
-            fmt::print(js, "  ]\n}}\n");
-        }
-        return 0;
+        const model::Config c = make_config(o);
+        const std::vector<game::Policy> policies = parse_policies(o.policy_list);
+        if (!o.trace_path.empty()) return run_trace(c, policies.front(), o.trace_run, o.trace_path);
+        if (o.bench) return run_bench(c, policies, o.threads);
+        return run_batches(o, c, policies);
     } catch (const CLI::ParseError& e) {
         return app.exit(e);
     } catch (const std::exception& e) {
