@@ -1,4 +1,4 @@
-# One configure, one build: host programs, tests and the AVR firmware images.
+# alley: one configure, one build: the host programs, the tests and the AVR firmware images.
 cmake_minimum_required(VERSION 3.20)
 project(alley VERSION 0.1.0 LANGUAGES C CXX)
 

@@ -1,4 +1,4 @@
-# tests: every test CTest runs; may include anything.
+# tests: every test CTest runs; may include hal, firmware, host-sim and tools.
 include(GoogleTest)
 add_subdirectory(unit)
 add_subdirectory(integration)

@@ -1,11 +1,11 @@
-# The architecture checks' tests: violations planted in a temporary copy of the tree; may include hal, firmware, host-sim and tools.
+# tests/check: the checks' own tests: violations planted in a temporary copy of the tree; may include hal, firmware, host-sim and tools.
 # Each test copies the tracked tree into a temporary folder and runs tools/check/ there (layering_test.py).
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(layering_cases clean_copy_passes minimal_layered_tree_passes
     firmware_including_a_host_sim_header hal_including_the_app firmware_game_including_core
     host_sim_including_tools_headers lower_host_sim_folder_including_a_higher_one
     lower_library_linking_a_higher_one lower_library_linking_a_higher_one_in_one_cmake_file link_cycle
-    cmakelists_first_line_differs_from_layers_toml unknown_folders_are_errors broken_rules_file
+    cmakelists_first_line_differs_from_layers_toml architecture_doc_lacking_a_folder_line unknown_folders_are_errors broken_rules_file
     intended_host_sim_layout)
 set(sizes_cases a_501_line_source_fails_and_500_passes an_81_line_function_fails_and_80_passes
     tests_are_exempt_from_the_file_rule_not_the_function_rule listed_generated_tables_are_exempt_with_a_reason

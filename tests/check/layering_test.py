@@ -16,7 +16,8 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[2]
 
 # The host-sim design as the architecture issue states it (independent of layers.toml): what
-# each folder may include besides itself and firmware (and hal for native); cli may include all.
+# each folder may include besides itself and firmware (and hal for native; the timeline includes no
+# firmware); cli may include all.
 HOST_SIM = {
     "timeline": [], "radio": [], "avr": ["timeline", "radio"], "native": ["timeline", "radio"],
     "world": ["timeline"], "fleet": ["timeline", "avr", "native", "radio"], "scenario": [],
@@ -202,6 +203,12 @@ class Layering(CheckCase):
             "of its own in layers.toml")
         self.assertNotIn("host-sim/report/", out)
 
+    def test_architecture_doc_lacking_a_folder_line(self):
+        doc = self.root / "docs/architecture.md"
+        what = self.what("host-sim/fleet")
+        doc.write_text(doc.read_text().replace(what, "fleet: something else"))
+        self.assertFails(f"docs/architecture.md: lacks the line of layers.toml {what!r}")
+
     def test_unknown_folders_are_errors(self):
         self.write("host-sim/planted_dir/x.cpp", "")
         self.write("host-sim/planted_dir/deeper/y.hpp", "")
@@ -232,11 +239,13 @@ class Layering(CheckCase):
         allowed = {a: set(deps) for a, deps in HOST_SIM.items()}
         for a in HOST_SIM:
             self.write(f"host-sim/{a}/synth.hpp", "#pragma once\n" + "".join(
-                f'#include "{b}/synth.hpp"\n' for b in sorted(allowed[a])) + '#include "core/log.hpp"\n')
+                f'#include "{b}/synth.hpp"\n' for b in sorted(allowed[a])) +
+                ("" if a == "timeline" else '#include "core/log.hpp"\n'))
             self.write(f"host-sim/{a}/synth.cpp", '#include "synth.hpp"\n')
             self.write(f"host-sim/{a}/CMakeLists.txt", f"# {self.what('host-sim/' + a)}\n"
                        f"add_library(alley_synth_{a} STATIC synth.cpp)\ntarget_link_libraries(alley_synth_{a} "
-                       f"PUBLIC alley_fw_host {' '.join('alley_synth_' + b for b in sorted(allowed[a]))})\n")
+                       f"PUBLIC {'' if a == 'timeline' else 'alley_fw_host '}"
+                       f"{' '.join('alley_synth_' + b for b in sorted(allowed[a]))})\n")
         self.append("host-sim/native/synth.hpp", '#include "hal/host/device.hpp"')
         rc, out, err = self.check()
         self.assertEqual([ln for ln in out.splitlines() if "synth" in ln], [], out)

@@ -1,4 +1,4 @@
-# tests/flash: EEPROM images, the emulated STK500v1 programmer, ./alley flash with the real avrdude; may include anything.
+# tests/flash: EEPROM images, the emulated STK500v1 programmer, ./alley flash with the real avrdude; may include hal, firmware, host-sim and tools.
 # Flashing: EEPROM images, the emulated STK500v1 programmer, `alley flash`
 # end to end with the real avrdude on loopback TCP.
 add_executable(alley-flash-tests eeprom_image_test.cpp stk500_protocol_test.cpp)

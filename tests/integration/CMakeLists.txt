@@ -1,4 +1,4 @@
-# tests/integration: the real AVR images under simavr, alley-sim end to end, the compares with the model; may include anything.
+# tests/integration: the real AVR images under simavr, alley-sim end to end, the compares with the model; may include hal, firmware, host-sim and tools.
 # Integration tests: the real AVR firmware images under simavr (host-sim libraries).
 add_executable(alley-integration-tests boot_test.cpp native_test.cpp native_alley_test.cpp radio_test.cpp
                game_avr_decisions_test.cpp)

@@ -1,4 +1,4 @@
-# tests/unit: GoogleTest on the host: firmware code against the host HAL, the host-sim libraries; may include anything.
+# tests/unit: GoogleTest on the host: firmware code against the host HAL, the host-sim libraries; may include hal, firmware, host-sim and tools.
 # Host unit tests: firmware code compiled against the host HAL.
 # Add a test: drop a *_test.cpp next to these and list it here.
 add_executable(alley-unit-tests

@@ -3,7 +3,8 @@
 
 Reports includes and links that cross a forbidden boundary, link cycles among the project's
 libraries, CMake files that name a tools/ path their folder may not use, sources in folders the
-rules do not know, and CMakeLists.txt files whose first line is not "# " + their folder's `what`.
+rules do not know, CMakeLists.txt files whose first line is not "# " + their folder's `what`, and a
+docs/architecture.md that lacks one of those lines.
 Exit 0: clean (one summary line); 1: violations (one per line); 2: a broken rules file.
 """
 import argparse
@@ -274,6 +275,17 @@ def check_first_lines(root, files, rules, out):
             out.append(f"{f}:1: first line is {first!r}, layers.toml says {'# ' + entry[0]!r}")
 
 
+def check_docs(root, rules, out):
+    """docs/architecture.md, where the tree has it, carries every folder's line word for word."""
+    doc = root / "docs/architecture.md"
+    if not doc.is_file():
+        return
+    text = doc.read_text(errors="replace")
+    for what in sorted({entry[0] for entry in rules.entries.values()}):
+        if what not in text:
+            out.append(f"docs/architecture.md: lacks the line of layers.toml {what!r}")
+
+
 def check_known_folders(files, rules, out):
     unknown = {}
     for f in files:
@@ -303,6 +315,7 @@ def main(argv=None):
     nincludes = check_includes(root, files, rules, out)
     nlinks = check_cmake(root, files, rules, out)
     check_first_lines(root, files, rules, out)
+    check_docs(root, rules, out)
     for line in out:
         print(line)
     print(f"layering: {nincludes} includes, {nlinks} links checked, {len(out)} violations")
