@@ -1,0 +1,87 @@
+#pragma once
+// app::RobotBehavior (app/robot_behavior.hpp) and its bumpers (front INT0, rear INT1): which
+// hits are the contract's collisions, and what the robot does on each.
+#include "app/robot_behavior.hpp"
+
+namespace app {
+
+template <class Board>
+inline void RobotBehavior<Board>::on_bumper(uint32_t now, uint8_t ends) {
+    if (!configured_ || escaped_) return;
+    if (phase_ == Phase::Standing && moved_) {
+        // Its move done, hit at the end it moved towards: that cell's occupant came back (its
+        // own move failed), so this one failed too, and it drives back to its start cell: a
+        // forward move is blocked at no cost, a backward one was a bump (a collision). Hit at
+        // the other end: a mate following it, no cost.
+        if (!(ends & travel_end())) return;
+        moved_ = false;
+        if (dir_ == drivers::Direction::Forward) {
+            occupant_back_ = true;
+            stop_and_return(now, Result::Blocked, true);
+            return;
+        }
+        phase_ = Phase::Moving;
+    }
+    // The hits that are the contract's collisions. Going forward or waiting, a hit from behind
+    // is a follower, blocked at no cost; stopped after most of a cell, a hit at the front is
+    // that cell's occupant coming back (its own move failed): this move is blocked, no cost.
+    uint8_t cost = uint8_t(ends & (hal::kEventBumper | hal::kEventBumperRear));
+    if (move_dir_ >= 0) cost &= hal::kEventBumper;
+    if (occupant_back_) cost &= uint8_t(~travel_end());
+    if (phase_ == Phase::Moving) {
+        if (!cost) {   // pushed from behind: it drives on
+            track(now);
+            odo_.stop_dead();
+            return;
+        }
+        hit_ |= cost;
+        stop_and_return(now, Result::Collision, true);
+    } else if (phase_ == Phase::Standing || phase_ == Phase::Settling || phase_ == Phase::Returning) {
+        if (cost) {
+            hit_ |= cost;
+            result_ = Result::Collision;   // hit while waiting, or by the robot it stopped for
+        }
+        if (phase_ == Phase::Standing) return;
+        track(now);
+        odo_.stop_dead();
+        if (phase_ == Phase::Settling) {   // the bump it was waiting for
+            disarm(kDuePoll);
+            arm(kDueWork, now + ticks_ms(kPauseMs));
+        }
+        if (phase_ == Phase::Returning) {
+            // Hit from behind on the way back (a mate returning the same way, faster): the
+            // contact stopped it; it drives on, and the other one waits.
+            if (!(ends & leading_end())) return;
+            if (++return_bumps_ >= kMaxReturnBumps) {
+                end_return(now);
+                return;
+            }
+            // Hit on the way back: stop, let the other robot clear, then go on.
+            cut_drive();
+            disarm(kDueMove);
+            disarm(kDuePoll);
+            phase_ = Phase::Settling;
+            arm(kDueWork, now + ticks_ms(kPauseMs));
+        }
+    }
+}
+
+// The end of the body the move goes towards (hal::kEventBumper: front), and the one the
+// way back leads with.
+template <class Board>
+inline uint8_t RobotBehavior<Board>::travel_end() const {
+    return dir_ == drivers::Direction::Forward ? hal::kEventBumper : hal::kEventBumperRear;
+}
+
+template <class Board>
+inline uint8_t RobotBehavior<Board>::leading_end() const {
+    return uint8_t(travel_end() ^ (hal::kEventBumper | hal::kEventBumperRear));
+}
+
+// The bumper at the leading end is pressed (the switches close to ground).
+template <class Board>
+inline bool RobotBehavior<Board>::leading_pressed() const {
+    return leading_end() == hal::kEventBumperRear ? !Board::BumperRear::read() : !Board::Bumper::read();
+}
+
+}  // namespace app

@@ -1,0 +1,62 @@
+#pragma once
+// app::RobotBehavior (app/robot_behavior.hpp) on the radio: the peers table filled from the
+// state messages heard, and this robot's state and decision sent in its turn.
+#include "app/robot_behavior.hpp"
+
+namespace app {
+
+template <class Board>
+inline void RobotBehavior<Board>::on_state(const net::StateMsg& m) {
+    if (!configured_ || m.id >= n_ || m.id == self_) return;
+    Peer& p = peers_[m.id];
+    p.heard = true;
+    p.x = m.x;
+    p.t_e = m.t_e;
+    p.type = m.type == net::VehicleType::UR ? game::VehicleType::kUR : game::VehicleType::kSR;
+    p.decision = m.decision;
+    p.slot = m.slot;
+    if (m.x >= int16_t(exp_.L)) p.escaped = true;
+}
+
+template <class Board>
+inline void RobotBehavior<Board>::after_radio(uint32_t now) {
+    if (phase_ == Phase::Deciding) try_decide(now, false);
+}
+
+// Robots that become ready together (every state at the window's start, every decision
+// on the last state heard) go on air kSendSpacingMs apart in game order: two frames
+// started within a CCA time of each other would collide where both are heard.
+template <class Board>
+inline void RobotBehavior<Board>::queue_send(uint8_t what) {
+    pending_send_ |= what;
+    if (due_mask_ & (1u << kDueSend)) return;
+    // Not before the slot message's flood has settled (sent 50 ms in, forwards within ~30 ms).
+    // Ready later (a decision on a frame just heard): wait out that frame's sender, which may
+    // send its own decision right behind it, and stagger the robots the same frame made ready.
+    const uint32_t now = Clock::now(), first = window_start_ + ticks_ms(kFirstSendMs);
+    arm(kDueSend, int32_t(now - first) > 0 ? now + ticks_ms(kSendSpacingMs + 2u * self_)
+                                           : first + ticks_ms(uint32_t(kSendSpacingMs) * self_));
+}
+
+template <class Board>
+inline void RobotBehavior<Board>::try_send(uint32_t now) {
+    while (pending_send_) {
+        const bool state = pending_send_ & kSendState;
+        net::StateMsg m;
+        m.id = self_;
+        m.group = uint8_t(group_);
+        m.type = type_ == game::VehicleType::kUR ? net::VehicleType::UR : net::VehicleType::SR;
+        m.x = int8_t(x_);
+        m.t_e = uint16_t(t_e_);
+        m.decision = state && !escaped_ ? net::kUndecided : int8_t(action_);
+        m.slot = slot_;
+        if (!radio_.send_state(m, now, exp_.state_hops)) {
+            arm(kDueSend, now + ticks_ms(5));   // the previous message is still going out
+            return;
+        }
+        pending_send_ &= uint8_t(state ? ~kSendState : ~kSendDecision);
+        if (escaped_) reported_ = true;
+    }
+}
+
+}  // namespace app

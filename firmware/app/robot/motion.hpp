@@ -1,0 +1,171 @@
+#pragma once
+// app::RobotBehavior (app/robot_behavior.hpp) in the movement phase: the drive and its dead
+// reckoning, the IR polls of a move, the stop and the way back, standing to the phase's end,
+// and the slot's accounting (x, t_e, collisions; escape).
+#include "app/robot_behavior.hpp"
+
+namespace app {
+
+// Cuts the drive on the way back; the coast covers the rest.
+// Then it stands, accounted near the phase's end like a robot that waits: a blocked robot
+// can still be hit by the mate it stopped for backing into it (the contract's swap), and so
+// can one whose move is done (on_bumper).
+template <class Board>
+inline void RobotBehavior<Board>::end_return(uint32_t now) {
+    cut_drive();
+    disarm(kDueMove);
+    disarm(kDuePoll);
+    stand(now);
+}
+
+template <class Board>
+inline void RobotBehavior<Board>::stand(uint32_t now) {
+    const uint32_t stand_end = window_start_ + kSecond + ticks_ms(kStandMs);
+    if (int32_t(stand_end - now) > 0) {
+        phase_ = Phase::Standing;
+        arm(kDueWork, stand_end);
+    } else {
+        disarm(kDueWork);
+        finish(now);
+    }
+}
+
+// Integrates own travel up to `now` with the drive applied so far.
+template <class Board>
+inline void RobotBehavior<Board>::track(uint32_t now) {
+    odo_.advance(now, motors_.duty(), int8_t(motors_.direction()));
+}
+
+// Cuts the drive at once, then integrates own travel up to that instant with the drive it
+// had: on the AVR advance() takes a while, and running it first would leave the motors on
+// longer than the dead reckoning counts (a systematic drift, a fraction of a mm a move).
+template <class Board>
+inline void RobotBehavior<Board>::cut_drive() {
+    const uint8_t duty = motors_.duty();
+    const int8_t dir = int8_t(motors_.direction());
+    const uint32_t t = Clock::now();
+    move_.abort(t);
+    odo_.advance(t, duty, dir);
+}
+
+template <class Board>
+inline void RobotBehavior<Board>::move_step(uint32_t at, uint32_t now) {
+    if (!move_.moving()) return;
+    const uint8_t duty = motors_.duty();   // the step changes the drive: integrate after it
+    const int8_t dir = int8_t(motors_.direction());
+    const uint32_t t = Clock::now();
+    const uint32_t next = move_.step(at);
+    odo_.advance(t, duty, dir);
+    if (next) {
+        arm(kDueMove, next);
+        return;
+    }
+    if (phase_ == Phase::Moving) {
+        disarm(kDuePoll);
+        moved_ = true;
+        stand(now);
+    } else if (phase_ == Phase::Returning) {
+        end_return(now);
+    }
+}
+
+template <class Board>
+inline void RobotBehavior<Board>::poll(uint32_t now) {
+    track(now);
+    if (phase_ == Phase::Settling) {   // watching an object that came at it
+        const int16_t gap = int16_t(gap_now_mm());
+        // Under the ranger's 10 cm floor it cannot tell (closer still, the GP2Y0A21's output
+        // falls and reads as farther): once there, the object is all but touching.
+        const int16_t floor = int16_t(drivers::gp2y0a21::kMinMm);
+        if (watch_gap_mm_ <= floor || gap <= floor || watch_gap_mm_ - gap >= int16_t(kStillMm)) {
+            if (watch_gap_mm_ > floor) watch_gap_mm_ = gap;
+            arm(kDuePoll, now + ticks_ms(kPauseMs));
+        } else {
+            arm(kDueWork, now);   // it has stopped: go back now
+        }
+        return;
+    }
+    if (phase_ == Phase::Returning) {
+        // Still to go back, once the coast is counted; cut now, or between two polls.
+        const int32_t s = int8_t(dir_);
+        const int32_t left_um = s * (odo_.travelled_um() + odo_.coast_um());
+        const int32_t speed = -s * odo_.speed_mm_s();
+        if (left_um <= 0) {
+            end_return(now);
+        } else if (speed > 0 && left_um < speed * int32_t(kPollMs)) {
+            arm(kDueWork, now + uint32_t(left_um) * kSecond / (uint32_t(speed) * 1000u));
+        } else {
+            arm(kDuePoll, now + ticks_ms(kPollMs));
+        }
+        return;
+    }
+    if (phase_ != Phase::Moving) return;
+    if (dir_ == drivers::Direction::Forward) {
+        const int32_t gap = gap_now_mm();
+        if (gap < int32_t(Board::kSafetyStopMm)) {
+            const int32_t closed = gap0_mm_ - gap, own = odo_.travelled_um() / 1000;
+            closed_mm_ = int16_t(closed);
+            own_mm_ = int16_t(own);
+            // Closing at about twice the own speed: the object comes towards us. A queued
+            // robot following its head in stops only because the head did: no cost. Both
+            // figures are whole mm: a stop a millimetre from the start (the robots stand a
+            // little closer than nominal) is not taken for an oncoming object. Stopped after
+            // most of a cell, the cell ahead was free: what comes now is its occupant coming
+            // back (its own move failed), and the contract blocks this move at no cost.
+            occupant_back_ = own >= int32_t(kFreeAheadMm);
+            const bool coming = 2 * closed > 3 * own + 2 * int32_t(kClosingMarginMm) && !occupant_back_;
+            stop_and_return(now, !queue_move_ && coming ? Result::Collision : Result::Blocked);
+            return;
+        }
+    }
+    arm(kDuePoll, now + ticks_ms(kPollMs));
+}
+
+// `bumped`: stopped dead by the contact, not coasting.
+template <class Board>
+inline void RobotBehavior<Board>::stop_and_return(uint32_t now, Result r, bool bumped) {
+    cut_drive();
+    if (bumped) odo_.stop_dead();
+    disarm(kDueMove);
+    disarm(kDuePoll);
+    result_ = r;
+    if (r == Result::Collision && !bumped) hit_ |= hal::kEventBumper;   // seen coming at the front
+    phase_ = Phase::Settling;
+    arm(kDueWork, now + ticks_ms(r == Result::Collision && !bumped ? kWatchMs : kPauseMs));
+    if (r == Result::Collision && !bumped) {
+        watch_gap_mm_ = int16_t(gap_now_mm());
+        arm(kDuePoll, now + ticks_ms(kPauseMs));
+    }
+}
+
+template <class Board>
+inline void RobotBehavior<Board>::finish(uint32_t now) {
+    (void)now;
+    if (result_ == Result::Ok && moved_) x_ = int16_t(x_ + move_dir_);
+    t_e_ += 1;
+    const uint8_t ends = result_ != Result::Collision ? 0 : hit_ == (hal::kEventBumper | hal::kEventBumperRear) ? 2 : 1;
+    t_e_ += int32_t(params_.k) * ends;
+    collisions_ = uint16_t(collisions_ + ends);
+    log_ << HAL_FLASH_STR("slot ") << slot_ << HAL_FLASH_STR(" x=") << int32_t(x_) << HAL_FLASH_STR(" d=") << d_
+         << HAL_FLASH_STR(" a=") << int32_t(acting_ ? action_ : 0) << HAL_FLASH_STR(" res=")
+         << (ends == 2 ? HAL_FLASH_STR("col2") : ends ? HAL_FLASH_STR("col")
+                                           : result_ == Result::Blocked ? HAL_FLASH_STR("blk") : HAL_FLASH_STR("ok"))
+         << HAL_FLASH_STR(" te=") << t_e_;
+    if (result_ != Result::Ok && closed_mm_ >= 0)
+        log_ << HAL_FLASH_STR(" closed=") << int32_t(closed_mm_) << HAL_FLASH_STR("mm own=") << int32_t(own_mm_)
+             << HAL_FLASH_STR("mm");
+    log_.end();
+    closed_mm_ = -1;
+    phase_ = Phase::Done;
+    if (x_ >= params_.L) {
+        escaped_ = true;
+        motors_.coast();
+        log_ << HAL_FLASH_STR("escaped slot ") << slot_ << HAL_FLASH_STR(" te=") << t_e_
+             << HAL_FLASH_STR(" collisions=") << collisions_ << HAL_FLASH_STR(" sent=") << radio_.states_sent()
+             << HAL_FLASH_STR(" heard=") << radio_.states_heard() << HAL_FLASH_STR(" stack_unused=")
+             << stack_unused();
+        log_.end();
+    }
+}
+
+}  // namespace app

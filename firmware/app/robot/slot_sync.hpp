@@ -1,0 +1,147 @@
+#pragma once
+// app::RobotBehavior (app/robot_behavior.hpp) on the slot clock: the communication window and
+// the movement phase as NodeApp opens and closes them, and the due timers that pace the work
+// in between (IR samples, the decision deadline, polls, drive steps, sends).
+#include "app/robot_behavior.hpp"
+
+namespace app {
+
+template <class Board>
+inline void RobotBehavior<Board>::on_comm_start(uint16_t beacon_slot, uint32_t window_start, uint32_t now) {
+    if (!configured_ || beacon_slot < exp_.start_slot) return;
+    slot_ = uint16_t(beacon_slot - exp_.start_slot + 1);
+    window_start_ = window_start;
+    if (escaped_) {
+        if (!reported_) queue_send(kSendState);
+        return;
+    }
+    if (phase_ == Phase::Moving || phase_ == Phase::Settling || phase_ == Phase::Returning ||
+        phase_ == Phase::Standing) {
+        // The last move overran its phase: stop and account for it now.
+        log_ << HAL_FLASH_STR("slot ") << uint16_t(slot_ - 1) << HAL_FLASH_STR(": move overran the phase");
+        log_.end();
+        move_.abort(now);
+        motors_.coast();
+        due_mask_ = 0;
+        const uint16_t s = slot_;
+        slot_ = uint16_t(s - 1);
+        finish(now);
+        slot_ = s;
+    }
+    ranger_.reset();
+    phase_ = Phase::Sampling;
+    arm(kDueWork, now);
+}
+
+template <class Board>
+inline void RobotBehavior<Board>::on_comm_end() {
+    if (escaped_ && reported_ && !radio_off_) {
+        radio_.shutdown();
+        radio_off_ = true;
+        log_ << HAL_FLASH_STR("radio off for good");
+        log_.end();
+    }
+    pending_send_ = 0;
+    due_mask_ &= uint8_t(~(1u << kDueSend));
+}
+
+template <class Board>
+inline void RobotBehavior<Board>::on_move_start(uint32_t now) {
+    if (!configured_ || escaped_ || slot_ == 0) return;
+
+    if (phase_ == Phase::Sampling) finish_sensing(now);   // cannot happen with a 1 s window; safe anyway
+    if (phase_ == Phase::Deciding) try_decide(now, true);
+    if (phase_ != Phase::Decided) return;
+    result_ = Result::Ok;
+    hit_ = 0;
+    occupant_back_ = false;
+    moved_ = false;
+    move_dir_ = acting_ ? int8_t(action_) : int8_t(0);
+    queue_move_ = false;
+    if (x_ < 0 && queues() && move_dir_ != game::kForward) {
+        const int8_t q = queue_shift();
+        if (q) {
+            move_dir_ = q;
+            queue_move_ = true;
+        }
+    }
+    if (move_dir_ == 0) {
+        phase_ = Phase::Standing;   // accounted near the phase's end: a bump from behind may still come
+        arm(kDueWork, now + ticks_ms(kStandMs));
+        return;
+    }
+    dir_ = move_dir_ > 0 ? drivers::Direction::Forward : drivers::Direction::Backward;
+    gap0_mm_ = gap_now_mm();
+    odo_.reset(now);
+    return_bumps_ = 0;
+    arm(kDueMove, move_.start(dir_, now));
+    arm(kDuePoll, now + ticks_ms(kPollMs));
+    phase_ = Phase::Moving;
+}
+
+template <class Board>
+inline void RobotBehavior<Board>::on_timer(uint32_t now) {
+    for (uint8_t i = 0; i < kDueCount; ++i) {
+        if (!(due_mask_ & (1u << i)) || int32_t(now - due_[i]) < 0) continue;
+        due_mask_ &= uint8_t(~(1u << i));
+        const uint32_t at = due_[i];
+        switch (i) {
+            case kDueWork: work(at, now); break;
+            case kDuePoll: poll(now); break;
+            case kDueMove: move_step(at, now); break;
+            case kDueSend: try_send(now); break;
+        }
+    }
+}
+
+template <class Board>
+inline bool RobotBehavior<Board>::next_wake(uint32_t& t) const {
+    bool any = false;
+    for (uint8_t i = 0; i < kDueCount; ++i)
+        if ((due_mask_ & (1u << i)) && (!any || int32_t(due_[i] - t) < 0)) {
+            t = due_[i];
+            any = true;
+        }
+    return any;
+}
+
+template <class Board>
+inline void RobotBehavior<Board>::arm(uint8_t which, uint32_t at) {
+    due_[which] = at;
+    due_mask_ |= uint8_t(1u << which);
+}
+
+template <class Board>
+inline void RobotBehavior<Board>::disarm(uint8_t which) { due_mask_ &= uint8_t(~(1u << which)); }
+
+template <class Board>
+inline void RobotBehavior<Board>::work(uint32_t at, uint32_t now) {
+    if (phase_ == Phase::Sampling) {
+        ranger_.sample();
+        if (ranger_.samples() < kSamples) arm(kDueWork, at + ticks_ms(kSampleGapMs));
+        else finish_sensing(now);
+    } else if (phase_ == Phase::Deciding) {
+        try_decide(now, int32_t(now - (window_start_ + ticks_ms(kDecideDeadlineMs))) >= 0);
+    } else if (phase_ == Phase::Settling) {
+        // Hit at the leading end on the way back: wait while that bumper is still pressed
+        // (going on would push the mate it hit off its cell).
+        if (leading_pressed()) {
+            arm(kDueWork, now + ticks_ms(kPauseMs));
+            return;
+        }
+        // Drive back until the displacement, coast included, is zero.
+        disarm(kDuePoll);
+        track(now);
+        phase_ = Phase::Returning;
+        const drivers::Direction back =
+            dir_ == drivers::Direction::Forward ? drivers::Direction::Backward : drivers::Direction::Forward;
+        arm(kDueMove, move_.start_for(back, now, ticks_ms(Board::kCellTravelMs), Board::kReturnDuty));
+        arm(kDuePoll, now + ticks_ms(kPollMs));
+    } else if (phase_ == Phase::Standing) {
+        finish(now);
+    } else if (phase_ == Phase::Returning) {
+        end_return(now);   // the cut-off point computed at the last poll
+    }
+}
+
+}  // namespace app
