@@ -9,11 +9,10 @@
 //   on_radio_event(now)            kEventRadio (FIFOP): frames in; returns a heard slot message
 //   on_timer(now)                  the radio timer expired (CSMA backoff, forward jitter)
 //   next_wake(t)                   when the radio timer must fire next
-//   send_state(now, msg)           flood this robot's state message (the game layer's hook)
-//   state_of(id, msg)              the latest state message heard from robot `id`
 //   probe(now) / report()          console: originate a test flood / print the counters
-//   send_state(m, now)             originate a robot state message (kMsgState) by flooding
+//   send_state(m, now, hops)       originate this robot's state message (kMsgState) by flooding
 //   pop_state(m)                   the next state message heard from another robot
+//   states_sent() / states_heard() state messages originated / heard, for the escape report
 //   shutdown()                     radio off for good (an escaped robot)
 // Frames go out one at a time: originated messages first, then due forwards.
 #include <stdint.h>
@@ -115,26 +114,6 @@ public:
         radio_.off();
     }
 
-    // Floods a state message (TYPES/STATE information levels). False: radio off or busy.
-    bool send_state(uint32_t now, const net::StateMsg& m) {
-        if (!ok_ || !radio_.is_on() || orig_len_) return false;
-        uint8_t body[net::kStateBodySize];
-        net::encode_state(m, body, sizeof body);
-        orig_len_ = flood_.originate(net::kMsgState, body, sizeof body, orig_, sizeof orig_, now);
-        pump(now);
-        return orig_len_ == 0 || radio_.tx_pending();
-    }
-
-    // The latest state heard from `id` (this slot or earlier: check msg.slot).
-    bool state_of(uint16_t id, net::StateMsg& out) const {
-        for (uint8_t i = 0; i < kStates; ++i)
-            if (states_used_ & (1u << i) && states_[i].id == id) {
-                out = states_[i];
-                return true;
-            }
-        return false;
-    }
-
     void probe(uint32_t now) {
         if (!ok_ || !radio_.is_on()) {
             log_ << HAL_FLASH_STR("probe: radio off");
@@ -166,9 +145,7 @@ public:
             log_ << HAL_FLASH_STR("flood rx o=") << h.origin << HAL_FLASH_STR(" s=") << h.seq << HAL_FLASH_STR(" h=")
                  << uint8_t(kHopLimit + 1 - h.hops_left) << HAL_FLASH_STR(" rssi=") << int32_t(f.rssi_dbm);
             log_.end();
-            net::StateMsg st;
-            if (h.type == net::kMsgState && net::decode_state(body, blen, st) == net::MsgError::Ok) remember(st);
-            net::StateMsg sm;   // also queued for the robot application (pop_state)
+            net::StateMsg sm;   // queued for the robot application (pop_state)
             if (h.type == net::kMsgState && net::decode_state(body, blen, sm) == net::MsgError::Ok) {
                 ++states_heard_;
                 if (state_count_ < kStateQueue) {
@@ -235,7 +212,7 @@ public:
     const Radio& radio() const { return radio_; }
     const Flood& flood() const { return flood_; }
 
-    // Robot state messages (app/robot_behavior.hpp). False while the radio is off or the
+    // Robot state messages (app/robot/messages.hpp). False while the radio is off or the
     // previous originated message has not gone out yet (the caller retries).
     // `hops`: how far it floods (1: every robot in range, no forwards).
     bool send_state(const net::StateMsg& m, uint32_t now, uint8_t hops = kHopLimit) {
@@ -249,6 +226,8 @@ public:
         pump(now);
         return true;
     }
+    // The next state heard, oldest first. kStateQueue wait at most; one heard while the queue is
+    // full is dropped (NodeApp empties it after every radio event).
     bool pop_state(net::StateMsg& m) {
         if (!state_count_) return false;
         m = rx_queue_[state_head_];
@@ -275,23 +254,6 @@ private:
         orig_len_ = flood_.originate(net::kMsgSlot, body, sizeof body, orig_, sizeof orig_, now);
         log_ << HAL_FLASH_STR("flood tx slot=") << slot_ << HAL_FLASH_STR(" seq=") << seq;
         log_.end();
-    }
-
-    // Keeps the newest state per robot; a full table drops the oldest slot's entry.
-    void remember(const net::StateMsg& m) {
-        uint8_t pick = kStates;
-        for (uint8_t i = 0; i < kStates; ++i)
-            if (states_used_ & (1u << i) && states_[i].id == m.id) pick = i;
-        if (pick == kStates)
-            for (uint8_t i = 0; i < kStates && pick == kStates; ++i)
-                if (!(states_used_ & (1u << i))) pick = i;
-        if (pick == kStates) {
-            pick = 0;
-            for (uint8_t i = 1; i < kStates; ++i)
-                if (int16_t(states_[i].slot - states_[pick].slot) < 0) pick = i;
-        }
-        states_[pick] = m;
-        states_used_ = uint8_t(states_used_ | (1u << pick));
     }
 
     // From the sender's STXONCCA strobe to the receiver's FIFOP: the turnaround,
@@ -357,9 +319,6 @@ private:
     uint8_t orig_len_ = 0;
     static constexpr uint8_t kHopsOffset = 5;   // NetHeader.hops_left (net/messages.hpp)
     static constexpr uint8_t kElapsedOffset = net::kHeaderSize + net::kNetHeaderSize + 2;   // SlotMsg.elapsed_us
-    static constexpr uint8_t kStates = 8;   // robots whose state is kept (one byte of flags)
-    net::StateMsg states_[kStates] = {};
-    uint8_t states_used_ = 0;
     bool tx_slot_ = false;
     uint32_t tx_base_us_ = 0, tx_base_tick_ = 0;
     bool beacon_due_ = false;
