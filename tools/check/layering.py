@@ -297,14 +297,18 @@ def check_known_folders(files, rules, out):
         out.append(f"{d}/: folder has no entry in layers.toml; its {n} C/C++/CMake files are not checked")
 
 
-def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def parse_args(doc, argv):
+    """Both checks' command line: (tree root, rules file, the tree's files)."""
+    ap = argparse.ArgumentParser(description=doc.splitlines()[0])
     ap.add_argument("--root", type=Path, help="check this tree (every file) instead of this repository's")
     ap.add_argument("--rules", type=Path, help="rules file (default ROOT/tools/check/layers.toml)")
     args = ap.parse_args(argv)
     root = (args.root or Path(__file__).resolve().parents[2]).resolve()
-    rules_path = args.rules or root / "tools/check/layers.toml"
-    files = project_files(root, use_git=args.root is None)
+    return root, args.rules or root / "tools/check/layers.toml", project_files(root, use_git=args.root is None)
+
+
+def main(argv=None):
+    root, rules_path, files = parse_args(__doc__, argv)
     try:
         rules = Rules(tomllib.loads(rules_path.read_text()), files)
     except (OSError, tomllib.TOMLDecodeError, RulesError) as e:

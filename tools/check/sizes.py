@@ -12,7 +12,6 @@ endfunction()/endmacro().
 Exit 0: within the limits (one summary line); 1: each offender with its figure; 2: no pmccabe or
 a broken rules file.
 """
-import argparse
 import ast
 import re
 import subprocess
@@ -21,7 +20,7 @@ import tomllib
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from layering import CPP_EXT, project_files, under  # noqa: E402
+from layering import CPP_EXT, parse_args, under  # noqa: E402
 
 SHELL_SHEBANG = re.compile(r"^#!.*\b(ba|da|k|z)?sh\b")
 PYTHON_SHEBANG = re.compile(r"^#!.*\bpython")
@@ -128,16 +127,11 @@ def load_limits(path):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--root", type=Path, help="check this tree (every file) instead of this repository's")
-    ap.add_argument("--rules", type=Path, help="rules file (default ROOT/tools/check/layers.toml)")
-    args = ap.parse_args(argv)
-    root = (args.root or Path(__file__).resolve().parents[2]).resolve()
-    rules_path = args.rules or root / "tools/check/layers.toml"
+    root, rules_path, files = parse_args(__doc__, argv)
     notes, out = [], []
     try:
         (max_file, max_func, exempt), exceptions = load_limits(rules_path)
-        sizes, functions = measure(root, project_files(root, use_git=args.root is None), notes)
+        sizes, functions = measure(root, files, notes)
     except (OSError, KeyError, TypeError, tomllib.TOMLDecodeError) as e:
         print(f"sizes: broken rules file {rules_path}: {e!r}", file=sys.stderr)
         return 2
