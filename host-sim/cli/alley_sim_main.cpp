@@ -22,6 +22,7 @@
 #include "debug/uart_pty.hpp"
 #include "fleet/radio_world.hpp"
 #include "fleet/simulation.hpp"
+#include "report/uart_logs.hpp"
 #include "run/alley_run.hpp"
 #include "scenario/scenario.hpp"
 
@@ -166,19 +167,14 @@ std::unique_ptr<sim::RadioWorld> make_radio(const SimOptions& o, sim::Simulation
     return std::make_unique<sim::RadioWorld>(simulation, rs);
 }
 
-// Every line on stdout (unless quiet), in uart.log and in node-ID.log.
-struct LogFiles {
-    std::unique_ptr<std::ofstream> all;
-    std::map<uint16_t, std::unique_ptr<std::ofstream>> per_node;
-
-    LogFiles(const std::string& out_dir, const std::vector<sim::NodeSetup>& setups) {
-        if (out_dir.empty()) return;
-        fs::create_directories(out_dir);
-        all = std::make_unique<std::ofstream>(fs::path(out_dir) / "uart.log");
-        for (const auto& s : setups)
-            per_node[s.node_id] = std::make_unique<std::ofstream>(fs::path(out_dir) / fmt::format("node-{}.log", s.node_id));
-    }
-};
+// uart.log and node-ID.log in out_dir.
+sim::UartLogs uart_logs(const std::string& out_dir, const std::vector<sim::NodeSetup>& setups) {
+    if (out_dir.empty()) return {};
+    fs::create_directories(out_dir);
+    std::vector<std::pair<uint16_t, fs::path>> node_dirs;
+    for (const auto& s : setups) node_dirs.emplace_back(s.node_id, out_dir);
+    return sim::UartLogs(fs::path(out_dir) / "uart.log", node_dirs);
+}
 
 // The node attachments of docs/debugging.md: UART pseudo-terminals, gdb, a VCD trace.
 struct Attachments {
@@ -241,12 +237,11 @@ int nodes_summary(const SimOptions& o, sim::Simulation& simulation, const std::v
 int run_nodes(const SimOptions& o, const std::vector<sim::NodeSetup>& setups) {
     sim::Simulation simulation(setups, o.quantum_us);
     std::unique_ptr<sim::RadioWorld> radio_world = make_radio(o, simulation, setups);
-    LogFiles logs(o.out_dir, setups);
+    sim::UartLogs logs = uart_logs(o.out_dir, setups);
     simulation.on_line = [&](const sim::LogLine& l) {
         const std::string text = simulation.format_line(l);
         if (!o.quiet) std::fputs((text + "\n").c_str(), stdout);
-        if (logs.all) *logs.all << text << '\n';
-        if (auto it = logs.per_node.find(l.node_id); it != logs.per_node.end()) *it->second << text << '\n';
+        logs.write(l.node_id, text);
     };
     Attachments at = attach(o, simulation, setups);
     const auto t0 = std::chrono::steady_clock::now();

@@ -13,6 +13,7 @@
 
 #include "fleet/radio_world.hpp"
 #include "fleet/simulation.hpp"
+#include "report/uart_logs.hpp"
 #include "run/alley.hpp"
 #include "run/radio_on.hpp"
 
@@ -69,25 +70,14 @@ void make_output_dirs(const AlleyRunOptions& o, std::vector<Alley>& alleys, Radi
     }
 }
 
-// uart.log (every node) and node-ID.log (each node, in its alley's directory).
-struct LogFiles {
-    std::unique_ptr<std::ofstream> all;
-    std::map<uint16_t, std::unique_ptr<std::ofstream>> per_node;
-
-    LogFiles(const AlleyRunOptions& o, const std::vector<Alley>& alleys, const std::vector<NodeSetup>& setups) {
-        if (o.out_dir.empty()) return;
-        all = std::make_unique<std::ofstream>(fs::path(o.out_dir) / "uart.log");
-        for (const auto& a : alleys)
-            for (size_t j = 0; j <= a.n_robots; ++j) {
-                const uint16_t id = setups[a.first + j].node_id;
-                per_node[id] = std::make_unique<std::ofstream>(a.out / fmt::format("node-{}.log", id));
-            }
-    }
-    void write(uint16_t id, const std::string& text) {
-        if (all) *all << text << '\n';
-        if (auto it = per_node.find(id); it != per_node.end()) *it->second << text << '\n';
-    }
-};
+// uart.log in out_dir, node-ID.log in each node's alley directory.
+UartLogs uart_logs(const AlleyRunOptions& o, const std::vector<Alley>& alleys, const std::vector<NodeSetup>& setups) {
+    if (o.out_dir.empty()) return {};
+    std::vector<std::pair<uint16_t, fs::path>> node_dirs;
+    for (const auto& a : alleys)
+        for (size_t j = 0; j <= a.n_robots; ++j) node_dirs.emplace_back(setups[a.first + j].node_id, a.out);
+    return UartLogs(fs::path(o.out_dir) / "uart.log", node_dirs);
+}
 
 struct RunClock {
     double simulated_s = 0, wall_s = 0, cpu_s = 0;
@@ -200,7 +190,7 @@ std::vector<AlleyRunResult> run_alleys(const std::vector<Scenario>& scenarios, c
         }
         radio_on.on_quantum(now_s, simulation.ran_last_quantum(), radio);
     };
-    LogFiles logs(o, alleys, setups);
+    UartLogs logs = uart_logs(o, alleys, setups);
     bool stop = false;
     simulation.on_line = [&](const LogLine& l) {
         const std::string text = simulation.format_line(l);

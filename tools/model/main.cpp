@@ -1,4 +1,4 @@
-// alley-model: Monte Carlo runs of the narrow-alley game model (shared/spec/game-model.md),
+// alley-model: Monte Carlo runs of the narrow-alley game model (docs/game-model.md),
 // the per-run results and summaries behind ./alley figures, one run's trace, and a benchmark.
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
@@ -256,7 +256,7 @@ int run_batches(const Options& o, const model::Config& c, const std::vector<game
 }  // namespace
 
 int main(int argc, char** argv) {
-    CLI::App app{"alley-model: Monte Carlo runs of the narrow-alley game (shared/spec/game-model.md)"};
+    CLI::App app{"alley-model: Monte Carlo runs of the narrow-alley game (docs/game-model.md)"};
     Options o;
     add_options(app, o);
     try {
