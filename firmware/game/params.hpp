@@ -1,5 +1,5 @@
 #pragma once
-// The model's parameters and basic vocabulary (contract: shared/spec/game-model.md).
+// The model's parameters and basic vocabulary (docs/game-model.md).
 // All times are kept in half-slots (2f) so every estimate is an integer.
 #include <stdint.h>
 

@@ -1,6 +1,6 @@
 #pragma once
 // Wires a Cc2420Model to one simulated ATmega128 with the MicaZ pin map
-// (../shared/reference/micaz-and-cc2420.md): CSn PB0, SPI, VREG_EN PA5,
+// (the MicaZ schematic; docs/radio.md): CSn PB0, SPI, VREG_EN PA5,
 // RESETn PA6 in; FIFO PB7, FIFOP PE6 (INT6), SFD PD4, CCA PD6 out. The model
 // answers each SPI byte inside the master's byte hook, and its timed events
 // run as a cycle timer on the node's own timeline.

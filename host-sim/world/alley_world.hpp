@@ -5,7 +5,7 @@
 // front IR ranger's output voltage and the bumper contacts. Pure model: it knows
 // nothing of simavr; world_binding connects it to the simulated robots (any sim::Node).
 //
-// Conventions follow the game contract (../shared/spec/game-model.md): group E
+// Conventions follow the game contract (docs/game-model.md): group E
 // enters at cell 0 heading east, W at cell L-1 heading west; the queue head
 // waits in the virtual cell just outside its entrance, out of every ranger's
 // view, and the rest of the queue further out; escaped robots leave the track.

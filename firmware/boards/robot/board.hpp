@@ -1,6 +1,6 @@
 #pragma once
 // The robot board: an ATmega128 at 7.3728 MHz with a CC2420 wired as on the
-// MicaZ (see ../shared/reference/micaz-and-cc2420.md), two DC-motor sides on
+// MicaZ (docs/radio.md), two DC-motor sides on
 // Timer1 fast PWM with H-bridge direction pins on port C, the front Sharp
 // GP2Y0A21 IR ranger on ADC0, bumper switches on INT0 (front) and INT1 (rear) and the log on UART0.
 // Every pin and clock choice of the robot lives here.
