@@ -197,9 +197,10 @@ Attachments attach(const SimOptions& o, sim::Simulation& simulation, const std::
         if (colon == std::string::npos) throw sim::SimError("--gdb expects ID:PORT, got '" + o.gdb_arg + "'");
         const uint16_t id = uint16_t(std::stoul(o.gdb_arg.substr(0, colon)));
         const int gport = std::stoi(o.gdb_arg.substr(colon + 1));
-        sim::open_gdb_server(simulation.node(index_of(setups, id, no_node)), gport);
+        const size_t i = index_of(setups, id, no_node);
+        sim::open_gdb_server(simulation.node(i), gport);
         std::fprintf(stderr, "alley-sim: node %u halted, waiting for gdb: avr-gdb -ex 'target remote :%d' %s\n", id,
-                     gport, setups[index_of(setups, id, no_node)].elf.c_str());
+                     gport, setups[i].elf.c_str());
     }
     if (!o.vcd_path.empty())
         at.vcd = std::make_unique<sim::PinTrace>(simulation.node(index_of(setups, o.vcd_node, no_node)), o.vcd_path,
