@@ -5,7 +5,7 @@
 #include <fstream>
 
 #include "eeprom_image.hpp"
-#include "intel_hex.hpp"
+#include "image/intel_hex.hpp"
 
 using eeprom::ConfigInput;
 

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "core/node_config.hpp"
-#include "intel_hex.hpp"
+#include "image/intel_hex.hpp"
 
 namespace eeprom {
 

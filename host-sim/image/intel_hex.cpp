@@ -1,4 +1,4 @@
-#include "intel_hex.hpp"
+#include "image/intel_hex.hpp"
 
 #include <cctype>
 #include <fstream>
