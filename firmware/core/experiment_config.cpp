@@ -24,7 +24,7 @@ ExperimentConfig default_experiment() {
 // The game's bounds (game/params.hpp: kMaxL 120, kMaxW2 512, kMaxK 1000, kMaxTau2 8000)
 // and at most kMaxGameRobots vehicles.
 bool experiment_fields_valid(const ExperimentConfig& c) {
-    const uint8_t n = uint8_t(c.n_east + c.n_west);
+    const int n = c.n_east + c.n_west;   // not uint8_t: 134 + 140 must not wrap to 18
     return c.L >= 2 && c.L <= 120 && c.D >= 1 && c.D <= c.L && c.k <= 1000 && c.tau2 <= 8000 && c.w2 >= 1 &&
            c.w2 <= 512 && n >= 1 && n <= kMaxGameRobots && c.game_index < n &&
            c.queue_order < (c.game_index < c.n_east ? c.n_east : c.n_west) && c.state_hops >= 1 && c.state_hops <= 32;

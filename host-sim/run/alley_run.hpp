@@ -14,6 +14,7 @@
 
 #include "core/node_config.hpp"
 #include "report/summary.hpp"
+#include "provision/node_eeprom.hpp"
 #include "scenario/scenario.hpp"
 
 namespace sim {
@@ -24,7 +25,7 @@ struct AlleyRunOptions {
     uint32_t run = 0;                         // the model's run index: run seed = splitmix64(seed + run)
     std::optional<core::InfoLevel> level;     // overrides every robot's level
     double duration_s = -1;                   // < 0: the scenario's time limit
-    uint16_t start_slot = 2;                  // the beacon slot that is the game's slot 1
+    uint16_t start_slot = kDefaultStartSlot;  // the beacon slot that is the game's slot 1
     uint32_t quantum_us = 160;
     bool print_lines = false;                 // every UART line on stdout
     bool progress = true;                     // progress on stderr

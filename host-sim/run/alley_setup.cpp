@@ -1,87 +1,45 @@
-// A scenario's alley as simulation nodes and a physical world: the node and experiment
-// EEPROM blocks each robot boots from, the assistance node, the bodies in their queues.
+// A scenario's alley as simulation nodes and a physical world: each node with the EEPROM
+// blocks provision/ gives it (as alley flash writes them), the bodies in their queues.
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <random>
 
-#include "core/experiment_config.hpp"
-#include "game/run_seed.hpp"
 #include "game/world.hpp"
+#include "provision/node_eeprom.hpp"
 #include "run/alley.hpp"
 
 namespace sim {
 
 namespace {
 
-struct GroupSizes {
-    int east = 0, west = 0;
-};
-
-GroupSizes group_sizes(const Scenario& sc) {
-    GroupSizes g;
-    for (const auto& r : sc.robots) (r.group == game::Group::kEast ? g.east : g.west)++;
-    return g;
-}
-
-// A node of this alley: its image, runner and id, and the node block's network settings.
-NodeSetup node_setup(const Scenario& sc, const AlleyRunOptions& o, core::Role role, const std::string& runner,
-                     const std::string& elf, uint16_t id, core::NodeConfig& cfg) {
+// A node of this alley: its image, runner and id, and the EEPROM blocks it boots from.
+NodeSetup node_setup(const AlleyRunOptions& o, const NodeEeprom& n, const std::string& runner,
+                     const std::string& elf) {
     NodeSetup s;
     s.runner = o.runner.empty() ? runner : o.runner;
-    s.native_role = role;
+    s.native_role = n.role;
     s.elf = elf;
-    s.node_id = id;
-    cfg = core::default_config(role);
-    cfg.node_id = id;
-    cfg.channel = sc.channel;
-    cfg.pan_id = sc.pan_id;
+    s.node_id = n.id;
+    const auto blocks = n.blocks();
+    s.eeprom_block = blocks.front().second;   // the node block, at core::kConfigAddress
+    for (size_t i = 1; i < blocks.size(); ++i) s.eeprom_extra.push_back(blocks[i]);
+    if (std::find(o.blank_eeprom.begin(), o.blank_eeprom.end(), n.id) != o.blank_eeprom.end()) {
+        s.eeprom_block.assign(s.eeprom_block.size(), 0xFF);
+        for (auto& b : s.eeprom_extra) b.second.assign(b.second.size(), 0xFF);
+    }
     return s;
 }
 
-// The experiment block robot `r` reads its game from.
-core::ExperimentConfig experiment_of(const Scenario& sc, const AlleyRunOptions& o, const ScenarioRobot& r,
-                                     GroupSizes g) {
-    core::ExperimentConfig e;
-    e.L = uint8_t(sc.cells);
-    e.D = uint8_t(sc.sense_cells);
-    e.k = uint16_t(sc.k);
-    e.tau2 = uint16_t(2 * sc.tau_or_default());
-    e.w2 = uint16_t(2 * sc.w_or_default());
-    e.run_seed = game::run_seed(sc.seed, o.run);
-    e.n_east = uint8_t(g.east);
-    e.n_west = uint8_t(g.west);
-    e.queue_order = uint8_t(r.order);
-    e.game_index = uint8_t(r.group == game::Group::kEast ? r.order : g.east + r.order);
-    e.start_slot = o.start_slot;
-    e.state_hops = sc.radio.ideal ? 1 : 32;   // ideal radio: every robot hears every other directly
-    if (!core::experiment_fields_valid(e))
-        throw SimError(fmt::format("{}: robot {}: the game parameters are out of the firmware's range", sc.source, r.id));
-    return e;
-}
-
-NodeSetup robot_setup(const Scenario& sc, const AlleyRunOptions& o, const ScenarioRobot& r, GroupSizes g,
-                      RobotOutcome& out) {
-    core::NodeConfig cfg;
-    NodeSetup s = node_setup(sc, o, core::Role::Robot, r.runner, o.robot_elf, r.id, cfg);
-    cfg.group = r.group;
-    cfg.level = o.level ? *o.level : r.level;
-    s.eeprom_block = config_block(cfg);
-    const core::ExperimentConfig e = experiment_of(sc, o, r, g);
-    uint8_t eb[core::kExperimentSize];
-    core::encode_experiment(e, eb);
-    s.eeprom_extra.emplace_back(core::kExperimentAddress, std::vector<uint8_t>(eb, eb + core::kExperimentSize));
-    if (std::find(o.blank_eeprom.begin(), o.blank_eeprom.end(), r.id) != o.blank_eeprom.end()) {
-        s.eeprom_block.assign(core::kConfigSize, 0xFF);
-        s.eeprom_extra.back().second.assign(core::kExperimentSize, 0xFF);
-    }
+RobotOutcome outcome_of(const ScenarioRobot& r, const NodeEeprom& n, const std::string& runner) {
+    RobotOutcome out;
     out.id = r.id;
     out.group = game::group_letter(r.group);
     out.order = r.order;
-    out.game_index = e.game_index;
-    out.level = core::level_name(cfg.level).p;
-    out.runner = s.runner;
-    return s;
+    out.game_index = n.experiment->game_index;
+    out.level = core::level_name(n.node.level).p;
+    out.runner = runner;
+    return out;
 }
 
 // The world: queues in each group's order.
@@ -114,24 +72,24 @@ void build_world(Alley& a) {
 
 void add_setups(Alley& a, const AlleyRunOptions& o, std::vector<NodeSetup>& setups) {
     const Scenario& sc = *a.sc;
-    const GroupSizes g = group_sizes(sc);
     static_assert(game::kMaxVehicles == core::kMaxGameRobots, "the game and the robot image number robots alike");
-    if (g.east + g.west > core::kMaxGameRobots)
-        throw SimError(fmt::format("the game numbers at most {} robots (core::kMaxGameRobots)", core::kMaxGameRobots));
+    ProvisionOptions po;
+    po.run = o.run;
+    po.start_slot = o.start_slot;
+    po.level = o.level;
+    const std::vector<NodeEeprom> nodes = scenario_eeproms(sc, po);
     std::mt19937_64 rng(sc.seed);   // power-on jitter, as alley-sim's
     a.first = setups.size();
     a.n_robots = sc.robots.size();
-    for (const auto& r : sc.robots) {
-        RobotOutcome out;
-        NodeSetup s = robot_setup(sc, o, r, g, out);
+    for (const NodeEeprom& n : nodes) {
+        if (n.role == core::Role::Beacon) continue;
+        const ScenarioRobot& r = sc.robots[size_t(n.robot)];
+        NodeSetup s = node_setup(o, n, r.runner, o.robot_elf);
         s.boot_delay_cycles = rng() % (Simulation::kTimelineHz / 20);
+        a.res.robots.push_back(outcome_of(r, n, s.runner));
         setups.push_back(std::move(s));
-        a.res.robots.push_back(out);
     }
-    core::NodeConfig cfg;
-    NodeSetup b = node_setup(sc, o, core::Role::Beacon, sc.beacon_runner, o.beacon_elf, sc.beacon_id, cfg);
-    b.eeprom_block = config_block(cfg);
-    setups.push_back(std::move(b));
+    setups.push_back(node_setup(o, nodes.back(), sc.beacon_runner, o.beacon_elf));
     build_world(a);
 }
 

@@ -1,0 +1,45 @@
+#pragma once
+// What each node of a scenario finds in its EEPROM at power-on: the node block (id, group,
+// role, radio, information level) and, for a robot, the experiment block (the game, its run
+// seed, the robot's place in it). alley-sim boots its simulated nodes from these bytes and
+// alley flash (through alley-eeprom fleet) writes the same bytes into real robots, so a
+// flashed fleet plays the game the simulator played.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/experiment_config.hpp"
+#include "core/node_config.hpp"
+#include "scenario/scenario.hpp"
+
+namespace sim {
+
+// The beacon slot that is the game's slot 1: the beacon's first two slots let every robot
+// that powered on with it hear a slot boundary first.
+constexpr uint16_t kDefaultStartSlot = 2;
+
+struct ProvisionOptions {
+    uint64_t run = 0;                        // the run index: run seed = game::run_seed(seed, run)
+    uint16_t start_slot = kDefaultStartSlot;
+    std::optional<core::InfoLevel> level;    // every robot at this level instead of the scenario's
+};
+
+// One node's EEPROM contents. Robots come in scenario order, then the assistance node.
+struct NodeEeprom {
+    uint16_t id = 0;
+    core::Role role = core::Role::Robot;
+    int robot = -1;                          // index in Scenario::robots; -1 for the assistance node
+    core::NodeConfig node{};
+    std::optional<core::ExperimentConfig> experiment;   // robots only
+
+    // (EEPROM address, bytes) of each block, as the firmware's own encoders lay them out.
+    std::vector<std::pair<uint16_t, std::vector<uint8_t>>> blocks() const;
+};
+
+// Throws ScenarioError (naming the scenario file and the robot) when the scenario does not
+// fit the firmware: more robots than one game numbers, game parameters out of range.
+std::vector<NodeEeprom> scenario_eeproms(const Scenario& sc, const ProvisionOptions& o);
+
+}  // namespace sim
