@@ -99,7 +99,19 @@ Decoded decode_image(const ihex::Image& image) {
         d.raw[i] = it == image.end() ? 0xFF : it->second;
     }
     d.status = core::decode_config(d.raw, core::Role::Robot, d.config);
+    for (unsigned i = 0; i < core::kExperimentSize; ++i) {
+        auto it = image.find(core::kExperimentAddress + i);
+        d.experiment_raw[i] = it == image.end() ? 0xFF : it->second;
+    }
+    d.experiment_status = core::decode_experiment(d.experiment_raw, d.experiment);
     return d;
+}
+
+ihex::Image blocks_image(const std::vector<std::pair<uint16_t, std::vector<uint8_t>>>& blocks) {
+    ihex::Image image;
+    for (const auto& [addr, bytes] : blocks)
+        for (size_t i = 0; i < bytes.size(); ++i) image[uint32_t(addr + i)] = bytes[i];
+    return image;
 }
 
 Decoded decode_raw(const std::vector<uint8_t>& bytes) {
@@ -110,19 +122,36 @@ Decoded decode_raw(const std::vector<uint8_t>& bytes) {
     return decode_image(image);
 }
 
-Decoded decode_file(const std::string& path) {
+ihex::Image read_image_file(const std::string& path) {
+    // A 4 KiB image in Intel HEX with one byte per record is under 64 KiB; allow comments and CRLF.
+    constexpr size_t kMaxFileBytes = 256 * 1024;
     std::ifstream f(path, std::ios::binary);
     if (!f) throw InputError(fmt::format("cannot open '{}'", path));
-    std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    std::vector<char> bytes(kMaxFileBytes + 1);
+    f.read(bytes.data(), std::streamsize(bytes.size()));
+    bytes.resize(size_t(f.gcount()));
+    if (bytes.size() > kMaxFileBytes)
+        throw InputError(fmt::format("'{}' is larger than {} KiB: not an EEPROM image of the ATmega128 (4 KiB)",
+                                     path, kMaxFileBytes / 1024));
     if (!bytes.empty() && bytes[0] == ':') {
         try {
-            return decode_image(ihex::parse(std::string(bytes.begin(), bytes.end())));
+            const ihex::Image image = ihex::parse(std::string(bytes.begin(), bytes.end()));
+            for (const auto& kv : image)
+                if (kv.first >= kEepromSize)
+                    throw InputError(fmt::format("'{}' has data at 0x{:x}, beyond the 4 KiB EEPROM", path, kv.first));
+            return image;
         } catch (const ihex::Error& e) {
             throw InputError(fmt::format("{}: {}", path, e.what()));
         }
     }
-    return decode_raw(bytes);
+    if (bytes.size() > kEepromSize)
+        throw InputError(fmt::format("'{}' is {} bytes of raw data, the EEPROM holds {}", path, bytes.size(), kEepromSize));
+    ihex::Image image;
+    for (size_t i = 0; i < bytes.size(); ++i) image[uint32_t(i)] = uint8_t(bytes[i]);
+    return image;
 }
+
+Decoded decode_file(const std::string& path) { return decode_image(read_image_file(path)); }
 
 std::string describe(const core::NodeConfig& c) {
     return fmt::format("id={} group={} role={} ch={} pan=0x{:04x} level={} tx_power={}", c.node_id,

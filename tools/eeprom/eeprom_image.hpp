@@ -6,8 +6,10 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "core/experiment_config.hpp"
 #include "core/node_config.hpp"
 #include "image/intel_hex.hpp"
 
@@ -34,16 +36,25 @@ ihex::Image to_image(const core::NodeConfig& cfg);
 std::string to_intel_hex(const core::NodeConfig& cfg);
 std::vector<uint8_t> to_raw(const core::NodeConfig& cfg);
 
-// Reads the block back from an EEPROM image (missing bytes read as erased 0xFF)
-// through core::decode_config.
+// An EEPROM image of blocks: (address, bytes) each, as provision/ lays them out.
+ihex::Image blocks_image(const std::vector<std::pair<uint16_t, std::vector<uint8_t>>>& blocks);
+
+// Both blocks read back from an EEPROM image (missing bytes read as erased 0xFF) through the
+// firmware's own readers, core::decode_config and core::decode_experiment.
 struct Decoded {
     core::ConfigStatus status;
     core::NodeConfig config;  // safe defaults unless status is Ok
     uint8_t raw[core::kConfigSize];
+    core::ExperimentStatus experiment_status;
+    core::ExperimentConfig experiment;  // the contract's defaults unless experiment_status is Ok
+    uint8_t experiment_raw[core::kExperimentSize];
 };
 Decoded decode_image(const ihex::Image& image);
 Decoded decode_raw(const std::vector<uint8_t>& bytes);
-// Either format, by content: a file starting with ':' is Intel HEX.
+// Either format, by content: a file starting with ':' is Intel HEX, anything else raw bytes
+// from address 0. Reads at most a little more than a 4 KiB image can take (a device such as
+// /dev/zero is refused, not read forever); every problem is an InputError naming the file.
+ihex::Image read_image_file(const std::string& path);
 Decoded decode_file(const std::string& path);
 
 std::string describe(const core::NodeConfig& cfg);  // "id=3 group=E role=robot ch=26 pan=0xa11e level=NOCOMM tx_power=31"
