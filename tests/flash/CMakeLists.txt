@@ -13,13 +13,25 @@ foreach(case flash_and_boot_shows_the_flashed_id fuses_are_read_back_first_then_
              corrupted_eeprom_write_fails_verification
              wrong_signature_is_a_clear_error no_target_on_the_programmer no_programmer
              bad_robot_config_is_refused_before_avrdude dry_run_prints_avrdude_commands_and_runs_nothing
-             roster_batch_one_line_per_robot roster_toml roster_errors_are_reported_with_the_line
              eeprom_tool_dump_round_trip programmer_serves_sessions_until_sigusr1_then_boots
              monitor_on_the_flashed_robot)
   add_test(NAME flash.e2e.${case}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/flash_e2e_test.py ${CMAKE_BINARY_DIR}
                    FlashE2E.test_${case})
   set_tests_properties(flash.e2e.${case} PROPERTIES LABELS "flash;integration" TIMEOUT 120)
+endforeach()
+
+foreach(case RosterErrors.test_every_roster_error_is_refused_before_anything_is_written
+             RosterErrors.test_dry_run_checks_the_images_and_runs_no_avrdude
+             FleetBatch.test_fleet_flashed_table_manifest_and_each_robot_reads_back_as_its_node
+             FleetBatch.test_resume_redoes_only_the_failed_robot
+             FleetBatch.test_verify_only_says_which_robot_and_catches_a_swap
+             Ports.test_ports_lists_usb_serial_adapters_like_pio_device_list
+             Ports.test_port_auto_picks_the_only_port_and_refuses_several)
+  string(REGEX REPLACE "^[A-Za-z]+\\.test_" "" short ${case})
+  add_test(NAME flash.fleet.${short}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fleet_test.py ${CMAKE_BINARY_DIR} ${case})
+  set_tests_properties(flash.fleet.${short} PROPERTIES LABELS "flash;integration" TIMEOUT 300)
 endforeach()
 
 foreach(case monitor_on_a_simulated_robot avr_gdb_batch_hits_a_breakpoint_and_reads_the_config vcd_trace_of_pins)

@@ -172,7 +172,7 @@ class FlashE2E(unittest.TestCase):
         rc, out, err = flash("--robot", "3", "--channel", "27", "--port", "net:127.0.0.1:1",
                              "--avrdude", "/nonexistent/avrdude")
         self.assertEqual(rc, 2, out + err)
-        self.assertIn("radio channel '27' is invalid", out)
+        self.assertIn("robot configuration: radio channel '27' is invalid", err)
 
     def test_dry_run_prints_avrdude_commands_and_runs_nothing(self):
         rc, out, err = flash("--robot", "3", "--port", "/dev/ttyUSB0", "--fuses", "--dry-run",
@@ -183,45 +183,6 @@ class FlashE2E(unittest.TestCase):
         self.assertIn("-U lfuse:r:", lines[0])
         self.assertIn("-U lfuse:w:0x9F:m -U hfuse:w:0xD9:m -U efuse:w:0xFF:m", lines[1])
         self.assertRegex(lines[2], r"-U flash:w:\S+alley-robot.hex:i -U eeprom:w:\S+robot-3.eep.hex:i")
-
-    def test_roster_batch_one_line_per_robot(self):
-        progs = [Programmer(self.tmp, "--boot-seconds", "0.5") for _ in range(2)]
-        dead = "net:127.0.0.1:%d" % free_port()
-        roster = os.path.join(self.tmp, "fleet.csv")
-        with open(roster, "w") as f:
-            f.write("# the east team\nid,group,level,port,role\n")
-            f.write("11,E,TYPES,%s,\n" % progs[0].address)
-            f.write("254,E,,%s,beacon\n" % progs[1].address)
-            f.write("13,E,STATE,%s,\n" % dead)
-        rc, out, err = flash("--roster", roster, "--port", "unused")
-        logs = [p.finish()[1] for p in progs]
-        self.assertEqual(rc, 1, out + err)
-        lines = out.strip().splitlines()
-        self.assertEqual(len(lines), 4, out)
-        self.assertRegex(lines[0], r"^robot 11 \(group E, .*level TYPES\): ok")
-        self.assertRegex(lines[1], r"^robot 254 \(group E, beacon, .*level NOCOMM\): ok")
-        self.assertRegex(lines[2], r"^robot 13 .*: FAILED, flashing: no programmer")
-        self.assertEqual(lines[3], "2 of 3 robots flashed")
-        self.assertRegex(logs[0], r"id=11 group=E .*level=TYPES .*cfg=ok")
-        self.assertRegex(logs[1], r"alley beacon fw \S+ id=254 group=E role=beacon .*cfg=ok")  # the beacon image
-
-    def test_roster_toml(self):
-        prog = Programmer(self.tmp, "--boot-seconds", "0.5")
-        roster = os.path.join(self.tmp, "fleet.toml")
-        with open(roster, "w") as f:
-            f.write('[[robot]]\nid = 21\ngroup = "W"\nchannel = 12\nport = "%s"\n' % prog.address)
-        rc, out, err = flash("--roster", roster, "--port", "unused")
-        _, log = prog.finish()
-        self.assertEqual(rc, 0, out + err)
-        self.assertRegex(log, r"id=21 group=W role=robot ch=12 .*cfg=ok")
-
-    def test_roster_errors_are_reported_with_the_line(self):
-        roster = os.path.join(self.tmp, "bad.csv")
-        with open(roster, "w") as f:
-            f.write("id,group,colour\n1,E,red\n")
-        rc, out, err = flash("--roster", roster, "--port", "unused")
-        self.assertEqual(rc, 2)
-        self.assertIn("line 2: unknown column(s) colour", err)
 
     def test_programmer_serves_sessions_until_sigusr1_then_boots(self):
         prog = Programmer(self.tmp, "--sessions", "0", "--boot-seconds", "1.2")

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """alley_flash.py without avrdude: its reading of avrdude 7.1's messages (texts
-captured from real runs against alley-programmer and without hardware), and
-its roster parser."""
+captured from real runs against alley-programmer and without hardware). The
+roster is alley-eeprom's (tests/flash/fleet_test.py)."""
 import os
 import sys
 import tempfile
@@ -41,37 +41,6 @@ class AvrdudeMessages(unittest.TestCase):
 
     def test_unknown_failure_quotes_avrdude(self):
         self.assertEqual(explain("avrdude error: something new\n"), "avrdude failed: avrdude error: something new")
-
-
-class Roster(unittest.TestCase):
-    def write(self, name, text):
-        d = tempfile.mkdtemp(prefix="alley-roster-test-")
-        self.addCleanup(__import__("shutil").rmtree, d, True)
-        path = os.path.join(d, name)
-        with open(path, "w") as f:
-            f.write(text)
-        return path
-
-    defaults = {"group": "E", "role": "robot", "channel": "26", "pan": "0xA11E", "level": "NOCOMM", "port": ""}
-
-    def test_csv_rows_take_defaults_for_missing_cells(self):
-        robots = af.read_roster(self.write("r.csv", "# c\nid, group, level\n1,W,\n2,E,STATE\n"), self.defaults)
-        self.assertEqual([(r["id"], r["group"], r["level"]) for r in robots], [("1", "W", "NOCOMM"), ("2", "E", "STATE")])
-
-    def test_toml(self):
-        robots = af.read_roster(self.write("r.toml", '[[robot]]\nid = 5\nchannel = 11\n'), self.defaults)
-        self.assertEqual((robots[0]["id"], robots[0]["channel"], robots[0]["group"]), ("5", "11", "E"))
-
-    def test_errors(self):
-        for name, text, words in (("a.csv", "group\nE\n", "header"), ("b.csv", "id,group\n", "no robots"),
-                                  ("c.csv", "id,group\n,E\n", "line 2: no robot id"),
-                                  ("d.toml", "[[robot]\n", "malformed"), ("e.toml", "x = 1\n", "no [[robot]]")):
-            with self.assertRaises(af.FlashError) as cm:
-                af.read_roster(self.write(name, text), self.defaults)
-            self.assertIn(words, str(cm.exception))
-        with self.assertRaises(af.FlashError) as cm:
-            af.read_roster("/nonexistent/roster.csv", self.defaults)
-        self.assertIn("cannot read roster", str(cm.exception))
 
 
 if __name__ == "__main__":

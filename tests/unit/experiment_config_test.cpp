@@ -78,3 +78,17 @@ TEST(ExperimentConfig, AGameNumbersUpToKMaxGameRobots) {
     EXPECT_FALSE(core::experiment_fields_valid(c));
     EXPECT_GE(core::kMaxGameRobots, 20);
 }
+
+TEST(ExperimentConfig, TheRobotCountDoesNotWrapAt256) {
+    // 134 + 140 = 274 robots: as uint8_t it was 18 and the block was accepted.
+    core::ExperimentConfig c = sample();
+    c.n_east = 134;
+    c.n_west = 140;
+    c.game_index = 5;
+    c.queue_order = 5;
+    EXPECT_FALSE(core::experiment_fields_valid(c));
+    uint8_t b[core::kExperimentSize];
+    core::encode_experiment(c, b);
+    core::ExperimentConfig out;
+    EXPECT_EQ(core::decode_experiment(b, out), core::ExperimentStatus::BadField);
+}

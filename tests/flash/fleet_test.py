@@ -1,0 +1,240 @@
+#!/usr/bin/env python3
+"""`alley flash --scenario F --roster R`: a scenario's fleet from the command line to the
+emulated programmers, as a user runs it - roster errors refused before anything is written,
+the dry run's checks, the batch with its table and manifest, --resume, --verify-only,
+--port auto and `alley ports` on a fixture /sys.
+
+usage: fleet_test.py BUILD_DIR [unittest args]
+"""
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import flash_e2e_test as e2e  # noqa: E402  (Programmer, free_port)
+
+ROOT = e2e.ROOT
+SCENARIO = os.path.join(ROOT, "scenarios", "testbed-3.toml")
+FLASH = os.path.join(ROOT, "tools", "flash", "alley_flash.py")
+PORTS = os.path.join(ROOT, "tools", "flash", "ports.py")
+BUILD = None
+
+
+def write(path, text):
+    with open(path, "w") as f:
+        f.write(text)
+    return path
+
+
+class FleetBase(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="alley-fleet-test-")
+        self.addCleanup(shutil.rmtree, self.tmp, True)
+        e2e.BUILD = BUILD
+        self.avrdude_log = os.path.join(self.tmp, "avrdude.calls")
+        # Logs every call, then runs the real avrdude (or fails, with FAKE_FAIL set).
+        self.avrdude = write(os.path.join(self.tmp, "avrdude"),
+                             '#!/bin/sh\necho "$@" >> %s\n[ -n "$FAKE_FAIL" ] && exit 1\nexec avrdude "$@"\n'
+                             % self.avrdude_log)
+        os.chmod(self.avrdude, 0o755)
+
+    def flash(self, *args, env=None):
+        cmd = [sys.executable, FLASH, "--programmer", "stk500v1", "--work-dir", os.path.join(self.tmp, "work"),
+               "--firmware-dir", os.path.join(BUILD, "firmware-avr"), "--avrdude", self.avrdude,
+               "--eeprom-tool", os.path.join(BUILD, "tools", "eeprom", "alley-eeprom")] + list(args)
+        e = dict(os.environ)
+        e.update(env or {})
+        p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=300, env=e)
+        return p.returncode, p.stdout, p.stderr
+
+    def avrdude_calls(self):
+        if not os.path.exists(self.avrdude_log):
+            return []
+        with open(self.avrdude_log) as f:
+            return f.read().splitlines()
+
+    def programmers(self, n):
+        progs = [e2e.Programmer(self.tmp, "--sessions", "0", "--no-boot") for _ in range(n)]
+        for p in progs:
+            self.addCleanup(p.stop)
+        return progs
+
+    def roster(self, ports, name="fleet.csv", labels=("blue", "red", "green", "beacon")):
+        rows = ["id,port,label"] + ["%s,%s,%s" % (i, p, l) for i, p, l in zip((1, 2, 3, 254), ports, labels)]
+        return write(os.path.join(self.tmp, name), "# the test-bed\n" + "\n".join(rows) + "\n")
+
+    def read_back(self, prog, name):
+        path = os.path.join(self.tmp, name)
+        r = e2e.avrdude(prog.address, "eeprom:r:%s:i" % path)
+        self.assertEqual(r.returncode, 0, r.stdout)
+        p = subprocess.run([os.path.join(BUILD, "tools", "eeprom", "alley-eeprom"), "dump", path, "--scenario",
+                            SCENARIO], capture_output=True, text=True)
+        return p.returncode, p.stdout
+
+
+class RosterErrors(FleetBase):
+    BAD = {
+        "duplicate": ("id\n1\n2\n2\n3\n254\n", "bad.csv:4: column 'id': node 2 is listed twice (lines 3 and 4)"),
+        "reserved_0": ("id\n0\n1\n2\n3\n254\n", "bad.csv:2: column 'id': 0 is reserved"),
+        "reserved_255": ("id\n1\n2\n3\n254\n255\n", "bad.csv:6: column 'id': 255 is reserved"),
+        "254_as_robot": ("id,role\n1,robot\n2,robot\n3,robot\n254,robot\n",
+                         "bad.csv:5: column 'role': node 254 is the assistance node (beacon) in the scenario, not robot"),
+        "not_in_scenario": ("id\n1\n2\n3\n254\n9\n", "bad.csv:6: column 'id': 9 is not a node of scenario 'testbed-3'"),
+        "missing_robot": ("id\n1\n3\n254\n", "bad.csv: scenario robot 2 (group E) is not in the roster"),
+        "missing_beacon": ("id\n1\n2\n3\n", "bad.csv: the scenario's assistance node 254 is not in the roster"),
+        "unknown_column": ("id,colour\n1,r\n2,r\n3,g\n254,w\n", "bad.csv:1: unknown column 'colour'"),
+        "group": ("id,group\n1,E\n2,W\n3,W\n254,\n", "bad.csv:3: column 'group': robot 2 is in group E in the scenario"),
+        "level": ("id,level\n1,STATE\n2,STATE\n3,TYPES\n254,\n",
+                  "bad.csv:4: column 'level': robot 3 plays at level STATE in the scenario"),
+    }
+
+    def test_every_roster_error_is_refused_before_anything_is_written(self):
+        prog = self.programmers(1)[0]
+        for case, (text, message) in sorted(self.BAD.items()):
+            with self.subTest(case):
+                roster = write(os.path.join(self.tmp, "bad.csv"), text)
+                rc, out, err = self.flash("--scenario", SCENARIO, "--roster", roster, "--port", prog.address)
+                self.assertEqual(rc, 2, out + err)
+                self.assertIn(message, err)
+                self.assertEqual(self.avrdude_calls(), [], "avrdude ran for a roster that fails validation")
+                self.assertFalse(os.path.exists(os.path.join(self.tmp, "work", "testbed-3", "plan")), case)
+        rc, out = self.read_back(prog, "untouched.hex")
+        self.assertIn("status: blank", out)   # the part was never written
+
+    def test_dry_run_checks_the_images_and_runs_no_avrdude(self):
+        roster = self.roster(["net:127.0.0.1:1"] * 4)
+        rc, out, err = self.flash("--scenario", SCENARIO, "--roster", roster, "--dry-run")
+        self.assertEqual(rc, 0, out + err)
+        self.assertEqual(self.avrdude_calls(), [])
+        cmds = [l for l in out.splitlines() if l.startswith(self.avrdude)]
+        self.assertEqual(len(cmds), 4, out)
+        self.assertRegex(cmds[3], r"-U flash:w:\S+alley-beacon.hex:i -U eeprom:w:\S+node-254.eeprom.hex:i")
+        broken = write(os.path.join(self.tmp, "broken.hex"), ":100000000C9446000C9465000C9465000C946500FF\n")
+        rc, out, err = self.flash("--scenario", SCENARIO, "--roster", roster, "--dry-run", "--firmware", broken)
+        self.assertEqual(rc, 2, out + err)
+        self.assertIn("broken.hex' line 1: not an Intel HEX record (bad length or checksum)", err)
+
+
+class FleetBatch(FleetBase):
+    def test_fleet_flashed_table_manifest_and_each_robot_reads_back_as_its_node(self):
+        progs = self.programmers(4)
+        rc, out, err = self.flash("--scenario", SCENARIO, "--roster", self.roster([p.address for p in progs]))
+        self.assertEqual(rc, 0, out + err)
+        self.assertRegex(out, r"\[1/4\] robot 1 \[blue\] \(group E, order 0, STATE\) on net:\S+: ok, flash \d+ B "
+                              r"and EEPROM 43 B written and verified")
+        self.assertRegex(out, r"\[4/4\] assistance node 254 \[beacon\] on net:\S+: ok")
+        self.assertRegex(out, r"node +label +port +image +image sha256 +EEPROM sha256 +result")
+        self.assertRegex(out, r"\n3 +green +net:\S+ +alley-robot.hex +[0-9a-f]{12} +[0-9a-f]{12} +ok")
+        self.assertIn("4 of 4 nodes flashed", out)
+        with open(os.path.join(self.tmp, "work", "testbed-3", "manifest.json")) as f:
+            manifest = json.load(f)
+        self.assertEqual(sorted(manifest["nodes"]), ["1", "2", "254", "3"])
+        self.assertTrue(all(n["result"] == "ok" for n in manifest["nodes"].values()))
+        for prog, who in zip(progs, ("robot 1 (group E, order 0)", "robot 2 (group E, order 1)",
+                                     "robot 3 (group W, order 0)", "assistance node 254")):
+            rc, text = self.read_back(prog, "back.hex")
+            self.assertEqual(rc, 0, text)
+            self.assertIn("scenario 'testbed-3' run 0: %s: both blocks match" % who, text)
+
+    def test_resume_redoes_only_the_failed_robot(self):
+        progs = self.programmers(4)
+        dead = "net:127.0.0.1:%d" % e2e.free_port()
+        addresses = [p.address for p in progs]
+        rc, out, err = self.flash("--scenario", SCENARIO, "--roster",
+                                  self.roster(addresses[:1] + [dead] + addresses[2:], name="first.csv"))
+        self.assertEqual(rc, 1, out + err)
+        self.assertRegex(out, r"\[2/4\] robot 2 \[red\] .*: FAILED, flashing: no programmer")
+        self.assertIn("3 of 4 nodes flashed", out)
+        before = len(self.avrdude_calls())
+        rc, out, err = self.flash("--scenario", SCENARIO, "--roster", self.roster(addresses, name="fixed.csv"),
+                                  "--resume")
+        self.assertEqual(rc, 0, out + err)
+        self.assertIn("[1/1] robot 2 [red]", out)
+        self.assertIn("1 of 1 nodes flashed", out)
+        self.assertEqual(len(self.avrdude_calls()) - before, 1, self.avrdude_calls())
+        self.assertIn("--resume: robot 1 [blue] (group E, order 0, STATE) already flashed", err)
+        self.assertIn("both blocks match", self.read_back(progs[1], "r2.hex")[1])
+        rc, out, err = self.flash("--scenario", os.path.join(ROOT, "scenarios", "1v1.toml"), "--resume",
+                                  "--port", dead)
+        self.assertEqual(rc, 2, out + err)   # a manifest of another scenario is never resumed
+        self.assertIn("no manifest", err)
+
+    def test_verify_only_says_which_robot_and_catches_a_swap(self):
+        progs = self.programmers(4)
+        addresses = [p.address for p in progs]
+        rc, out, err = self.flash("--scenario", SCENARIO, "--roster", self.roster(addresses))
+        self.assertEqual(rc, 0, out + err)
+        rc, out, err = self.flash("--scenario", SCENARIO, "--verify-only", "--port", addresses[2])
+        self.assertEqual(rc, 0, out + err)
+        self.assertRegex(out, r"robot 3 \(group W, order 0, STATE\) of scenario 'testbed-3' run 0: EEPROM matches, "
+                              r"flash matches alley-robot.hex")
+        swapped = self.roster([addresses[1], addresses[0]] + addresses[2:], name="swapped.csv")
+        rc, out, err = self.flash("--scenario", SCENARIO, "--roster", swapped, "--verify-only")
+        self.assertEqual(rc, 1, out + err)
+        self.assertIn("the roster puts robot 1 [blue] (group E, order 0, STATE) on this port", out)
+        rc, out, err = self.flash("--scenario", SCENARIO, "--verify-only", "--port", addresses[0], "--run", "1")
+        self.assertEqual(rc, 1, out + err)
+        self.assertIn("experiment.run_seed is", out)   # flashed for run 0, checked against run 1
+
+
+class Ports(FleetBase):
+    def fixture(self, n_usb):
+        root = os.path.join(self.tmp, "root")
+        for i in range(n_usb):
+            usb = os.path.join(root, "sys", "devices", "pci0000:00", "usb1", "1-%d" % (i + 1))
+            tty = os.path.join(usb, "1-%d:1.0" % (i + 1), "ttyUSB%d" % i)
+            os.makedirs(tty)
+            for k, v in (("idVendor", "0403"), ("idProduct", "6001"), ("serial", "A10K%d" % i),
+                         ("manufacturer", "FTDI"), ("product", "FT232R USB UART")):
+                write(os.path.join(usb, k), v + "\n")
+            os.makedirs(os.path.join(root, "sys", "class", "tty", "ttyUSB%d" % i))
+            os.symlink(tty, os.path.join(root, "sys", "class", "tty", "ttyUSB%d" % i, "device"))
+            byid = os.path.join(root, "dev", "serial", "by-id")
+            os.makedirs(byid, exist_ok=True)
+            os.symlink("../../ttyUSB%d" % i, os.path.join(byid, "usb-FTDI_FT232R_USB_UART_A10K%d-if00-port0" % i))
+        plat = os.path.join(root, "sys", "devices", "platform", "serial8250", "tty", "ttyS1")
+        os.makedirs(os.path.join(plat, "x"))
+        os.makedirs(os.path.join(root, "sys", "bus", "platform"), exist_ok=True)
+        os.symlink(os.path.join(root, "sys", "bus", "platform"), os.path.join(plat, "x", "subsystem"))
+        os.makedirs(os.path.join(root, "sys", "class", "tty", "ttyS1"))
+        os.symlink(os.path.join(plat, "x"), os.path.join(root, "sys", "class", "tty", "ttyS1", "device"))
+        os.makedirs(os.path.join(root, "sys", "class", "tty", "tty0"))   # a virtual terminal: no device
+        return root
+
+    def test_ports_lists_usb_serial_adapters_like_pio_device_list(self):
+        root = self.fixture(2)
+        p = subprocess.run([sys.executable, PORTS, "--root", root], capture_output=True, text=True)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("/dev/ttyUSB0\n------------\nHardware ID: USB VID:PID=0403:6001 SER=A10K0\n"
+                      "Description: FTDI FT232R USB UART\n"
+                      "Stable name: /dev/serial/by-id/usb-FTDI_FT232R_USB_UART_A10K0-if00-port0", p.stdout)
+        self.assertNotIn("ttyS1", p.stdout)
+        self.assertNotIn("tty0", p.stdout)
+        j = json.loads(subprocess.run([sys.executable, PORTS, "--root", root, "--json"], capture_output=True,
+                                      text=True).stdout)
+        self.assertEqual([x["port"] for x in j], ["/dev/ttyUSB0", "/dev/ttyUSB1"])
+        empty = subprocess.run([sys.executable, PORTS, "--root", os.path.join(self.tmp, "none")],
+                               capture_output=True, text=True)
+        self.assertIn("no serial ports found", empty.stdout)
+
+    def test_port_auto_picks_the_only_port_and_refuses_several(self):
+        rc, out, err = self.flash("--robot", "3", "--port", "auto", "--dry-run",
+                                  env={"ALLEY_PORTS_ROOT": self.fixture(1)})
+        self.assertEqual(rc, 0, out + err)
+        self.assertIn("--port auto: /dev/serial/by-id/usb-FTDI_FT232R_USB_UART_A10K0-if00-port0", err)
+        self.assertIn("-P /dev/serial/by-id/usb-FTDI_FT232R_USB_UART_A10K0-if00-port0", out)
+        shutil.rmtree(os.path.join(self.tmp, "root"))
+        rc, out, err = self.flash("--robot", "3", "--port", "auto", "--dry-run",
+                                  env={"ALLEY_PORTS_ROOT": self.fixture(2)})
+        self.assertEqual(rc, 2, out + err)
+        self.assertIn("--port auto: 2 serial ports, give one with --port", err)
+
+
+if __name__ == "__main__":
+    BUILD = os.path.abspath(sys.argv.pop(1))
+    unittest.main()
