@@ -34,7 +34,7 @@ foreach(case RosterErrors.test_every_roster_error_is_refused_before_anything_is_
   set_tests_properties(flash.fleet.${short} PROPERTIES LABELS "flash;integration" TIMEOUT 300)
 endforeach()
 
-foreach(case monitor_on_a_simulated_robot avr_gdb_batch_hits_a_breakpoint_and_reads_the_config vcd_trace_of_pins)
+foreach(case monitor_on_a_simulated_robot monitor_sends_piped_stdin_to_the_robot avr_gdb_batch_hits_a_breakpoint_and_reads_the_config vcd_trace_of_pins)
   add_test(NAME debug.e2e.${case}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/flash_e2e_test.py ${CMAKE_BINARY_DIR}
                    SimDebug.test_${case})

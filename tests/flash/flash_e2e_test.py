@@ -261,6 +261,24 @@ class SimDebug(unittest.TestCase):
         self.assertEqual(len([l for l in lines if "alley robot fw" in l]), 2, p.stdout)
         self.assertRegex(lines[-1], stamp + r"hb 2$")
 
+    def test_monitor_sends_piped_stdin_to_the_robot(self):
+        link = os.path.join(self.tmp, "robot1")
+        sim = subprocess.Popen([self.sim_bin, "--nodes", "1", "--duration", "5", "--realtime", "-q",
+                                "--pty", "1=" + link], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        try:
+            deadline = time.time() + 10
+            while not os.path.islink(link) and time.time() < deadline and sim.poll() is None:
+                time.sleep(0.02)
+            p = subprocess.run([sys.executable, os.path.join(ROOT, "tools", "monitor", "alley_monitor.py"),
+                                "--port", link, "--until", r"\? unknown command", "--duration", "20"],
+                               input="frobnicate\n", stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               timeout=30)
+        finally:
+            sim.terminate()
+            _, err = sim.communicate(timeout=10)
+        self.assertEqual(p.returncode, 0, p.stdout + p.stderr + err)   # the piped line reached the console
+        self.assertRegex(p.stdout.splitlines()[-1], r"^\d\d:\d\d:\d\d\.\d{3} \+ *\d+\.\d{3}  \? unknown command$")
+
     def test_avr_gdb_batch_hits_a_breakpoint_and_reads_the_config(self):
         port = free_port()
         sim = subprocess.Popen([self.sim_bin, "--nodes", "3", "--duration", "2", "--gdb", "2:%d" % port],

@@ -8,7 +8,9 @@ each line with the wall-clock time and the seconds since the monitor started:
 
   10:31:02.514 +  0.007  alley robot fw 0.1.0 id=3 group=E ...
 
-Lines typed on stdin are sent to the robot (its console: info, reboot, hang).
+Lines on stdin - typed, or piped from a script (`printf 'info\n' | ./alley monitor ...`) -
+are sent to the robot (its console: info, radio, probe, reboot, hang); at the end of a piped
+input the monitor goes on printing.
 Stdlib only (termios), no pyserial.
 """
 import argparse
@@ -47,6 +49,14 @@ def open_port(path, baud):
     return fd
 
 
+def stdin_readable():
+    """A TTY or a pipe/file with input to come; not a closed or absent stdin."""
+    try:
+        return sys.stdin is not None and not sys.stdin.closed and os.fstat(sys.stdin.fileno()) is not None
+    except (OSError, ValueError):
+        return False
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="alley monitor", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -67,7 +77,7 @@ def main(argv=None):
     start = time.monotonic()
     partial = b""
     line_start = None
-    watch_stdin = sys.stdin.isatty()
+    watch_stdin = stdin_readable()
 
     def emit(raw, t_wall, t_rel):
         text = raw.decode("ascii", errors="replace").rstrip("\r")
@@ -88,7 +98,7 @@ def main(argv=None):
             fds = [fd] + ([sys.stdin.fileno()] if watch_stdin else [])
             ready, _, _ = select.select(fds, [], [], timeout)
             if watch_stdin and sys.stdin.fileno() in ready:
-                typed = sys.stdin.readline()
+                typed = os.read(sys.stdin.fileno(), 4096).decode(errors="replace")
                 if not typed:
                     watch_stdin = False
                 else:
