@@ -40,3 +40,6 @@ foreach(case monitor_on_a_simulated_robot monitor_sends_piped_stdin_to_the_robot
                    SimDebug.test_${case})
   set_tests_properties(debug.e2e.${case} PROPERTIES LABELS "debug;integration" TIMEOUT 120)
 endforeach()
+
+add_test(NAME flash.eeprom_tool COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/eeprom_tool_test.py ${CMAKE_BINARY_DIR})
+set_tests_properties(flash.eeprom_tool PROPERTIES LABELS flash TIMEOUT 120)
