@@ -239,45 +239,37 @@ class SimDebug(unittest.TestCase):
         self.sim_bin = os.path.join(BUILD, "host-sim", "alley-sim")
         self.elf = os.path.join(BUILD, "firmware-avr", "alley-robot.elf")
 
-    def test_monitor_on_a_simulated_robot(self):
-        link = os.path.join(self.tmp, "robot2")
-        sim = subprocess.Popen([self.sim_bin, "--nodes", "2", "--duration", "4", "--realtime", "-q",
-                                "--pty", "2=" + link], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    def monitor_on_sim(self, nodes, node, seconds, monitor_args, stdin=None):
+        """alley-sim with node `node`'s UART on a pty, and the monitor on that pty."""
+        link = os.path.join(self.tmp, "robot%d" % node)
+        sim = subprocess.Popen([self.sim_bin, "--nodes", str(nodes), "--duration", str(seconds), "--realtime", "-q",
+                                "--pty", "%d=%s" % (node, link)], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                               text=True)
         try:
             deadline = time.time() + 10
             while not os.path.islink(link) and time.time() < deadline and sim.poll() is None:
                 time.sleep(0.02)
             p = subprocess.run([sys.executable, os.path.join(ROOT, "tools", "monitor", "alley_monitor.py"),
-                                "--port", link, "--send", "info", "--until", r"^hb 2$", "--duration", "20"],
+                                "--port", link, "--duration", "20"] + monitor_args, input=stdin,
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=30)
         finally:
             sim.terminate()
             _, err = sim.communicate(timeout=10)
         self.assertEqual(p.returncode, 0, p.stdout + p.stderr + err)
-        lines = p.stdout.splitlines()
+        return p.stdout.splitlines()
+
+    def test_monitor_on_a_simulated_robot(self):
+        lines = self.monitor_on_sim(2, 2, 4, ["--send", "info", "--until", r"^hb 2$"])
         stamp = r"^\d\d:\d\d:\d\d\.\d{3} \+ *\d+\.\d{3}  "
         self.assertRegex(lines[0], stamp + r"alley robot fw \S+ id=2 group=W .*cfg=ok$")
         # `info` typed on the pty reaches the robot's console: the banner again
-        self.assertEqual(len([l for l in lines if "alley robot fw" in l]), 2, p.stdout)
+        self.assertEqual(len([l for l in lines if "alley robot fw" in l]), 2, lines)
         self.assertRegex(lines[-1], stamp + r"hb 2$")
 
     def test_monitor_sends_piped_stdin_to_the_robot(self):
-        link = os.path.join(self.tmp, "robot1")
-        sim = subprocess.Popen([self.sim_bin, "--nodes", "1", "--duration", "5", "--realtime", "-q",
-                                "--pty", "1=" + link], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-        try:
-            deadline = time.time() + 10
-            while not os.path.islink(link) and time.time() < deadline and sim.poll() is None:
-                time.sleep(0.02)
-            p = subprocess.run([sys.executable, os.path.join(ROOT, "tools", "monitor", "alley_monitor.py"),
-                                "--port", link, "--until", r"\? unknown command", "--duration", "20"],
-                               input="frobnicate\n", stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                               timeout=30)
-        finally:
-            sim.terminate()
-            _, err = sim.communicate(timeout=10)
-        self.assertEqual(p.returncode, 0, p.stdout + p.stderr + err)   # the piped line reached the console
-        self.assertRegex(p.stdout.splitlines()[-1], r"^\d\d:\d\d:\d\d\.\d{3} \+ *\d+\.\d{3}  \? unknown command$")
+        # The piped line reaches the console, which answers it (the monitor read stdin only from a TTY).
+        lines = self.monitor_on_sim(1, 1, 5, ["--until", r"\? unknown command"], stdin="frobnicate\n")
+        self.assertRegex(lines[-1], r"^\d\d:\d\d:\d\d\.\d{3} \+ *\d+\.\d{3}  \? unknown command$")
 
     def test_avr_gdb_batch_hits_a_breakpoint_and_reads_the_config(self):
         port = free_port()

@@ -182,6 +182,50 @@ class FleetBatch(FleetBase):
         self.assertIn("experiment.run_seed is", out)   # flashed for run 0, checked against run 1
 
 
+def without_wall_clock(summary_path):
+    with open(summary_path) as f:
+        j = json.load(f)
+    for k in ("wall_s", "speed"):
+        j.pop(k, None)
+    return j
+
+
+class EmitAndBoot(FleetBase):
+    """The images `alley flash` writes, booted in alley-sim: the same run as `./alley sim`."""
+
+    def sim(self, scenario, out, *extra):
+        cmd = [os.path.join(BUILD, "host-sim", "alley-sim"), "--scenario", scenario, "-q", "--out", out] + list(extra)
+        p = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+        self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
+
+    def check_scenario(self, name):
+        scenario = os.path.join(ROOT, "scenarios", name + ".toml")
+        emitted = os.path.join(self.tmp, "emit-" + name)
+        rc, out, err = self.flash("--scenario", scenario, "--emit", emitted)
+        self.assertEqual(rc, 0, out + err)
+        self.assertEqual(self.avrdude_calls(), [])
+        with open(os.path.join(emitted, "alley-sim.args")) as f:
+            args = f.read().split()
+        self.assertEqual(len(args), 2 * len(json.load(open(os.path.join(emitted, "fleet.json")))["nodes"]))
+        self.sim(scenario, os.path.join(self.tmp, "sim-" + name))
+        self.sim(scenario, os.path.join(self.tmp, "flashed-" + name), *args)
+        for f in ("trace.csv", "uart.log"):
+            with open(os.path.join(self.tmp, "sim-" + name, f)) as a, \
+                    open(os.path.join(self.tmp, "flashed-" + name, f)) as b:
+                self.assertEqual(a.read(), b.read(), "%s: %s differs" % (name, f))
+        self.assertEqual(without_wall_clock(os.path.join(self.tmp, "sim-" + name, "summary.json")),
+                         without_wall_clock(os.path.join(self.tmp, "flashed-" + name, "summary.json")))
+
+    def test_testbed_emitted_images_play_the_simulated_run(self):
+        self.check_scenario("testbed-3")
+
+    def test_1v1_emitted_images_play_the_simulated_run(self):
+        self.check_scenario("1v1")
+
+    def test_3v3_emitted_images_play_the_simulated_run(self):
+        self.check_scenario("3v3")
+
+
 class Ports(FleetBase):
     def fixture(self, n_usb):
         root = os.path.join(self.tmp, "root")
