@@ -1,7 +1,6 @@
 #include "avr/avr_node.hpp"
 
 #include <fmt/format.h>
-#include <sys/stat.h>
 
 #include <algorithm>
 #include <cstring>
@@ -27,11 +26,6 @@ namespace {
 constexpr uint16_t kSpcr = 0x2D, kSpsr = 0x2E, kSpdr = 0x2F;
 constexpr uint16_t kMcucsr = 0x54;
 constexpr uint16_t kTimsk = 0x57, kEtimsk = 0x7D, kTccr1b = 0x4E;
-
-void quiet_logger(avr_t*, const int level, const char* format, va_list ap) {
-    if (level > LOG_ERROR) return;  // simavr's chatter would break byte-identical logs
-    std::vfprintf(stderr, format, ap);
-}
 
 // The quantum's end. It stays armed (one cycle on) until run_until cancels it:
 // when it fires in the same avr_run() as a SLEEP, a one-shot timer would be
@@ -72,34 +66,6 @@ inline avr_cycle_count_t run_one_step(avr_t* avr) {
     return 0;
 }
 }  // namespace
-
-std::shared_ptr<const Firmware> Firmware::load(const std::string& path) {
-    struct stat st;
-    if (stat(path.c_str(), &st) != 0)
-        throw SimError(fmt::format("firmware ELF '{}' not found (build it with ./alley build)", path));
-    auto elf = std::shared_ptr<elf_firmware_t>(new elf_firmware_t{}, [](elf_firmware_t* f) {
-        std::free(f->flash);
-        std::free(f->eeprom);
-        delete f;
-    });
-    avr_global_logger_set(quiet_logger);
-    if (elf_read_firmware(path.c_str(), elf.get()) != 0)
-        throw SimError(fmt::format("'{}' is not a readable AVR ELF file", path));
-    auto fw = std::make_shared<Firmware>();
-    fw->path = path;
-    fw->mmcu = elf->mmcu;
-    fw->frequency = elf->frequency;
-    fw->vcc = elf->vcc;
-    fw->avcc = elf->avcc;
-    fw->aref = elf->aref;
-    if (fw->mmcu.empty() || fw->frequency == 0)
-        throw SimError(fmt::format("'{}' has no .mmcu section (mcu and frequency): link it with "
-                                   "-Wl,--section-start=.mmcu=0x910000 and AVR_MCU()", path));
-    if (fw->mmcu != "atmega128")
-        throw SimError(fmt::format("'{}' is built for {}, the robot is an atmega128", path, fw->mmcu));
-    fw->elf = elf;
-    return fw;
-}
 
 AvrNode::AvrNode(int index, std::shared_ptr<const Firmware> fw, uint64_t boot_cycle, uint8_t reset_flags)
     : index_(index), fw_(std::move(fw)), boot_cycle_(boot_cycle) {

@@ -1,5 +1,5 @@
 #pragma once
-// One simulated ATmega128 running a firmware ELF under simavr, with the
+// One simulated ATmega128 running a firmware image (avr/firmware.hpp) under simavr, with the
 // workarounds for simavr 1.6 that our firmware can hit (docs/simavr-workarounds.md).
 #include <cstdint>
 #include <deque>
@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "avr/firmware.hpp"
 #include "timeline/node.hpp"
 #include "timeline/sim_error.hpp"
 
@@ -16,16 +17,6 @@ struct avr_t;
 struct avr_irq_t;
 
 namespace sim {
-
-// The loaded image, shared by every node that runs it (read once from disk).
-struct Firmware {
-    std::string path;
-    std::string mmcu;
-    uint32_t frequency = 0;
-    uint32_t vcc = 0, avcc = 0, aref = 0;
-    std::shared_ptr<void> elf;  // elf_firmware_t, opaque here
-    static std::shared_ptr<const Firmware> load(const std::string& path);
-};
 
 class AvrNode : public Node {
 public:
