@@ -86,6 +86,8 @@ int run_scenario(const SimOptions& o, const sim::Scenario& scenario, std::option
     ao.level = level;
     ao.duration_s = o.duration;
     ao.blank_eeprom = o.blank;
+    ao.overrides = o.overrides;
+    ao.dump_eeprom_dir = o.dump_eeprom_dir;
     if (o.native) ao.runner = "native";   // every node, robots and the assistance node
     ao.print_lines = !o.quiet;
     ao.progress = !o.quiet || isatty(2);
@@ -237,6 +239,7 @@ int nodes_summary(const SimOptions& o, sim::Simulation& simulation, const std::v
 
 int run_nodes(const SimOptions& o, const std::vector<sim::NodeSetup>& setups) {
     sim::Simulation simulation(setups, o.quantum_us);
+    if (!o.dump_eeprom_dir.empty()) sim::dump_eeproms(simulation, o.dump_eeprom_dir);
     std::unique_ptr<sim::RadioWorld> radio_world = make_radio(o, simulation, setups);
     sim::UartLogs logs = uart_logs(o.out_dir, setups);
     simulation.on_line = [&](const sim::LogLine& l) {
@@ -284,6 +287,12 @@ int main(int argc, char** argv) {
     } catch (const CLI::Error& e) {
         return cli.exit(e);
     }
+    try {
+        cli::parse_node_overrides(o);
+    } catch (const CLI::ValidationError& e) {   // a usage error: exit 2
+        std::fprintf(stderr, "alley-sim: %s\nRun with --help for more information.\n", e.what());
+        return 2;
+    }
     const core::InfoLevel level = level_of(o.level_name);
     if (!o.scenario_path.empty()) {
         sim::Scenario scenario;
@@ -299,7 +308,9 @@ int main(int argc, char** argv) {
         return run_scenario(o, scenario, cli.count("--level") ? std::optional<core::InfoLevel>(level) : std::nullopt);
     }
     try {
-        return run_nodes(o, plain_setups(o, level, uart_inputs));
+        std::vector<sim::NodeSetup> setups = plain_setups(o, level, uart_inputs);
+        sim::apply_overrides(setups, o.overrides);
+        return run_nodes(o, setups);
     } catch (const sim::SimError& e) {
         std::fprintf(stderr, "alley-sim: %s\n", e.what());
         return 2;

@@ -1,5 +1,9 @@
 #include "cli/alley_sim_options.hpp"
 
+#include <cctype>
+#include <cstdlib>
+#include <map>
+
 namespace cli {
 
 namespace {
@@ -11,13 +15,20 @@ void add_run_options(CLI::App& cli, SimOptions& o) {
     cli.add_option("-d,--duration", o.duration, "simulated seconds to run")->check(CLI::PositiveNumber);
     cli.add_option("-s,--seed", o.seed, "run seed (power-on jitter; later the radio medium and sensors)");
     cli.add_option("-o,--out", o.out_dir, "output directory: uart.log, node-ID.log, summary.json");
-    cli.add_option("--firmware", o.robot_elf, "robot firmware ELF");
-    cli.add_option("--beacon-firmware", o.beacon_elf, "assistance node firmware ELF");
+    cli.add_option("--firmware", o.robot_elf, "robot firmware image (ELF or Intel HEX)");
+    cli.add_option("--beacon-firmware", o.beacon_elf, "assistance node firmware image (ELF or Intel HEX)");
     cli.add_flag("--beacon", o.with_beacon, "add the assistance (beacon) node, id 254");
     cli.add_option("--quantum-us", o.quantum_us, "lock-step quantum in simulated microseconds")
         ->check(CLI::Range(1u, 100000u));
     cli.add_option("--boot-jitter-ms", o.boot_jitter_ms, "nodes power on at a random time in [0, this)")
         ->check(CLI::NonNegativeNumber);
+    cli.add_option("--image", o.image_args,
+                   "node ID boots FILE (an AVR ELF or Intel HEX flash image) instead of its role's image: ID=FILE");
+    cli.add_option("--eeprom", o.eeprom_args,
+                   "node ID's whole EEPROM is FILE (Intel HEX, raw binary from address 0, or an ELF's .eeprom; "
+                   "bytes not in it erased), instead of the blocks the run writes: ID=FILE");
+    cli.add_option("--dump-eeprom", o.dump_eeprom_dir,
+                   "write each node's EEPROM as it boots to DIR/node-ID.eeprom.hex (Intel HEX), then run");
     cli.add_option("--corrupt-eeprom", o.corrupt, "flip a byte of this node's configuration block");
     cli.add_option("--blank-eeprom", o.blank, "leave this node's EEPROM erased");
     cli.add_option("--uart", o.uart_args, "type into a node's console: ID@SECONDS:TEXT");
@@ -61,7 +72,26 @@ void add_attach_and_radio_options(CLI::App& cli, SimOptions& o) {
     cli.add_option("--ref-loss-db", o.medium_params.ref_loss_db, "radio: path loss at 1 m in dB");
 }
 
+// "ID=FILE" into map[ID] = FILE.
+void parse_id_file(const std::vector<std::string>& args, const std::string& option, std::map<uint16_t, std::string>& map) {
+    for (const std::string& a : args) {
+        const auto eq = a.find('=');
+        const std::string id = a.substr(0, eq == std::string::npos ? 0 : eq);
+        char* end = nullptr;
+        const unsigned long n = id.empty() ? 0 : std::strtoul(id.c_str(), &end, 10);
+        if (eq == std::string::npos || eq + 1 == a.size() || id.empty() || *end || n > 0xFFFF || !std::isdigit(id[0]))
+            throw CLI::ValidationError(option, "expected ID=FILE (e.g. " + option + " 2=robot.hex), got '" + a + "'");
+        if (!map.emplace(uint16_t(n), a.substr(eq + 1)).second)
+            throw CLI::ValidationError(option, "node " + id + " is given twice");
+    }
+}
+
 }  // namespace
+
+void parse_node_overrides(SimOptions& o) {
+    parse_id_file(o.image_args, "--image", o.overrides.image);
+    parse_id_file(o.eeprom_args, "--eeprom", o.overrides.eeprom);
+}
 
 void add_sim_options(CLI::App& cli, SimOptions& o, const std::string& firmware_dir) {
     o.robot_elf = firmware_dir + "/alley-robot.elf";

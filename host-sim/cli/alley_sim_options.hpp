@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/node_config.hpp"
+#include "fleet/simulation.hpp"
 #include "radio/medium.hpp"
 
 namespace cli {
@@ -27,6 +28,10 @@ struct SimOptions {
     std::string level_name = "NOCOMM";
     unsigned channel = core::kDefaultChannel;
     bool native = false;
+    // Single nodes: another image, a whole EEPROM (ID=FILE each), and the EEPROM every node boots with.
+    std::vector<std::string> image_args, eeprom_args;
+    sim::NodeOverrides overrides;   // image_args and eeprom_args by node id (parse_node_overrides)
+    std::string dump_eeprom_dir;
     // A scenario.
     std::string scenario_path;
     std::vector<std::string> scenario_sets;
@@ -48,5 +53,9 @@ struct SimOptions {
 
 // Declares every option on `cli`, bound to `o`; `firmware_dir` holds the default images.
 void add_sim_options(CLI::App& cli, SimOptions& o, const std::string& firmware_dir);
+
+// Fills o.overrides from --image and --eeprom; throws CLI::ValidationError for a value that
+// is not ID=FILE or an id given twice.
+void parse_node_overrides(SimOptions& o);
 
 }  // namespace cli

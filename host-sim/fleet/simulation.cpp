@@ -2,10 +2,14 @@
 
 #include <fmt/format.h>
 
+#include <filesystem>
+#include <fstream>
 #include <map>
 
 #include "core/node_config.hpp"
 #include "native/native_node.hpp"
+
+namespace fs = std::filesystem;
 
 namespace sim {
 
@@ -36,8 +40,12 @@ std::vector<std::unique_ptr<Node>> make_nodes(const std::vector<NodeSetup>& setu
     for (size_t i = 0; i < setups.size(); ++i) {
         const NodeSetup& s = setups[i];
         std::unique_ptr<Node> node = make_node(s, int(i), images);
-        if (!s.eeprom_block.empty()) node->write_eeprom(core::kConfigAddress, s.eeprom_block);
-        for (const auto& [addr, bytes] : s.eeprom_extra) node->write_eeprom(addr, bytes);
+        if (!s.eeprom_image.empty()) {
+            node->write_eeprom(0, s.eeprom_image);
+        } else {
+            if (!s.eeprom_block.empty()) node->write_eeprom(core::kConfigAddress, s.eeprom_block);
+            for (const auto& [addr, bytes] : s.eeprom_extra) node->write_eeprom(addr, bytes);
+        }
         for (const auto& [t, bytes] : s.uart_input) node->inject_uart(uint64_t(t * Timeline::kTimelineHz), bytes);
         nodes.push_back(std::move(node));
     }
@@ -59,6 +67,55 @@ std::vector<uint8_t> config_block(const core::NodeConfig& cfg) {
     uint8_t block[core::kConfigSize];
     core::encode_config(cfg, block);
     return std::vector<uint8_t>(block, block + core::kConfigSize);
+}
+
+namespace {
+
+// "1, 2, 3, 254": the ids a message about a missing one lists.
+std::string id_list(const std::vector<NodeSetup>& setups) {
+    std::string ids;
+    for (const NodeSetup& s : setups) ids += (ids.empty() ? "" : ", ") + std::to_string(s.node_id);
+    return ids;
+}
+
+NodeSetup& setup_of(std::vector<NodeSetup>& setups, uint16_t id, const char* option, const std::string& file) {
+    for (NodeSetup& s : setups)
+        if (s.node_id == id) return s;
+    throw SimError(fmt::format("{} {}={}: no node has id {}; this run's nodes are {}", option, id, file, id,
+                               id_list(setups)));
+}
+
+}  // namespace
+
+void apply_overrides(std::vector<NodeSetup>& setups, const NodeOverrides& o) {
+    for (const auto& [id, file] : o.image) {
+        NodeSetup& s = setup_of(setups, id, "--image", file);
+        if (s.runner == "native")
+            throw SimError(fmt::format("--image {}={}: node {} is a native node (the firmware built for the host); "
+                                       "an image needs a simavr node (runner = \"simavr\")", id, file, id));
+        s.elf = file;
+        s.firmware = nullptr;
+    }
+    std::map<std::string, std::vector<uint8_t>> read;
+    for (const auto& [id, file] : o.eeprom) {
+        NodeSetup& s = setup_of(setups, id, "--eeprom", file);
+        auto it = read.find(file);
+        if (it == read.end()) it = read.emplace(file, load_eeprom_image(file)).first;
+        s.eeprom_image = it->second;
+        s.eeprom_block.clear();
+        s.eeprom_extra.clear();
+    }
+}
+
+void dump_eeproms(Timeline& t, const std::string& dir) {
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    for (size_t i = 0; i < t.size(); ++i) {
+        const fs::path path = fs::path(dir) / fmt::format("node-{}.eeprom.hex", t.id(i));
+        std::ofstream f(path);
+        f << eeprom_intel_hex(t.base(i).read_eeprom(0, uint16_t(kEepromBytes)));
+        if (!f.flush()) throw SimError(fmt::format("cannot write {}", path.string()));
+    }
 }
 
 AvrNode& Simulation::node(size_t i) {

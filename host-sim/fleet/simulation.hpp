@@ -4,6 +4,7 @@
 // simavr ATmega128 (avr/) or the same firmware on the host HAL (native/), then run on one
 // timeline (timeline/timeline.hpp). Mixed fleets share the timeline.
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <utility>
@@ -23,6 +24,7 @@ struct NodeSetup {
     uint16_t node_id = 0;
     std::vector<uint8_t> eeprom_block;  // written at core::kConfigAddress (empty: leave as the ELF has it)
     std::vector<std::pair<uint16_t, std::vector<uint8_t>>> eeprom_extra;  // more blocks (address, bytes), e.g. the experiment block
+    std::vector<uint8_t> eeprom_image;  // the whole EEPROM from address 0: replaces the blocks above and the image's .eeprom
     uint64_t boot_delay_cycles = 0;
     uint8_t reset_flags = 0x01;  // MCUCSR at the first boot: PORF (power-on); 0x04 BORF for a brown-out
     std::vector<std::pair<double, std::string>> uart_input;  // (simulated seconds, bytes)
@@ -30,6 +32,22 @@ struct NodeSetup {
 
 // The node configuration block as NodeSetup::eeprom_block holds it.
 std::vector<uint8_t> config_block(const core::NodeConfig& cfg);
+
+// What alley-sim's --image ID=FILE and --eeprom ID=FILE give single nodes, by node id: the
+// image the node boots instead of its role's (ELF or Intel HEX), the file its whole EEPROM
+// comes from (Intel HEX, raw binary or an ELF's .eeprom: avr/firmware.hpp).
+struct NodeOverrides {
+    std::map<uint16_t, std::string> image, eeprom;
+};
+
+// Applies them to the setups (EEPROM files read here). Throws SimError for an id no setup
+// has (naming the ids there are), an image for a native node, or an EEPROM file that is
+// not one.
+void apply_overrides(std::vector<NodeSetup>& setups, const NodeOverrides& o);
+
+// Writes dir/node-ID.eeprom.hex for every node of `t`: its EEPROM as it is now (at boot,
+// before the run), as Intel HEX of the bytes other than 0xFF (what --eeprom reads back).
+void dump_eeproms(Timeline& t, const std::string& dir);
 
 class Simulation : public Timeline {
 public:

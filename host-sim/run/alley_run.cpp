@@ -173,7 +173,9 @@ std::vector<AlleyRunResult> run_alleys(const std::vector<Scenario>& scenarios, c
         add_setups(alleys[k], o, setups);
     }
     const Owners owners = owners_of(alleys, setups);
+    apply_overrides(setups, o.overrides);
     Simulation simulation(setups, std::min<uint32_t>(o.quantum_us, RadioWorld::kMaxQuantumUs));
+    if (!o.dump_eeprom_dir.empty()) dump_eeproms(simulation, o.dump_eeprom_dir);
     RadioSetup rs = radio_setup(scenarios, alleys);
     make_output_dirs(o, alleys, rs);
     RadioWorld radio(simulation, rs);

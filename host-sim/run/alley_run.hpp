@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/node_config.hpp"
+#include "fleet/simulation.hpp"
 #include "report/summary.hpp"
 #include "scenario/scenario.hpp"
 
@@ -30,6 +31,8 @@ struct AlleyRunOptions {
     bool progress = true;                     // progress on stderr
     std::vector<uint16_t> blank_eeprom;       // these robots get erased EEPROM (unconfigured)
     std::string runner;                       // "simavr" or "native" for every node; empty: as the scenario says
+    NodeOverrides overrides;                  // by node id: another image, a whole EEPROM (replaces both blocks)
+    std::string dump_eeprom_dir;              // non-empty: each node's EEPROM at boot as DIR/node-ID.eeprom.hex
 };
 
 // Throws SimError / ScenarioError on a bad set-up.

@@ -87,3 +87,10 @@ add_test(NAME sweep.local-and-parallel
                  ${CMAKE_SOURCE_DIR}/tools/sweep/alley_sweep.py ${CMAKE_SOURCE_DIR}/scenarios/1v1.toml
                  ${CMAKE_CURRENT_BINARY_DIR}/sweep-test)
 set_tests_properties(sweep.local-and-parallel PROPERTIES LABELS integration TIMEOUT 300)
+
+# Per-node images and EEPROM: the test-bed from the Intel HEX images as from the ELFs, byte for
+# byte; --eeprom as HEX, raw and ELF; --dump-eeprom booted back; bad images and ids exit 2.
+add_test(NAME alley-sim.images COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/alley_sim_images_test.sh
+         $<TARGET_FILE:alley-sim> $<TARGET_FILE:alley-eeprom> ${ALLEY_FIRMWARE_DIR} ${CMAKE_SOURCE_DIR}
+         ${CMAKE_CURRENT_BINARY_DIR}/images-test)
+set_tests_properties(alley-sim.images PROPERTIES LABELS integration TIMEOUT 300)
