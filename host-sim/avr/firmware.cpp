@@ -24,6 +24,7 @@ namespace sim {
 namespace {
 
 constexpr uint32_t kElfEepromBase = 0x810000;   // where avr-gcc places .eeprom in an ELF
+constexpr uint64_t kMaxFileBytes = 64ull << 20;  // an ELF with debug information is well under 1 MiB
 
 void quiet_logger(avr_t*, const int level, const char* format, va_list ap) {
     if (level > LOG_ERROR) return;  // simavr's chatter would break byte-identical logs
@@ -52,6 +53,9 @@ std::vector<uint8_t> read_bytes(const std::string& path, const char* what) {
         throw SimError(fmt::format("{} '{}' not found{}", what, path, hint));
     }
     if (!S_ISREG(st.st_mode)) throw SimError(fmt::format("{}: not a regular file", path));
+    if (uint64_t(st.st_size) > kMaxFileBytes)
+        throw SimError(fmt::format("{}: {} bytes, too large for an ATmega128 image (at most {} MiB read)", path,
+                                   uint64_t(st.st_size), kMaxFileBytes >> 20));
     std::ifstream f(path, std::ios::binary);
     std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
     if (!f.good() && !f.eof()) throw SimError(fmt::format("{}: cannot read it", path));

@@ -214,6 +214,14 @@ TEST(FirmwareImage, OversizedAndBrokenHexAreRefused) {
               std::string::npos);
     EXPECT_NE(load_error({'h', 'e', 'l', 'l', 'o'}).find("neither an ELF file"), std::string::npos);
     EXPECT_NE(load_error({}).find("empty"), std::string::npos);
+    const std::string huge = write("huge.elf", robot_elf());
+    fs::resize_file(huge, 65ull << 20);   // sparse: never read
+    try {
+        sim::Firmware::load(huge);
+        ADD_FAILURE() << "a 65 MiB file was read";
+    } catch (const sim::SimError& e) {
+        EXPECT_NE(std::string(e.what()).find("too large for an ATmega128 image"), std::string::npos) << e.what();
+    }
     EXPECT_THROW(sim::Firmware::from_bytes("big", std::vector<uint8_t>(128 * 1024 + 1, 0), {}), sim::SimError);
 }
 
