@@ -1,7 +1,7 @@
 # tests/integration: the real AVR images under simavr, alley-sim end to end, the compares with the model; may include hal, firmware, host-sim and tools.
 # Integration tests: the real AVR firmware images under simavr (host-sim libraries).
 add_executable(alley-integration-tests boot_test.cpp native_test.cpp native_alley_test.cpp radio_test.cpp
-               game_avr_decisions_test.cpp)
+               game_avr_decisions_test.cpp firmware_image_test.cpp)
 target_link_libraries(alley-integration-tests PRIVATE alley_run alley_debug alley_model_avr GTest::gtest_main)
 target_compile_definitions(alley-integration-tests PRIVATE ALLEY_FIRMWARE_DIR="${ALLEY_FIRMWARE_DIR}")
 add_dependencies(alley-integration-tests firmware-avr)
@@ -87,3 +87,10 @@ add_test(NAME sweep.local-and-parallel
                  ${CMAKE_SOURCE_DIR}/tools/sweep/alley_sweep.py ${CMAKE_SOURCE_DIR}/scenarios/1v1.toml
                  ${CMAKE_CURRENT_BINARY_DIR}/sweep-test)
 set_tests_properties(sweep.local-and-parallel PROPERTIES LABELS integration TIMEOUT 300)
+
+# Per-node images and EEPROM: the test-bed from the Intel HEX images as from the ELFs, byte for
+# byte; --eeprom as HEX, raw and ELF; --dump-eeprom booted back; bad images and ids exit 2.
+add_test(NAME alley-sim.images COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/alley_sim_images_test.sh
+         $<TARGET_FILE:alley-sim> $<TARGET_FILE:alley-eeprom> ${ALLEY_FIRMWARE_DIR} ${CMAKE_SOURCE_DIR}
+         ${CMAKE_CURRENT_BINARY_DIR}/images-test)
+set_tests_properties(alley-sim.images PROPERTIES LABELS integration TIMEOUT 300)
