@@ -182,6 +182,11 @@ class FleetBatch(FleetBase):
         self.assertIn("experiment.run_seed is", out)   # flashed for run 0, checked against run 1
 
 
+def fleet_nodes(emitted):
+    with open(os.path.join(emitted, "fleet.json")) as f:
+        return json.load(f)["nodes"]
+
+
 def without_wall_clock(summary_path):
     with open(summary_path) as f:
         j = json.load(f)
@@ -206,7 +211,7 @@ class EmitAndBoot(FleetBase):
         self.assertEqual(self.avrdude_calls(), [])
         with open(os.path.join(emitted, "alley-sim.args")) as f:
             args = f.read().split()
-        self.assertEqual(len(args), 2 * len(json.load(open(os.path.join(emitted, "fleet.json")))["nodes"]))
+        self.assertEqual(len(args), 2 * len(fleet_nodes(emitted)))
         self.sim(scenario, os.path.join(self.tmp, "sim-" + name))
         self.sim(scenario, os.path.join(self.tmp, "flashed-" + name), *args)
         for f in ("trace.csv", "uart.log"):
