@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 namespace sim::stk500 {
 
 namespace {
@@ -66,7 +68,10 @@ size_t Protocol::command_length() const {
 std::vector<uint8_t> Protocol::feed(const uint8_t* data, size_t n) {
     std::vector<uint8_t> out;
     in_.insert(in_.end(), data, data + n);
-    while (size_t len = command_length()) {
+    for (;;) {
+        if (mib510 && !mib510_switch(out)) break;
+        const size_t len = command_length();
+        if (len == 0) break;
         if (in_[len - 1] != kCrcEop) {
             // Framing lost: say so and drop everything; avrdude re-syncs.
             note(fmt::format("0x{:02x}: no CRC_EOP, NOSYNC", in_[0]));
@@ -78,6 +83,39 @@ std::vector<uint8_t> Protocol::feed(const uint8_t* data, size_t n) {
         in_.erase(in_.begin(), in_.begin() + long(len));
     }
     return out;
+}
+
+bool Protocol::mib510_switch(std::vector<uint8_t>& out) {
+    constexpr size_t kPrefix = sizeof kMib510Isp;
+    for (;;) {
+        if (!isp_) {  // the mote's UART line, up to the next switch
+            const auto at = std::find(in_.begin(), in_.end(), kMib510Isp[0]);
+            if (at != in_.begin()) note(fmt::format("MIB510 not in ISP mode: {} bytes to the mote's UART", at - in_.begin()));
+            in_.erase(in_.begin(), at);
+            if (in_.empty()) return false;
+        } else if (in_.empty() || in_[0] != kMib510Isp[0]) {
+            return true;
+        }
+        const size_t have = std::min(in_.size(), kPrefix);
+        if (!std::equal(in_.begin(), in_.begin() + long(have), kMib510Isp)) {
+            if (isp_) return true;  // not a switch: an STK500 command (or noise, NOSYNC)
+            in_.erase(in_.begin());
+            continue;
+        }
+        if (in_.size() < kPrefix + 1) return false;  // the rest is still on its way
+        const uint8_t c = in_[kPrefix];
+        in_.erase(in_.begin(), in_.begin() + long(kPrefix + 1));
+        out.push_back(resp::kInSync);
+        if (c > 1) {
+            note(fmt::format("MIB510 ISP switch {}: FAILED", c));
+            out.push_back(resp::kFailed);
+            continue;
+        }
+        isp_ = c == 1;
+        if (!isp_) progmode_ = false;
+        note(isp_ ? "MIB510 ISP on: the mote held in reset" : "MIB510 ISP off: the mote released");
+        out.push_back(resp::kOk);
+    }
 }
 
 void Protocol::execute(const uint8_t* c, size_t n, std::vector<uint8_t>& out) {
@@ -216,7 +254,7 @@ void Protocol::execute(const uint8_t* c, size_t n, std::vector<uint8_t>& out) {
             for (size_t i = 0; i < len; ++i)
                 out.push_back(mem == 'F' ? part_.read_flash(byte_addr + uint32_t(i))
                                          : part_.read_eeprom(eeprom_addr + uint32_t(i)));
-            out.push_back(resp::kOk);
+            out.push_back(mib510 ? resp::kInSync : resp::kOk);  // the MIB510 ends it so
             break;
         }
         default:

@@ -1,7 +1,7 @@
 # tests/flash: EEPROM images, the emulated STK500v1 programmer, ./alley flash with the real avrdude; may include hal, firmware, host-sim and tools.
 # Flashing: EEPROM images, the emulated STK500v1 programmer, `alley flash`
-# end to end with the real avrdude on loopback TCP.
-add_executable(alley-flash-tests eeprom_image_test.cpp stk500_protocol_test.cpp)
+# end to end with the real avrdude on loopback TCP and on a pseudo-terminal.
+add_executable(alley-flash-tests eeprom_image_test.cpp stk500_protocol_test.cpp stk500_pty_test.cpp)
 target_link_libraries(alley-flash-tests PRIVATE alley_eeprom_image alley_programmer GTest::gtest_main)
 gtest_discover_tests(alley-flash-tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS flash)
 

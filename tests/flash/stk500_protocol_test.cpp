@@ -1,6 +1,8 @@
 // The emulated STK500v1 programmer at the byte level (AVR061), and the part.
 #include <gtest/gtest.h>
 
+#include <iterator>
+
 #include "programmer/stk500_part.hpp"
 #include "programmer/stk500_protocol.hpp"
 
@@ -141,4 +143,67 @@ TEST(Stk500, ResynchronisesAfterArbitraryBytes) {
     }
     EXPECT_TRUE(synced);
     EXPECT_EQ(send(p, {0x41, 0x81, 0x20}), (Bytes{0x14, kSwMajor, 0x10}));
+}
+
+namespace {
+Bytes mib510_switch(uint8_t on) {
+    Bytes b(std::begin(kMib510Isp), std::end(kMib510Isp));
+    b.push_back(on);
+    return b;
+}
+}  // namespace
+
+TEST(Mib510, AnswersNothingOutsideIspMode) {
+    Atmega128Part part;
+    Protocol p(part);
+    p.mib510 = true;
+    EXPECT_TRUE(send(p, {0x30, 0x20}).empty());  // GET_SYNC goes to the mote's UART
+    EXPECT_EQ(send(p, mib510_switch(1)), (Bytes{0x14, 0x10}));
+    EXPECT_TRUE(p.in_mib510_isp());
+    EXPECT_EQ(send(p, {0x30, 0x20}), (Bytes{0x14, 0x10}));
+    EXPECT_EQ(send(p, {0x41, 0x81, 0x20}), (Bytes{0x14, kSwMajor, 0x10}));
+}
+
+TEST(Mib510, SwitchFoundAfterUartBytesAndSplitAcrossReads) {
+    Atmega128Part part;
+    Protocol p(part);
+    p.mib510 = true;
+    const Bytes sw = mib510_switch(1);
+    EXPECT_TRUE(send(p, {'h', 'b', 0xAA, 0x55, '\n', sw[0], sw[1], sw[2]}).empty());  // a stray 0xAA, then a start
+    EXPECT_TRUE(send(p, Bytes(sw.begin() + 3, sw.end() - 1)).empty());
+    EXPECT_FALSE(p.in_mib510_isp());
+    EXPECT_EQ(send(p, {sw.back(), 0x30, 0x20}), (Bytes{0x14, 0x10, 0x14, 0x10}));  // the switch, then GET_SYNC
+}
+
+TEST(Mib510, ReadPageEndsInInSyncWhereTheStk500SaysOk) {
+    Atmega128Part part;
+    part.flash[0] = 0x0C;
+    part.flash[1] = 0x94;
+    Protocol stk(part), mib(part);
+    mib.mib510 = true;
+    send(mib, mib510_switch(1));
+    const Bytes read_page{0x55, 0x00, 0x00, 0x20, 0x74, 0x00, 0x02, 'F', 0x20};
+    EXPECT_EQ(send(stk, read_page), (Bytes{0x14, 0x10, 0x14, 0x0C, 0x94, 0x10}));
+    EXPECT_EQ(send(mib, read_page), (Bytes{0x14, 0x10, 0x14, 0x0C, 0x94, 0x14}));
+}
+
+TEST(Mib510, IspOffEndsProgrammingAndAnswering) {
+    Atmega128Part part;
+    Protocol p(part);
+    p.mib510 = true;
+    send(p, mib510_switch(1));
+    EXPECT_EQ(send(p, {0x50, 0x20}), (Bytes{0x14, 0x10}));
+    EXPECT_TRUE(p.in_progmode());
+    EXPECT_EQ(send(p, mib510_switch(0)), (Bytes{0x14, 0x10}));
+    EXPECT_FALSE(p.in_progmode());
+    EXPECT_FALSE(p.in_mib510_isp());
+    EXPECT_TRUE(send(p, {0x30, 0x20}).empty());
+    EXPECT_EQ(send(p, mib510_switch(2)), (Bytes{0x14, 0x11}));  // neither on nor off
+}
+
+TEST(Mib510, AnStk500AnswersTheSwitchWithNoSync) {
+    Atmega128Part part;
+    Protocol p(part);
+    EXPECT_EQ(send(p, mib510_switch(1)), (Bytes{0x15}));  // as avrdude -c mib510 sees it: "cannot get into sync"
+    EXPECT_EQ(send(p, {0x30, 0x20}), (Bytes{0x14, 0x10}));
 }
