@@ -28,3 +28,11 @@ foreach(case monitor_on_a_simulated_robot avr_gdb_batch_hits_a_breakpoint_and_re
                    SimDebug.test_${case})
   set_tests_properties(debug.e2e.${case} PROPERTIES LABELS "debug;integration" TIMEOUT 120)
 endforeach()
+
+# The programmer on a pseudo-terminal (a USB serial adapter, the MIB510's port) with the real avrdude.
+foreach(case stk500v1_on_a_pty mib510_on_a_pty mib510_on_tcp the_wrong_programmer_type_is_not_answered_and_the_next_session_is
+             avrdude_killed_mid_way_then_the_next_session_is_served the_robot_runs_until_sigterm_and_hears_the_pty)
+  add_test(NAME flash.pty.${case}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/pty_test.py ${CMAKE_BINARY_DIR} PtyE2E.test_${case})
+  set_tests_properties(flash.pty.${case} PROPERTIES LABELS "flash;integration" TIMEOUT 120)
+endforeach()

@@ -37,11 +37,11 @@ class Programmer:
                 raise RuntimeError("alley-programmer did not start: " + open(self.log_path).read())
             time.sleep(0.02)
         with open(self.port_file) as f:
-            self.port = int(f.read())
+            self.port = f.read().strip()  # a TCP port number, or (--pty) the pty's path
 
     @property
     def address(self):
-        return "net:127.0.0.1:%d" % self.port
+        return "net:127.0.0.1:" + self.port if self.port.isdigit() else self.port
 
     def finish(self, timeout=60):
         try:
@@ -240,12 +240,11 @@ class FlashE2E(unittest.TestCase):
 
     def test_monitor_on_the_flashed_robot(self):
         link = os.path.join(self.tmp, "robot")
-        prog = Programmer(self.tmp, "--boot-seconds", "3", "--realtime", "--pty", link)
-        rc, out, err = flash("--robot", "8", "--group", "W", "--port", prog.address)
+        # flashed through the pty (a USB serial adapter), then the same port carries the robot's UART0
+        prog = Programmer(self.tmp, "--boot-seconds", "3", "--pty", "--pty-link", link)
+        self.assertTrue(prog.address.startswith("/dev/pts/"), prog.address)
+        rc, out, err = flash("--robot", "8", "--group", "W", "--port", link)
         self.assertEqual(rc, 0, out + err)
-        deadline = time.time() + 10
-        while not os.path.islink(link) and time.time() < deadline:
-            time.sleep(0.02)
         m = subprocess.run([sys.executable, os.path.join(ROOT, "tools", "monitor", "alley_monitor.py"), "--port",
                             link, "--until", "hb 1", "--duration", "20"], capture_output=True, text=True, timeout=30)
         prog.finish()
