@@ -1,7 +1,7 @@
 # tests/flash: EEPROM images, the emulated STK500v1 programmer, ./alley flash with the real avrdude; may include hal, firmware, host-sim and tools.
 # Flashing: EEPROM images, the emulated STK500v1 programmer, `alley flash`
-# end to end with the real avrdude on loopback TCP.
-add_executable(alley-flash-tests eeprom_image_test.cpp stk500_protocol_test.cpp)
+# end to end with the real avrdude on loopback TCP and on a pseudo-terminal.
+add_executable(alley-flash-tests eeprom_image_test.cpp stk500_protocol_test.cpp stk500_pty_test.cpp)
 target_link_libraries(alley-flash-tests PRIVATE alley_eeprom_image alley_programmer GTest::gtest_main)
 gtest_discover_tests(alley-flash-tests DISCOVERY_TIMEOUT 30 PROPERTIES LABELS flash)
 
@@ -46,3 +46,10 @@ endforeach()
 
 add_test(NAME flash.eeprom_tool COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/eeprom_tool_test.py ${CMAKE_BINARY_DIR})
 set_tests_properties(flash.eeprom_tool PROPERTIES LABELS flash TIMEOUT 120)
+# The programmer on a pseudo-terminal (a USB serial adapter, the MIB510's port) with the real avrdude.
+foreach(case stk500v1_on_a_pty mib510_on_a_pty mib510_on_tcp the_wrong_programmer_type_is_not_answered_and_the_next_session_is
+             avrdude_killed_mid_way_then_the_next_session_is_served the_robot_runs_until_sigterm_and_hears_the_pty)
+  add_test(NAME flash.pty.${case}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/pty_test.py ${CMAKE_BINARY_DIR} PtyE2E.test_${case})
+  set_tests_properties(flash.pty.${case} PROPERTIES LABELS "flash;integration" TIMEOUT 120)
+endforeach()
