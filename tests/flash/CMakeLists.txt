@@ -29,6 +29,9 @@ foreach(case RosterErrors.test_every_roster_error_is_refused_before_anything_is_
              EmitAndBoot.test_testbed_emitted_images_play_the_simulated_run
              EmitAndBoot.test_1v1_emitted_images_play_the_simulated_run
              EmitAndBoot.test_3v3_emitted_images_play_the_simulated_run
+             PtyFleet.test_stk500v1_fleet_read_back_plays_the_simulated_run
+             PtyFleet.test_mib510_fleet_read_back_plays_the_simulated_run
+             PtyFleet.test_monitor_after_flashing_shows_the_robot_booting
              Ports.test_ports_lists_usb_serial_adapters_like_pio_device_list
              Ports.test_port_auto_picks_the_only_port_and_refuses_several)
   string(REGEX REPLACE "^[A-Za-z]+\\.test_" "" short ${case})

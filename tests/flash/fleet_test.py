@@ -12,6 +12,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import time
 import unittest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -229,6 +230,87 @@ class EmitAndBoot(FleetBase):
 
     def test_3v3_emitted_images_play_the_simulated_run(self):
         self.check_scenario("3v3")
+
+
+class PtyProgrammer:
+    """alley-programmer on a pseudo-terminal (as a USB serial adapter or the MIB510 appears), linked as `name`."""
+
+    def __init__(self, tmp, name, *args):
+        self.link = os.path.join(tmp, name)
+        port_file = os.path.join(tmp, name + ".path")
+        self.log = open(os.path.join(tmp, name + ".log"), "w")
+        self.proc = subprocess.Popen([os.path.join(BUILD, "host-sim", "alley-programmer"), "--pty", "--pty-link",
+                                      self.link, "--port-file", port_file] + list(args),
+                                     stdout=self.log, stderr=subprocess.STDOUT)
+        deadline = time.time() + 10
+        while not (os.path.exists(port_file) and os.path.islink(self.link)):
+            if self.proc.poll() is not None or time.time() > deadline:
+                raise RuntimeError("alley-programmer --pty did not start: " + open(self.log.name).read())
+            time.sleep(0.02)
+
+    def stop(self):
+        if self.proc.poll() is None:
+            self.proc.terminate()
+            self.proc.wait(20)
+        self.log.close()
+        with open(self.log.name) as f:
+            return f.read()
+
+
+class PtyFleet(FleetBase):
+    """The fleet of the test-bed flashed with the real avrdude over ptys, read back with avrdude,
+    and the read-backs booted in alley-sim: the run of `./alley sim`, byte for byte."""
+
+    def fleet_over_pty(self, programmer):
+        extra = ["--mib510"] if programmer == "mib510" else []
+        progs = [PtyProgrammer(self.tmp, "tty%s%d" % (programmer, i), "--sessions", "0", "--no-boot", *extra)
+                 for i in range(4)]
+        for p in progs:
+            self.addCleanup(p.stop)
+        rc, out, err = self.flash("--scenario", SCENARIO, "--roster", self.roster([p.link for p in progs]),
+                                  "--programmer", programmer, "--fuses")
+        self.assertEqual(rc, 0, out + err)
+        self.assertIn("4 of 4 nodes flashed", out)
+        sim_args = []
+        part = ["-C", "+" + os.path.join(ROOT, "tools", "flash", "avrdude-mib510.conf"), "-p", "m128mib"] \
+            if programmer == "mib510" else ["-p", "m128"]
+        for node, p in zip((1, 2, 3, 254), progs):
+            f, e = os.path.join(self.tmp, "flash-%d.hex" % node), os.path.join(self.tmp, "eeprom-%d.hex" % node)
+            r = subprocess.run(["avrdude", "-q", "-q", "-c", programmer, "-P", p.link] + part +
+                               ["-U", "flash:r:%s:i" % f, "-U", "eeprom:r:%s:i" % e, "-U", "lfuse:r:-:h",
+                                "-U", "hfuse:r:-:h", "-U", "efuse:r:-:h"],
+                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=120)
+            self.assertEqual(r.returncode, 0, r.stdout)
+            self.assertEqual(r.stdout.split()[-3:], ["0x9f", "0xd9", "0xff"], r.stdout)   # the board's fuses
+            sim_args += ["--image", "%d=%s" % (node, f), "--eeprom", "%d=%s" % (node, e)]
+        sim = os.path.join(BUILD, "host-sim", "alley-sim")
+        for out_dir, args in (("sim", []), ("flashed", sim_args)):
+            p = subprocess.run([sim, "--scenario", SCENARIO, "-q", "--out", os.path.join(self.tmp, out_dir)] + args,
+                               capture_output=True, text=True, timeout=600)
+            self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
+        for f in ("trace.csv", "uart.log"):
+            with open(os.path.join(self.tmp, "sim", f)) as a, open(os.path.join(self.tmp, "flashed", f)) as b:
+                self.assertEqual(a.read(), b.read(), f)
+        self.assertEqual(without_wall_clock(os.path.join(self.tmp, "sim", "summary.json")),
+                         without_wall_clock(os.path.join(self.tmp, "flashed", "summary.json")))
+
+    def test_stk500v1_fleet_read_back_plays_the_simulated_run(self):
+        self.fleet_over_pty("stk500v1")
+
+    def test_mib510_fleet_read_back_plays_the_simulated_run(self):
+        self.fleet_over_pty("mib510")
+
+    def test_monitor_after_flashing_shows_the_robot_booting(self):
+        prog = PtyProgrammer(self.tmp, "ttyMIB0", "--mib510", "--sessions", "1", "--boot-seconds", "3")
+        self.addCleanup(prog.stop)
+        rc, out, err = self.flash("--scenario", SCENARIO, "--robot", "3", "--port", prog.link, "--programmer",
+                                  "mib510", "--monitor", "--monitor-until", "^hb 1$", "--monitor-seconds", "30")
+        self.assertEqual(rc, 0, out + err)
+        self.assertIn("[1/1] robot 3 (group W, order 0, STATE) on %s: ok" % prog.link, out)
+        self.assertRegex(out, r"\d\d:\d\d:\d\d\.\d{3} \+ *\d+\.\d{3}  alley robot fw \S+ id=3 group=W role=robot "
+                              r".*level=STATE .*cfg=ok")
+        self.assertRegex(out, r"\+ *\d+\.\d{3}  robot game id=2 L=20 k=10 .*east=2 west=1 order=0 start=2 ready")
+        self.assertRegex(out.splitlines()[-1], r"  hb 1$")
 
 
 class Ports(FleetBase):

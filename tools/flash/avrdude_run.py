@@ -1,5 +1,6 @@
 """avrdude for alley flash: one run of avrdude per step, its output turned into one clear
 sentence when it fails (texts measured with Debian's avrdude 7.1)."""
+import os
 import re
 import shlex
 import subprocess
@@ -7,6 +8,7 @@ import sys
 
 PART = "m128"  # avrdude's name for the ATmega128
 EXPECTED_SIGNATURE = "1E 97 02"
+MIB510_CONF = os.path.join(os.path.dirname(os.path.abspath(__file__)), "avrdude-mib510.conf")
 
 
 class FlashError(Exception):
@@ -63,6 +65,11 @@ class Avrdude:
         port = port or args.port
         self.exe = args.avrdude
         self.base = [self.exe, "-c", args.programmer, "-P", port, "-p", PART]
+        if args.programmer == "mib510":
+            # avrdude 7.1 sends the MIB510 256-byte blocks into buffers sized for the part's page:
+            # the stock m128's 8-byte EEPROM pages crash it. avrdude-mib510.conf: 256-byte pages.
+            self.base[-1] = "m128mib"
+            self.base[1:1] = ["-C", "+" + MIB510_CONF]
         if args.bitclock:
             self.base += ["-B", args.bitclock]
         if args.baud:
