@@ -37,6 +37,8 @@ if(ALLEY_AVR)
       $<$<COMPILE_LANGUAGE:CXX>:-std=gnu++14 -fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-use-cxa-atexit>
       -ffunction-sections -fdata-sections)
     target_compile_options(${lib} PUBLIC -idirafter ${SIMAVR_AVR_INCLUDE})
+    # Each object's frame sizes (.su beside the .obj), compared by the stack check (tools/stack).
+    target_compile_options(${lib} PUBLIC -fstack-usage)
   endforeach()
 
   # alley_firmware_image(NAME SOURCES...): NAME.elf, NAME.hex, NAME.eep, size check.
