@@ -14,6 +14,11 @@ for elf in "$fw"/*.elf; do
     END { printf "%-22s flash %6d B   static RAM %5d B\n", name, t + d, d + b + n }'
 done
 
+# Stack: the proven bound (tools/stack/stack_bound.py) beside the high-water mark the robots
+# measure (painted RAM, summary.json's stack_unused_bytes) on the deepest runs seen.
+echo "== stack: proven worst-case bound against the measured high-water mark (tools/stack/stack_bench.py)"
+python3 "$(dirname "$0")/stack/stack_bench.py" --build "$build" || echo "stack: the comparison failed"
+
 echo "== simulation speed: idle firmware (heartbeat log every second), 1 ms lock-step quantum"
 for spec in "1 600" "3 300" "30 60"; do
   set -- $spec

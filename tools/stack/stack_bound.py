@@ -125,7 +125,9 @@ def summarise(img, graph, args, reset, handlers, unused, su):
     isr_path = chain(img, graph, VECTOR_SIZE * deepest["vector"], "isr", f"__vector_{deepest['vector']}",
                      RETURN_ADDRESS) if deepest else []
     bound = reset + irq
-    return {"image": os.path.basename(img.path), "bound": bound, "reset_depth": reset, "interrupts": irq,
+    end = img.symbols.get("_end", 0) & 0xFFFF
+    return {"free_ram": graph.top - end + 1 if end else None,
+            "image": os.path.basename(img.path), "bound": bound, "reset_depth": reset, "interrupts": irq,
             "deepest_handler": deepest and f"__vector_{deepest['vector']}", "nesting": bool(nesting),
             "handlers": handlers, "unused_vectors": len(unused), "path": path, "handler_path": isr_path,
             "static_ram": static, "data": secs.get(".data", 0), "bss": secs.get(".bss", 0),
