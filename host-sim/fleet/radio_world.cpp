@@ -57,7 +57,11 @@ std::vector<Position> RadioWorld::line(size_t n, double spacing) {
 std::vector<Position> RadioWorld::grid(size_t n, double spacing) {
     const size_t cols = size_t(std::ceil(std::sqrt(double(n))));
     std::vector<Position> p;
-    for (size_t i = 0; i < n; ++i) p.push_back(Position{double(i % cols) * spacing, double(i / cols) * spacing});
+    p.reserve(n);
+    for (size_t i = 0; i < n; ++i) {
+        const size_t row = i / cols, col = i % cols;
+        p.push_back(Position{double(col) * spacing, double(row) * spacing});
+    }
     return p;
 }
 

@@ -46,6 +46,7 @@ std::vector<std::unique_ptr<Node>> make_nodes(const std::vector<NodeSetup>& setu
 
 std::vector<uint16_t> ids_of(const std::vector<NodeSetup>& setups) {
     std::vector<uint16_t> ids;
+    ids.reserve(setups.size());
     for (const NodeSetup& s : setups) ids.push_back(s.node_id);
     return ids;
 }

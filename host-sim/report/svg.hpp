@@ -44,12 +44,16 @@ std::string axes(const Frame& f, double x_step, const std::string& x_label, doub
     s += fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\"/>\n", f.left, f.top, f.plot_w(),
                      f.plot_h());
     s += "</g>\n<g class=\"ticks\" fill=\"#222\">\n";
-    for (double x = std::ceil(f.x0 / x_step) * x_step; x <= f.x1 + 1e-9; x += x_step)
+    // Tick k at k * step: an integer counter, so no rounding error builds up from tick to tick.
+    for (long k = long(std::ceil(f.x0 / x_step)); double(k) * x_step <= f.x1 + 1e-9; ++k) {
+        const double x = double(k) * x_step;
         s += fmt::format("<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{0:.1f}\" y2=\"{2:.1f}\" stroke=\"#444\"/>"
                          "<text x=\"{0:.1f}\" y=\"{3:.1f}\" text-anchor=\"middle\">{4}</text>\n",
                          f.px(x), f.height - f.bottom, f.height - f.bottom + 4, f.height - f.bottom + 16,
                          fmt::format("{:g}", x));
-    for (double y = std::ceil(f.y0 / y_step) * y_step; y <= f.y1 + 1e-9; y += y_step) {
+    }
+    for (long k = long(std::ceil(f.y0 / y_step)); double(k) * y_step <= f.y1 + 1e-9; ++k) {
+        const double y = double(k) * y_step;
         const std::string l = y_label_of(y);
         if (l.empty()) continue;
         s += fmt::format("<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{2:.1f}\" y2=\"{1:.1f}\" stroke=\"#444\"/>"

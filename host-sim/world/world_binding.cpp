@@ -8,7 +8,7 @@ namespace {
 int8_t bridge(uint8_t portc, uint8_t ddrc, int in1_bit) {
     const bool in1 = (ddrc >> in1_bit) & (portc >> in1_bit) & 1;
     const bool in2 = (ddrc >> (in1_bit + 1)) & (portc >> (in1_bit + 1)) & 1;
-    return in1 == in2 ? 0 : in1 ? 1 : -1;  // both high brakes, both low coasts: no drive either way
+    return int8_t(in1 == in2 ? 0 : in1 ? 1 : -1);  // both high brakes, both low coasts: no drive either way
 }
 }  // namespace
 

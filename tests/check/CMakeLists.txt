@@ -18,3 +18,9 @@ foreach(check Layering Sizes)
     set_tests_properties(check.${name}.${case} PROPERTIES LABELS check TIMEOUT 120)
   endforeach()
 endforeach()
+# ./alley tidy's runner (tools/tidy/tidy.py) on a planted file with known clang-tidy findings.
+foreach(case new_findings_fail_and_the_baseline_accepts_them a_second_identical_finding_is_new_and_a_fixed_one_is_reported
+             usage_errors_exit_2)
+  add_test(NAME check.tidy.${case} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tidy_test.py Tidy.test_${case})
+  set_tests_properties(check.tidy.${case} PROPERTIES LABELS check TIMEOUT 300)
+endforeach()

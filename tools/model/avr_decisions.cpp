@@ -42,7 +42,7 @@ std::vector<DecisionOutcome> run_avr_decisions(const std::string& elf_path, int*
     std::string text;
     node.on_uart_byte = [&](uint8_t b, uint64_t) { text.push_back(char(b)); };
     const uint64_t limit = 4000ull * 1000 * 1000;  // ~9 simulated minutes: far beyond any sane run
-    for (uint64_t t = 10 * 1000 * 1000; node.state() == sim::AvrNode::State::Running; t += 10 * 1000 * 1000) {
+    for (uint64_t t = 10'000'000ull; node.state() == sim::AvrNode::State::Running; t += 10'000'000ull) {
         node.run_until(t);
         if (text.size() >= 4 && text.compare(text.size() - 4, 4, "END\n") == 0) break;
         if (t > limit) throw std::runtime_error(elf_path + ": no END after " + std::to_string(limit) + " cycles");
@@ -61,7 +61,7 @@ std::vector<DecisionOutcome> run_avr_decisions(const std::string& elf_path, int*
         DecisionOutcome d;
         std::string hex;
         if (!(ls >> i >> d.action >> d.flags >> hex) || i != out.size())
-            throw std::runtime_error(elf_path + ": unexpected output line '" + line + "'");
+            throw std::runtime_error(std::string(elf_path).append(": unexpected output line '").append(line).append("'"));
         d.next_draw = uint32_t(std::stoul(hex, nullptr, 16));
         out.push_back(d);
     }

@@ -256,20 +256,24 @@ int run_batches(const Options& o, const model::Config& c, const std::vector<game
 }  // namespace
 
 int main(int argc, char** argv) {
-    CLI::App app{"alley-model: Monte Carlo runs of the narrow-alley game (docs/game-model.md)"};
-    Options o;
-    add_options(app, o);
-    try {
-        app.parse(argc, argv);
-        const model::Config c = make_config(o);
-        const std::vector<game::Policy> policies = parse_policies(o.policy_list);
-        if (!o.trace_path.empty()) return run_trace(c, policies.front(), o.trace_run, o.trace_path);
-        if (o.bench) return run_bench(c, policies, o.threads);
-        return run_batches(o, c, policies);
-    } catch (const CLI::ParseError& e) {
-        return app.exit(e);
+    try {   // nothing escapes main: a throw anywhere, option set-up included, is a message and exit 1
+        CLI::App app{"alley-model: Monte Carlo runs of the narrow-alley game (docs/game-model.md)"};
+        Options o;
+        add_options(app, o);
+        try {
+            app.parse(argc, argv);
+            const model::Config c = make_config(o);
+            const std::vector<game::Policy> policies = parse_policies(o.policy_list);
+            if (!o.trace_path.empty()) return run_trace(c, policies.front(), o.trace_run, o.trace_path);
+            if (o.bench) return run_bench(c, policies, o.threads);
+            return run_batches(o, c, policies);
+        } catch (const CLI::ParseError& e) {
+            return app.exit(e);
+        }
     } catch (const std::exception& e) {
-        fmt::print(stderr, "alley-model: {}\n", e.what());
-        return 1;
+        std::fprintf(stderr, "alley-model: %s\n", e.what());
+    } catch (...) {
+        std::fputs("alley-model: unexpected error\n", stderr);
     }
+    return 1;
 }
