@@ -4,4 +4,4 @@
 # static RAM counts .data + .bss + .noinit (the stack is not included).
 set(ALLEY_FLASH_BUDGET 32768)   # 32 KiB of the ATmega128's 128 KiB (issue 6 goal)
 set(ALLEY_RAM_BUDGET   2048)    # 2 KiB of its 4 KiB SRAM, the rest is stack (issue 6 goal)
-set(ALLEY_SRAM         4096)    # the ATmega128's SRAM: stack bound + static RAM must fit (cmake/check_stack.cmake)
+set(ALLEY_SRAM         4096)    # the ATmega128's SRAM: stack bound + static RAM must fit (tools/stack/check_stack.cmake)

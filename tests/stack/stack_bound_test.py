@@ -102,6 +102,12 @@ class StackBound(unittest.TestCase):
             good = check(4096, stamps)
             self.assertEqual(good.returncode, 0, good.stderr)
             self.assertIn("stack bound 28 B + static RAM 2 B = 30 B of 4096 B SRAM", good.stdout + good.stderr)
+            again = check(4096, stamps)   # checked already against 4096 B: skipped
+            self.assertEqual(again.returncode, 0, again.stderr)
+            self.assertNotIn("stack bound", again.stdout + again.stderr)
+            lowered = check(29, stamps)   # a new limit is checked again, though the image did not change
+            self.assertNotEqual(lowered.returncode, 0)
+            self.assertIn("exceeds the 29 B of SRAM", lowered.stderr)
 
     def test_su_figures_count_pushes_and_return_address(self):
         d = Path(TMP.name) / "frames"

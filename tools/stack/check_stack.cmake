@@ -1,7 +1,7 @@
 # The build's stack check (target stack-check): for each firmware image in FIRMWARE_DIR, the
 # proven worst-case stack depth (stack_bound.py) plus static RAM against the SRAM; fails the build
 # when an image does not fit or has no bound. An image whose stamp is newer than the image and
-# the tool is not checked again.
+# the tool, and records the same SRAM limit, is not checked again.
 # Inputs: FIRMWARE_DIR, PYTHON, TOOL (stack_bound.py), SRAM (bytes), STAMP_DIR; IMAGES (optional:
 # the .elf files to check, default every one in FIRMWARE_DIR).
 get_filename_component(tool_dir ${TOOL} DIRECTORY)
@@ -13,9 +13,15 @@ file(GLOB lib_dirs LIST_DIRECTORIES true ${FIRMWARE_DIR}/CMakeFiles/alley_avr_*.
 foreach(elf IN LISTS IMAGES)
   get_filename_component(name ${elf} NAME)
   set(stamp ${STAMP_DIR}/${name}.stack-checked)
-  set(fresh TRUE)
+  set(fresh FALSE)
+  if(EXISTS ${stamp})
+    file(READ ${stamp} checked_against)   # the SRAM limit of that check
+    if(checked_against STREQUAL "${SRAM}")
+      set(fresh TRUE)
+    endif()
+  endif()
   foreach(input ${elf} ${tool_files})
-    if(NOT EXISTS ${stamp} OR ${input} IS_NEWER_THAN ${stamp})
+    if(${input} IS_NEWER_THAN ${stamp})
       set(fresh FALSE)
     endif()
   endforeach()
@@ -40,5 +46,5 @@ foreach(elf IN LISTS IMAGES)
     string(STRIP "${err}" err)
     message(FATAL_ERROR "${name}: the stack check failed (tools/stack/stack_bound.py, exit ${rc}):\n${err}")
   endif()
-  file(TOUCH ${stamp})
+  file(WRITE ${stamp} "${SRAM}")
 endforeach()
