@@ -1,5 +1,7 @@
 #include "cli/alley_sim_options.hpp"
 
+#include <fmt/format.h>
+
 #include <cctype>
 #include <cstdlib>
 #include <map>
@@ -77,10 +79,15 @@ void parse_id_file(const std::vector<std::string>& args, const std::string& opti
     for (const std::string& a : args) {
         const auto eq = a.find('=');
         const std::string id = a.substr(0, eq == std::string::npos ? 0 : eq);
-        char* end = nullptr;
-        const unsigned long n = id.empty() ? 0 : std::strtoul(id.c_str(), &end, 10);
-        if (eq == std::string::npos || eq + 1 == a.size() || id.empty() || *end || n > 0xFFFF || !std::isdigit(id[0]))
-            throw CLI::ValidationError(option, "expected ID=FILE (e.g. " + option + " 2=robot.hex), got '" + a + "'");
+        unsigned long n = 0;
+        bool number = !id.empty() && std::isdigit(static_cast<unsigned char>(id[0]));
+        if (number) {
+            char* end = nullptr;
+            n = std::strtoul(id.c_str(), &end, 10);
+            number = end != nullptr && *end == '\0';
+        }
+        if (eq == std::string::npos || eq + 1 == a.size() || !number || n > 0xFFFF)
+            throw CLI::ValidationError(option, fmt::format("expected ID=FILE (e.g. {} 2=robot.hex), got '{}'", option, a));
         if (!map.emplace(uint16_t(n), a.substr(eq + 1)).second)
             throw CLI::ValidationError(option, "node " + id + " is given twice");
     }

@@ -124,7 +124,7 @@ Decoded decode_raw(const std::vector<uint8_t>& bytes) {
 
 ihex::Image read_image_file(const std::string& path) {
     // A 4 KiB image in Intel HEX with one byte per record is under 64 KiB; allow comments and CRLF.
-    constexpr size_t kMaxFileBytes = 256 * 1024;
+    constexpr size_t kMaxFileBytes = size_t{256} * 1024;
     std::ifstream f(path, std::ios::binary);
     if (!f) throw InputError(fmt::format("cannot open '{}'", path));
     std::vector<char> bytes(kMaxFileBytes + 1);
@@ -135,7 +135,7 @@ ihex::Image read_image_file(const std::string& path) {
                                      path, kMaxFileBytes / 1024));
     if (!bytes.empty() && bytes[0] == ':') {
         try {
-            const ihex::Image image = ihex::parse(std::string(bytes.begin(), bytes.end()));
+            ihex::Image image = ihex::parse(std::string(bytes.begin(), bytes.end()));
             for (const auto& kv : image)
                 if (kv.first >= kEepromSize)
                     throw InputError(fmt::format("'{}' has data at 0x{:x}, beyond the 4 KiB EEPROM", path, kv.first));
