@@ -12,8 +12,9 @@ uint16_t FrameStats::rejected() const {
 }
 
 FrameError decode_frame(const uint8_t* mpdu, uint8_t len, bool has_fcs, DataFrame& out) {
-    if (len > kMaxPhyPacket) return FrameError::TooLong;
     const uint8_t trailer = has_fcs ? kFcsSize : 0;
+    // Without the FCS in `len` the frame was two bytes longer on air: at most kMaxPayload either way.
+    if (len > kMaxPhyPacket - kFcsSize + trailer) return FrameError::TooLong;
     if (len < 2 + trailer) return FrameError::TooShort;   // not even a frame control field
     const uint16_t fc = le::get16(mpdu);
     // Frame-type checks first: they need only the FCF and say the most.

@@ -46,7 +46,7 @@ struct DataFrame {
 enum class FrameError : uint8_t {
     Ok = 0,
     TooShort,        // fewer bytes than the header (and FCS, when counted)
-    TooLong,         // more than aMaxPHYPacketSize
+    TooLong,         // more than aMaxPHYPacketSize with the FCS: a payload over kMaxPayload
     NotData,         // beacon, ACK, MAC command or a reserved frame type
     Security,        // security enabled: not supported
     Reserved,        // reserved FCF bits set or frame version 2/3

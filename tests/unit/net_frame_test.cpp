@@ -85,6 +85,32 @@ TEST(Frame, EncodeRefusesWhatDoesNotFit) {
     EXPECT_EQ(net::encode_frame(f, out, 21, true), 21);
 }
 
+// The payload bound is kMaxPayload (116) with and without the FCS in `len`: a frame whose
+// FCS the caller has already taken off (the CC2420's RX FIFO) may not be two bytes longer.
+TEST(Frame, PayloadBoundIs116WithOrWithoutFcs) {
+    ASSERT_EQ(net::kMaxPayload, 116);
+    for (bool fcs : {false, true}) {
+        for (int payload : {116, 117, 118}) {
+            std::vector<uint8_t> b = make(net::kMaxPayload, false);   // header and 116 payload bytes
+            b.resize(size_t(net::kHeaderSize + payload), 0x5A);
+            if (fcs) {
+                const uint16_t c = net::fcs16(b.data(), uint8_t(b.size()));
+                b.push_back(uint8_t(c));
+                b.push_back(uint8_t(c >> 8));
+            }
+            if (b.size() > 255) continue;
+            DataFrame d{};
+            const FrameError e = net::decode_frame(b.data(), uint8_t(b.size()), fcs, d);
+            if (payload <= net::kMaxPayload) {
+                ASSERT_EQ(e, FrameError::Ok) << payload << (fcs ? " with FCS" : " without FCS");
+                EXPECT_EQ(d.payload_len, payload);
+            } else {
+                EXPECT_EQ(e, FrameError::TooLong) << payload << (fcs ? " with FCS" : " without FCS");
+            }
+        }
+    }
+}
+
 // Every length 0..127 (and beyond), taken from a frame exactly that long whose
 // bytes lie in a guarded buffer: truncations of a valid frame either decode to
 // exactly what fits or are rejected as too short; nothing is read past `len`
@@ -96,7 +122,7 @@ TEST(Frame, EveryLengthIsHandledWithinBounds) {
         std::memcpy(buf.data(), full.data(), std::min<size_t>(full.size(), size_t(len)));
         DataFrame d{};
         const FrameError e = net::decode_frame(buf.data(), uint8_t(len), false, d);
-        if (len > net::kMaxPhyPacket) {
+        if (len > net::kMaxPhyPacket - net::kFcsSize) {   // the FCS not counted: 125 bytes at most
             EXPECT_EQ(e, FrameError::TooLong) << len;
         } else if (len < net::kHeaderSize) {
             EXPECT_EQ(e, FrameError::TooShort) << len;
