@@ -8,19 +8,22 @@
 #include <fstream>
 #include <sstream>
 
+#include "cli/cli_common.hpp"
 #include "report/space_time.hpp"
 
 int main(int argc, char** argv) {
-    CLI::App cli{"alley-plot: the space-time diagram (SVG) of a trace from alley-model --trace or alley-sim's trace.csv"};
+    CLI::App cli{"alley-plot: the space-time diagram (SVG) of a trace from alley-model --trace or alley-sim's trace.csv",
+                 "alley-plot"};
+    cli.footer(cli::exit_status_footer());
     std::string trace_path, out_path, title;
     cli.add_option("trace", trace_path, "trace CSV (docs/trace-format.md)")->required();
     cli.add_option("-o,--out", out_path, "SVG file to write (default: the trace's name with .svg)");
     cli.add_option("--title", title, "title (default: from the trace's parameters)");
-    CLI11_PARSE(cli, argc, argv);
+    if (const int rc = cli::parse(cli, argc, argv); rc >= 0) return rc;
     std::ifstream in(trace_path, std::ios::binary);
-    if (!in) {
+    if (!in) {   // the input named on the command line: bad input
         std::fprintf(stderr, "alley-plot: cannot read %s\n", trace_path.c_str());
-        return 1;
+        return cli::kExitUsage;
     }
     std::ostringstream text;
     text << in.rdbuf();
@@ -36,12 +39,12 @@ int main(int argc, char** argv) {
         out << sim::space_time_svg(t, title);
         if (!out.flush()) {
             std::fprintf(stderr, "alley-plot: cannot write %s\n", out_path.c_str());
-            return 1;
+            return cli::kExitFailure;
         }
         std::printf("alley-plot: %s (%zu rows) -> %s\n", trace_path.c_str(), t.rows.size(), out_path.c_str());
-    } catch (const sim::TraceError& e) {
+    } catch (const sim::TraceError& e) {   // a malformed trace: the file and line, bad input
         std::fprintf(stderr, "alley-plot: %s\n", e.what());
-        return 1;
+        return cli::kExitUsage;
     }
     return 0;
 }

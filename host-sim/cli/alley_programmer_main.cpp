@@ -14,6 +14,7 @@
 #include <memory>
 #include <thread>
 
+#include "cli/cli_common.hpp"
 #include "core/node_config.hpp"
 #include "fleet/simulation.hpp"
 #include "programmer/stk500_boot.hpp"
@@ -48,7 +49,7 @@ void add_options(CLI::App& cli, Options& o) {
                    "boot after this many avrdude sessions (0: serve until SIGUSR1 boots, SIGINT ends)")
         ->capture_default_str();
     cli.add_option("--boot-seconds", o.boot_seconds, "simulated seconds to run the robot after booting")
-        ->check(CLI::PositiveNumber)->capture_default_str();
+        ->check(cli::positive_number())->capture_default_str();
     cli.add_flag("--no-boot", o.no_boot, "do not boot after the sessions, just report the part's state");
     cli.add_option("--signature", o.signature, "signature bytes the part reports (test a wrong part)")->capture_default_str();
     cli.add_option("--fuses", o.fuses, "initial fuses LFUSE:HFUSE:EFUSE (default: factory 0xE1:0x99:0xFD)");
@@ -139,17 +140,17 @@ int boot_flashed(const Options& o, const sim::stk500::Atmega128Part& part) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    CLI::App cli{"alley-programmer: an emulated STK500v1 programmer wired to a simulated ATmega128 robot"};
+    CLI::App cli{"alley-programmer: an emulated STK500v1 programmer wired to a simulated ATmega128 robot",
+                 "alley-programmer"};
+    cli.footer(cli::exit_status_footer("  3  the flash is erased, or the booted robot stopped or crashed\n"));
     Options o;
     add_options(cli, o);
-    CLI11_PARSE(cli, argc, argv);
+    if (const int rc = cli::parse(cli, argc, argv); rc >= 0) return rc;
     std::setvbuf(stdout, nullptr, _IOLBF, 0);
 
     sim::stk500::Atmega128Part part;
-    if (!set_up_part(o, part)) {
-        std::fprintf(stderr, "alley-programmer: bad --signature, --fuses (L:H:E) or --corrupt-*-at value\n");
-        return 2;
-    }
+    if (!set_up_part(o, part))
+        return cli::usage_error(cli, "bad --signature, --fuses (L:H:E) or --corrupt-*-at value");
     struct sigaction sa {};
     sa.sa_handler = on_signal;
     sigaction(SIGINT, &sa, nullptr);
@@ -177,8 +178,8 @@ int main(int argc, char** argv) {
             return 3;
         }
         return boot_flashed(o, part);
-    } catch (const std::exception& e) {
+    } catch (const std::exception& e) {   // the port cannot be opened, a pty cannot be made
         std::fprintf(stderr, "alley-programmer: %s\n", e.what());
-        return 2;
+        return cli::kExitFailure;
     }
 }

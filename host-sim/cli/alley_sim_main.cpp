@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -16,7 +17,9 @@
 #include <thread>
 #include <unistd.h>
 
+#include "cli/alley_sim_checks.hpp"
 #include "cli/alley_sim_options.hpp"
+#include "cli/cli_common.hpp"
 #include "core/node_config.hpp"
 #include "debug/node_debug.hpp"
 #include "debug/uart_pty.hpp"
@@ -42,17 +45,25 @@ struct UartInput {
     std::string text;
 };
 
-// "ID@SECONDS:TEXT", e.g. "2@1.5:hang"; a newline is appended.
-UartInput parse_uart_input(const std::string& s) {
+// "ID@SECONDS:TEXT", e.g. "2@1.5:hang"; a newline is appended. SECONDS: within the run.
+UartInput parse_uart_input(const std::string& s, double duration) {
     const auto at = s.find('@'), colon = s.find(':');
-    if (at == std::string::npos || colon == std::string::npos || colon < at)
-        throw CLI::ValidationError("--uart", "expected ID@SECONDS:TEXT, got '" + s + "'");
+    const CLI::ValidationError bad("--uart", "expected ID@SECONDS:TEXT, got '" + s + "'");
+    if (at == std::string::npos || colon == std::string::npos || colon < at) throw bad;
+    UartInput u;
     try {
-        return UartInput{uint16_t(std::stoul(s.substr(0, at))), std::stod(s.substr(at + 1, colon - at - 1)),
-                         s.substr(colon + 1) + "\n"};
-    } catch (const std::exception&) {
-        throw CLI::ValidationError("--uart", "expected ID@SECONDS:TEXT, got '" + s + "'");
+        size_t id_end = 0, t_end = 0;
+        const std::string id = s.substr(0, at), t = s.substr(at + 1, colon - at - 1);
+        const unsigned long n = std::stoul(id, &id_end);
+        u = UartInput{uint16_t(n), std::stod(t, &t_end), s.substr(colon + 1) + "\n"};
+        if (id_end != id.size() || t_end != t.size() || n > 0xFFFF) throw bad;
+    } catch (const std::logic_error&) {
+        throw bad;
     }
+    if (!std::isfinite(u.at) || u.at < 0 || u.at > duration)
+        throw CLI::ValidationError("--uart", fmt::format("the time must be in [0, {}] s (the run's --duration), "
+                                                         "got '{}'", duration, s));
+    return u;
 }
 
 core::InfoLevel level_of(const std::string& name) {
@@ -76,7 +87,7 @@ void print_speed(size_t nodes, double simulated_s, double wall_s, double cpu_s) 
                  simulated_s, wall_s, simulated_s / wall_s, cpu_speed(simulated_s, cpu_s).c_str());
 }
 
-// --- a scenario: the narrow alley end to end (run/alley_run.hpp) ------------------------------
+// --- a scenario: the narrow alley end to end (run/alley_run.hpp); main reports what it throws --
 int run_scenario(const SimOptions& o, const sim::Scenario& scenario, std::optional<core::InfoLevel> level) {
     sim::AlleyRunOptions ao;
     ao.out_dir = o.out_dir;
@@ -89,21 +100,16 @@ int run_scenario(const SimOptions& o, const sim::Scenario& scenario, std::option
     if (o.native) ao.runner = "native";   // every node, robots and the assistance node
     ao.print_lines = !o.quiet;
     ao.progress = !o.quiet || isatty(2);
-    try {
-        const std::vector<sim::Scenario> alleys = sim::side_by_side(scenario, o.alley_copies);
-        const std::vector<sim::AlleyRunResult> rs = sim::run_alleys(alleys, ao);
-        size_t nodes = 0;
-        for (size_t k = 0; k < alleys.size(); ++k) {
-            std::fputs(sim::format_table(alleys[k], rs[k]).c_str(), stdout);
-            nodes += alleys[k].robots.size() + 1;
-        }
-        const sim::AlleyRunResult& r = rs.front();
-        if (o.speed) print_speed(nodes, r.simulated_s, r.wall_s, r.cpu_s);
-        return 0;
-    } catch (const std::exception& e) {
-        std::fprintf(stderr, "alley-sim: %s\n", e.what());
-        return 2;
+    const std::vector<sim::Scenario> alleys = sim::side_by_side(scenario, o.alley_copies);
+    const std::vector<sim::AlleyRunResult> rs = sim::run_alleys(alleys, ao);
+    size_t nodes = 0;
+    for (size_t k = 0; k < alleys.size(); ++k) {
+        std::fputs(sim::format_table(alleys[k], rs[k]).c_str(), stdout);
+        nodes += alleys[k].robots.size() + 1;
     }
+    const sim::AlleyRunResult& r = rs.front();
+    if (o.speed) print_speed(nodes, r.simulated_s, r.wall_s, r.cpu_s);
+    return 0;
 }
 
 // --- plain nodes: ids 1..N (the first half E), the assistance node 254 --------------------------
@@ -140,10 +146,13 @@ std::vector<sim::NodeSetup> plain_setups(const SimOptions& o, core::InfoLevel le
     return setups;
 }
 
-size_t index_of(const std::vector<sim::NodeSetup>& setups, unsigned long id, const char* what) {
-    for (size_t i = 0; i < setups.size(); ++i)
+size_t index_of(const std::vector<sim::NodeSetup>& setups, unsigned long id, const char* option) {
+    std::vector<uint16_t> ids;
+    for (size_t i = 0; i < setups.size(); ++i) {
         if (setups[i].node_id == id) return i;
-    throw sim::SimError(fmt::format(what, id));
+        ids.push_back(setups[i].node_id);
+    }
+    throw sim::SimError(fmt::format("{}: there is no node with id {} (the nodes: {})", option, id, cli::id_list(ids)));
 }
 
 std::unique_ptr<sim::RadioWorld> make_radio(const SimOptions& o, sim::Simulation& simulation,
@@ -161,8 +170,8 @@ std::unique_ptr<sim::RadioWorld> make_radio(const SimOptions& o, sim::Simulation
         double p = -1;
         if (std::sscanf(a.c_str(), "%lu:%lu:%lf", &from, &to, &p) != 3)
             throw sim::SimError("--link-loss: expected FROM_ID:TO_ID:P, got '" + a + "'");
-        rs.link_loss.emplace_back(int(index_of(setups, from, "--link-loss: no node with id {}")),
-                                  int(index_of(setups, to, "--link-loss: no node with id {}")), p);
+        rs.link_loss.emplace_back(int(index_of(setups, from, "--link-loss")),
+                                  int(index_of(setups, to, "--link-loss")), p);
     }
     return std::make_unique<sim::RadioWorld>(simulation, rs);
 }
@@ -184,12 +193,11 @@ struct Attachments {
 
 Attachments attach(const SimOptions& o, sim::Simulation& simulation, const std::vector<sim::NodeSetup>& setups) {
     Attachments at;
-    const char* no_node = "there is no node with id {}";
     for (const auto& a : o.pty_args) {
         const auto eq = a.find('=');
         const uint16_t id = uint16_t(std::stoul(a.substr(0, eq)));
         at.ptys.push_back(std::make_unique<sim::UartPty>(eq == std::string::npos ? "" : a.substr(eq + 1)));
-        at.ptys.back()->attach(simulation.base(index_of(setups, id, no_node)));
+        at.ptys.back()->attach(simulation.base(index_of(setups, id, "--pty")));
         std::fprintf(stderr, "alley-sim: node %u UART0 on %s\n", id, at.ptys.back()->path().c_str());
     }
     if (!o.gdb_arg.empty()) {
@@ -197,13 +205,13 @@ Attachments attach(const SimOptions& o, sim::Simulation& simulation, const std::
         if (colon == std::string::npos) throw sim::SimError("--gdb expects ID:PORT, got '" + o.gdb_arg + "'");
         const uint16_t id = uint16_t(std::stoul(o.gdb_arg.substr(0, colon)));
         const int gport = std::stoi(o.gdb_arg.substr(colon + 1));
-        const size_t i = index_of(setups, id, no_node);
+        const size_t i = index_of(setups, id, "--gdb");
         sim::open_gdb_server(simulation.node(i), gport);
         std::fprintf(stderr, "alley-sim: node %u halted, waiting for gdb: avr-gdb -ex 'target remote :%d' %s\n", id,
                      gport, setups[i].elf.c_str());
     }
     if (!o.vcd_path.empty())
-        at.vcd = std::make_unique<sim::PinTrace>(simulation.node(index_of(setups, o.vcd_node, no_node)), o.vcd_path,
+        at.vcd = std::make_unique<sim::PinTrace>(simulation.node(index_of(setups, o.vcd_node, "--vcd-node")), o.vcd_path,
                                                  o.vcd_pins);
     return at;
 }
@@ -264,47 +272,75 @@ int run_nodes(const SimOptions& o, const std::vector<sim::NodeSetup>& setups) {
     if (radio_world) radio_world->flush();
     std::string json;
     const int rc = nodes_summary(o, simulation, setups, radio_world.get(), json);
-    if (!o.out_dir.empty()) std::ofstream(fs::path(o.out_dir) / "summary.json") << json;
+    if (!o.out_dir.empty() && !(std::ofstream(fs::path(o.out_dir) / "summary.json") << json))
+        throw sim::OutputError("cannot write " + (fs::path(o.out_dir) / "summary.json").string());
     if (o.speed) print_speed(simulation.size(), o.duration, wall, cpu_now() - cpu0);
     return rc;
+}
+
+// The output directory, made before the run: one that cannot be written fails now, not after it.
+void prepare_out_dir(const std::string& dir) {
+    if (dir.empty()) return;
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (!ec && access(dir.c_str(), W_OK) != 0) ec = std::error_code(errno, std::generic_category());
+    if (ec) throw sim::OutputError(fmt::format("cannot write the output directory '{}': {}", dir, ec.message()));
+}
+
+// The run the options ask for: a scenario, or plain nodes.
+int run(const CLI::App& cli, SimOptions& o) {
+    if (o.radio_layout != "none" && o.quantum_us > sim::RadioWorld::kMaxQuantumUs) o.quantum_us = 160;   // exact cross-node delivery
+    const core::InfoLevel level = level_of(o.level_name);
+    if (!o.scenario_path.empty()) {
+        sim::Scenario scenario = sim::load_scenario(o.scenario_path, o.scenario_sets);
+        if (cli.count("--seed") == 0) o.seed = scenario.seed;
+        if (cli.count("--duration") == 0) o.duration = scenario.time_limit_s;
+        scenario.seed = o.seed;
+        std::vector<uint16_t> robot_ids;
+        for (const auto& a : sim::side_by_side(scenario, o.alley_copies))
+            for (const auto& r : a.robots) robot_ids.push_back(r.id);
+        cli::check_scenario_options(cli, o, robot_ids);
+        prepare_out_dir(o.out_dir);
+        return run_scenario(o, scenario, cli.count("--level") ? std::optional<core::InfoLevel>(level) : std::nullopt);
+    }
+    std::vector<UartInput> uart_inputs;
+    std::vector<uint16_t> uart_ids;
+    for (const auto& a : o.uart_args) {
+        uart_inputs.push_back(parse_uart_input(a, o.duration));
+        uart_ids.push_back(uart_inputs.back().id);
+    }
+    cli::check_plain_ids(o, uart_ids);
+    prepare_out_dir(o.out_dir);
+    return run_nodes(o, plain_setups(o, level, uart_inputs));
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-    CLI::App cli{"alley-sim: the alley firmware on simulated ATmega128 nodes (simavr)"};
+    CLI::App cli{"alley-sim: the alley firmware on simulated ATmega128 nodes (simavr)", "alley-sim"};
+    cli.footer(cli::exit_status_footer("  3  plain nodes: a node stopped or crashed before the end\n"));
     SimOptions o;
     cli::add_sim_options(cli, o, ALLEY_FIRMWARE_DIR);
-    CLI11_PARSE(cli, argc, argv);
-    if (o.radio_layout != "none" && o.quantum_us > sim::RadioWorld::kMaxQuantumUs) o.quantum_us = 160;   // exact cross-node delivery
-
-    std::vector<UartInput> uart_inputs;
+    if (const int rc = cli::parse(cli, argc, argv); rc >= 0) return rc;
     try {
-        for (const auto& a : o.uart_args) uart_inputs.push_back(parse_uart_input(a));
-    } catch (const CLI::Error& e) {
-        return cli.exit(e);
-    }
-    const core::InfoLevel level = level_of(o.level_name);
-    if (!o.scenario_path.empty()) {
-        sim::Scenario scenario;
-        try {
-            scenario = sim::load_scenario(o.scenario_path, o.scenario_sets);
-        } catch (const sim::ScenarioError& e) {
-            std::fprintf(stderr, "alley-sim: %s\n", e.what());
-            return 2;
-        }
-        if (cli.count("--seed") == 0) o.seed = scenario.seed;
-        if (cli.count("--duration") == 0) o.duration = scenario.time_limit_s;
-        scenario.seed = o.seed;
-        return run_scenario(o, scenario, cli.count("--level") ? std::optional<core::InfoLevel>(level) : std::nullopt);
-    }
-    try {
-        return run_nodes(o, plain_setups(o, level, uart_inputs));
-    } catch (const sim::SimError& e) {
+        return run(cli, o);
+    } catch (const CLI::ParseError& e) {   // a value the run does not allow (an id, a time)
+        return cli::exit_code(cli, e);
+    } catch (const sim::OutputError& e) {
         std::fprintf(stderr, "alley-sim: %s\n", e.what());
-        return 2;
+        return cli::kExitFailure;
+    } catch (const std::filesystem::filesystem_error& e) {
+        std::fprintf(stderr, "alley-sim: %s\n", e.what());
+        return cli::kExitFailure;
+    } catch (const sim::ScenarioError& e) {
+        std::fprintf(stderr, "alley-sim: %s\n", e.what());
+        return cli::kExitUsage;
+    } catch (const sim::SimError& e) {   // a bad image, an unknown node, a bad option value
+        return cli::usage_error(cli, e.what());
     } catch (const std::logic_error& e) {  // std::stoul on a malformed --pty/--gdb id or port
-        std::fprintf(stderr, "alley-sim: bad --pty or --gdb value (%s)\n", e.what());
-        return 2;
+        return cli::usage_error(cli, fmt::format("bad --pty or --gdb value ({})", e.what()));
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "alley-sim: %s\n", e.what());
+        return cli::kExitFailure;
     }
 }

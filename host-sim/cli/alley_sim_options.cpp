@@ -1,5 +1,7 @@
 #include "cli/alley_sim_options.hpp"
 
+#include "cli/cli_common.hpp"
+
 namespace cli {
 
 namespace {
@@ -8,8 +10,9 @@ namespace {
 void add_run_options(CLI::App& cli, SimOptions& o) {
     cli.add_option("-n,--nodes", o.nodes, "number of robot nodes (ids 1..N; the first half group E, the rest W)")
         ->check(CLI::Range(1u, 200u));
-    cli.add_option("-d,--duration", o.duration, "simulated seconds to run")->check(CLI::PositiveNumber);
-    cli.add_option("-s,--seed", o.seed, "run seed (power-on jitter; later the radio medium and sensors)");
+    cli.add_option("-d,--duration", o.duration, "simulated seconds to run")->check(positive_number());
+    cli.add_option("-s,--seed", o.seed, "run seed (power-on jitter; later the radio medium and sensors)")
+        ->check(non_negative_integer());
     cli.add_option("-o,--out", o.out_dir, "output directory: uart.log, node-ID.log, summary.json");
     cli.add_option("--firmware", o.robot_elf, "robot firmware ELF");
     cli.add_option("--beacon-firmware", o.beacon_elf, "assistance node firmware ELF");
@@ -17,7 +20,7 @@ void add_run_options(CLI::App& cli, SimOptions& o) {
     cli.add_option("--quantum-us", o.quantum_us, "lock-step quantum in simulated microseconds")
         ->check(CLI::Range(1u, 100000u));
     cli.add_option("--boot-jitter-ms", o.boot_jitter_ms, "nodes power on at a random time in [0, this)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(non_negative_number());
     cli.add_option("--corrupt-eeprom", o.corrupt, "flip a byte of this node's configuration block");
     cli.add_option("--blank-eeprom", o.blank, "leave this node's EEPROM erased");
     cli.add_option("--uart", o.uart_args, "type into a node's console: ID@SECONDS:TEXT");
@@ -52,13 +55,15 @@ void add_attach_and_radio_options(CLI::App& cli, SimOptions& o) {
     cli.add_option("--radio", o.radio_layout, "attach CC2420 radios, nodes placed in a line or a grid (in id order, "
                                             "the beacon last)")
         ->check(CLI::IsMember({"none", "line", "grid"}));
-    cli.add_option("--spacing", o.spacing, "radio: metres between neighbours")->check(CLI::PositiveNumber);
+    cli.add_option("--spacing", o.spacing, "radio: metres between neighbours")->check(positive_number());
     cli.add_option("--pcap", o.pcap_path, "radio: write every frame on air to this pcap file (LINKTYPE 195)");
     cli.add_option("--extra-loss", o.extra_loss, "radio: probability that a receiver misses a frame, every link")
-        ->check(CLI::Range(0.0, 1.0));
+        ->check(finite_number(0.0, 1.0));
     cli.add_option("--link-loss", o.link_loss_args, "radio: loss on one directed link, FROM_ID:TO_ID:P");
-    cli.add_option("--path-loss-exp", o.medium_params.path_loss_exponent, "radio: log-distance path loss exponent");
-    cli.add_option("--ref-loss-db", o.medium_params.ref_loss_db, "radio: path loss at 1 m in dB");
+    cli.add_option("--path-loss-exp", o.medium_params.path_loss_exponent, "radio: log-distance path loss exponent")
+        ->check(finite_number(1.0, 6.0));   // the scenario files' radio.path_loss_exponent range
+    cli.add_option("--ref-loss-db", o.medium_params.ref_loss_db, "radio: path loss at 1 m in dB")
+        ->check(finite_number(0.0, 120.0));
 }
 
 }  // namespace

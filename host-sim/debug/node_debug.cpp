@@ -34,7 +34,7 @@ PinTrace::PinTrace(AvrNode& node, const std::string& path, const std::vector<std
         delete v;
     });
     if (avr_vcd_init(node.avr(), path.c_str(), vcd.get(), 1000) != 0)
-        throw SimError(fmt::format("cannot create VCD file '{}'", path));
+        throw OutputError(fmt::format("cannot create VCD file '{}'", path));
     for (const std::string& pin : pins) {
         std::string p;
         for (char c : pin) p.push_back(char(std::toupper(static_cast<unsigned char>(c))));

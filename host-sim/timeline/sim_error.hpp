@@ -10,4 +10,11 @@ public:
     using std::runtime_error::runtime_error;
 };
 
+// An output that cannot be written (a capture, a trace, a log): a runtime failure of a
+// well-formed request (alley-sim exits 1), not a bad option value (exit 2).
+class OutputError : public SimError {
+public:
+    using SimError::SimError;
+};
+
 }  // namespace sim

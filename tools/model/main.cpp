@@ -13,6 +13,7 @@
 #include <sstream>
 #include <thread>
 
+#include "cli/cli_common.hpp"
 #include "monte_carlo.hpp"
 
 namespace {
@@ -129,7 +130,7 @@ void add_options(CLI::App& app, Options& o) {
     app.add_option("-p,--policy", o.policy_list,
                    "comma list of random,random-c,nocomm,types,state,central, or all")->capture_default_str();
     app.add_option("-r,--runs", o.runs, "runs per policy")->check(CLI::Range(1u, 100000000u));
-    app.add_option("-s,--seed", o.seed, "base seed (run r uses splitmix64(seed + r))");
+    app.add_option("-s,--seed", o.seed, "base seed (run r uses splitmix64(seed + r))")->check(cli::non_negative_integer());
     app.add_option("--cap", o.cap, "slot cap: a run reaching it is a deadlock")->check(CLI::Range(1, 60000));
     app.add_option("-j,--threads", o.threads, "worker threads (results do not depend on it)")->check(CLI::Range(1u, 256u));
     app.add_option("-o,--out", o.out_dir, "directory for runs.csv, summary.csv, summary.json");
@@ -236,6 +237,16 @@ void write_summary_json(std::ostream& js, const model::Config& c, unsigned threa
 
 // The batch mode: every policy's runs, the summary table on stdout, the files into -o.
 int run_batches(const Options& o, const model::Config& c, const std::vector<game::Policy>& policies) {
+    std::ofstream rc, sc, js;   // opened before the runs: an -o that cannot be written fails at once
+    if (!o.out_dir.empty()) {
+        std::error_code ec;
+        std::filesystem::create_directories(o.out_dir, ec);
+        if (ec) throw std::runtime_error("cannot create the output directory '" + o.out_dir + "': " + ec.message());
+        rc.open(o.out_dir + "/runs.csv");
+        sc.open(o.out_dir + "/summary.csv");
+        js.open(o.out_dir + "/summary.json");
+        if (!rc || !sc || !js) throw std::runtime_error("cannot write into " + o.out_dir);
+    }
     std::vector<model::Summary> summaries;
     std::vector<std::vector<model::RunResult>> all;
     for (const auto pol : policies) {
@@ -244,9 +255,6 @@ int run_batches(const Options& o, const model::Config& c, const std::vector<game
     }
     print_summaries(o, c, summaries);
     if (o.out_dir.empty()) return 0;
-    std::filesystem::create_directories(o.out_dir);
-    std::ofstream rc(o.out_dir + "/runs.csv"), sc(o.out_dir + "/summary.csv"), js(o.out_dir + "/summary.json");
-    if (!rc || !sc || !js) throw std::runtime_error("cannot write into " + o.out_dir);
     write_runs_csv(rc, policies, all);
     write_summary_csv(sc, o, summaries);
     write_summary_json(js, c, o.threads, summaries);
@@ -256,7 +264,8 @@ int run_batches(const Options& o, const model::Config& c, const std::vector<game
 }  // namespace
 
 int main(int argc, char** argv) {
-    CLI::App app{"alley-model: Monte Carlo runs of the narrow-alley game (docs/game-model.md)"};
+    CLI::App app{"alley-model: Monte Carlo runs of the narrow-alley game (docs/game-model.md)", "alley-model"};
+    app.footer(cli::exit_status_footer());
     Options o;
     add_options(app, o);
     try {
@@ -266,10 +275,10 @@ int main(int argc, char** argv) {
         if (!o.trace_path.empty()) return run_trace(c, policies.front(), o.trace_run, o.trace_path);
         if (o.bench) return run_bench(c, policies, o.threads);
         return run_batches(o, c, policies);
-    } catch (const CLI::ParseError& e) {
-        return app.exit(e);
-    } catch (const std::exception& e) {
+    } catch (const CLI::ParseError& e) {   // also make_config's and parse_policies' checks
+        return cli::exit_code(app, e);
+    } catch (const std::exception& e) {   // e.g. an -o directory that cannot be written
         fmt::print(stderr, "alley-model: {}\n", e.what());
-        return 1;
+        return cli::kExitFailure;
     }
 }
