@@ -9,6 +9,13 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
 add_compile_options(-Wall -Wextra)
+# ./alley test --sanitize: the host code (not the AVR images) with AddressSanitizer, LeakSanitizer
+# and UBSan, where undefined behaviour ends the program (a second build tree, build-sanitize/).
+option(ALLEY_SANITIZE "host code with ASan, LSan and UBSan (-fno-sanitize-recover)" OFF)
+if(ALLEY_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(ExternalProject)
 find_package(PkgConfig REQUIRED)

@@ -13,6 +13,7 @@ extern "C" {
 #include <avr_ioport.h>
 #include <avr_timer.h>
 #include <avr_uart.h>
+#include <avr_watchdog.h>
 #include <sim_avr.h>
 #include <sim_core.h>
 #include <sim_elf.h>
@@ -78,8 +79,12 @@ std::shared_ptr<const Firmware> Firmware::load(const std::string& path) {
     if (stat(path.c_str(), &st) != 0)
         throw SimError(fmt::format("firmware ELF '{}' not found (build it with ./alley build)", path));
     auto elf = std::shared_ptr<elf_firmware_t>(new elf_firmware_t{}, [](elf_firmware_t* f) {
-        std::free(f->flash);
+        std::free(f->flash);   // and all else elf_read_firmware malloc'ed (LeakSanitizer)
         std::free(f->eeprom);
+        std::free(f->fuse);
+        std::free(f->lockbits);
+        for (uint32_t i = 0; i < f->symbolcount; ++i) std::free(f->symbol[i]);
+        std::free(f->symbol);
         delete f;
     });
     avr_global_logger_set(quiet_logger);
@@ -143,10 +148,25 @@ AvrNode::AvrNode(int index, std::shared_ptr<const Firmware> fw, uint64_t boot_cy
 }
 
 AvrNode::~AvrNode() {
-    if (avr_) {
-        avr_terminate(avr_);
-        std::free(avr_);
-    }
+    if (!avr_) return;
+    avr_watchdog_t* watchdog = nullptr;   // avr_terminate empties the module list
+    for (avr_io_t* io = avr_->io_port; io; io = io->next)
+        if (io->kind && std::strcmp(io->kind, "watchdog") == 0) watchdog = reinterpret_cast<avr_watchdog_t*>(io);
+    avr_terminate(avr_);   // the modules' own IRQs, gdb, VCD, flash and data memory
+    // What simavr 1.6's avr_terminate leaves allocated (LeakSanitizer, ./alley test --sanitize):
+    // the IRQs of I/O registers made on demand (avr_iomem_getirq) and the hooks on them, the
+    // names of every interrupt vector's IRQs and of the interrupt table's, the hook the
+    // watchdog's reset puts on its vector (the ATmega128 has no watchdog interrupt, so that
+    // vector is in no table), and the IRQ pool. avr_free_irq frees names and hooks, and the
+    // IRQs themselves only where it allocated them.
+    for (auto& io : avr_->io)
+        if (io.irq) avr_free_irq(io.irq, 9);   // 8 pins and the whole register
+    for (int i = 0; i < avr_->interrupts.vector_count; ++i)
+        if (avr_->interrupts.vector[i]) avr_free_irq(avr_->interrupts.vector[i]->irq, AVR_INT_IRQ_COUNT);
+    avr_free_irq(avr_->interrupts.irq, AVR_INT_IRQ_COUNT);
+    if (watchdog && watchdog->watchdog.vector == 0) avr_free_irq(watchdog->watchdog.irq, AVR_INT_IRQ_COUNT);
+    std::free(avr_->irq_pool.irq);
+    std::free(avr_);
 }
 
 uint64_t AvrNode::global_cycle() const { return boot_cycle_ + avr_->cycle; }
