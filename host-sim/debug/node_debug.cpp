@@ -27,10 +27,7 @@ void open_gdb_server(AvrNode& node, int port) {
 PinTrace::PinTrace(AvrNode& node, const std::string& path, const std::vector<std::string>& pins) {
     node.simulate_timer1_waveform(true);   // the PWM pins (PB5, PB6) toggle in the trace
     auto vcd = std::shared_ptr<avr_vcd_t>(new avr_vcd_t{}, [](avr_vcd_t* v) {
-        if (v->output) {
-            avr_vcd_stop(v);
-            avr_vcd_close(v);
-        }
+        avr_vcd_close(v);   // stops a started trace; frees the signals and the file name (also unstarted)
         delete v;
     });
     if (avr_vcd_init(node.avr(), path.c_str(), vcd.get(), 1000) != 0)
