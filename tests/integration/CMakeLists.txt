@@ -87,3 +87,17 @@ add_test(NAME sweep.local-and-parallel
                  ${CMAKE_SOURCE_DIR}/tools/sweep/alley_sweep.py ${CMAKE_SOURCE_DIR}/scenarios/1v1.toml
                  ${CMAKE_CURRENT_BINARY_DIR}/sweep-test)
 set_tests_properties(sweep.local-and-parallel PROPERTIES LABELS integration TIMEOUT 300)
+
+# One error discipline: each program's --help lists its exit codes, a usage error (unknown
+# option, NaN/infinite/out-of-range number, a node that does not exist) exits 2 with a hint, an
+# output that cannot be written exits 1 in one line.
+foreach(prog alley-sim alley-plot alley-programmer alley-model)
+  add_test(NAME cli.exit-codes.${prog} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_exit_test.sh
+           $<TARGET_FILE:${prog}> ${CMAKE_CURRENT_BINARY_DIR}/cli-exit-${prog})
+  set_tests_properties(cli.exit-codes.${prog} PROPERTIES LABELS "integration;cli" TIMEOUT 600)
+endforeach()
+
+# ./alley COMMAND --help for every command: its usage, exit 0, nothing built or written.
+add_test(NAME alley.help-runs-nothing COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/alley_help_test.sh
+         ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/alley-help)
+set_tests_properties(alley.help-runs-nothing PROPERTIES LABELS "integration;cli" TIMEOUT 600)
