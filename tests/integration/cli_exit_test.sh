@@ -75,7 +75,7 @@ case "$name" in
     ;;
   alley-programmer)
     grep -qF "3  the flash is erased" <("$prog" --help) || fail "--help lacks exit code 3"
-    for v in nan inf -1 0; do expect 2 "--boot-seconds: must be a finite number > 0, got '$v'" --boot-seconds "$v"; done
+    for v in nan inf -1; do expect 2 "--boot-seconds: must be a finite number >= 0, got '$v'" --boot-seconds "$v"; done   # 0: until SIGINT/SIGTERM
     usage --port 70000
     usage --sessions -1
     expect 2 "bad --signature" --signature nonsense
