@@ -32,6 +32,20 @@ ExternalProject_Add(firmware-avr
   INSTALL_COMMAND ""
   USES_TERMINAL_BUILD ON)
 
+# --- ./alley fuzz: a build tree of its own (build-fuzz/), clang only ------------
+# With -DALLEY_FUZZ=ON every host library is compiled with libFuzzer's coverage, ASan and
+# UBSan (a report aborts) and tests/fuzz links its harnesses with libFuzzer.
+option(ALLEY_FUZZ "build the libFuzzer harnesses of tests/fuzz (clang; a separate build tree)" OFF)
+if(ALLEY_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ALLEY_FUZZ needs clang: configure with CC=clang CXX=clang++")
+  endif()
+  set(ALLEY_FUZZ_SANITIZE "address,undefined" CACHE STRING "the sanitizers of the fuzz tree")
+  add_compile_options(-fsanitize=fuzzer-no-link,${ALLEY_FUZZ_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer
+                      -fsanitize-coverage-ignorelist=${CMAKE_SOURCE_DIR}/tests/fuzz/coverage_ignore.txt)
+  add_link_options(-fsanitize=${ALLEY_FUZZ_SANITIZE})
+endif()
+
 # --- host ---------------------------------------------------------------------
 add_subdirectory(hal)
 set(ALLEY_HOST_BUILD ON)

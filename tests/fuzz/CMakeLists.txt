@@ -1,0 +1,22 @@
+# tests/fuzz: libFuzzer harnesses of every input the nodes and tools read (clang, ./alley fuzz), their corpus replayed by CTest; may include hal, firmware, host-sim and tools.
+# Each harness NAME.cpp defines LLVMFuzzerTestOneInput; corpus/NAME/ holds its seed inputs and
+# the crash inputs found (regressions). In the fuzz tree (-DALLEY_FUZZ=ON, clang, ./alley fuzz)
+# fuzz-NAME is the libFuzzer binary; in the normal build it is linked with replay_main.cpp and
+# CTest replays corpus/NAME/ through it (fuzz.replay.NAME).
+set(ALLEY_FUZZ_CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
+add_custom_target(fuzz-all)
+
+function(alley_fuzz_harness name)
+  add_executable(fuzz-${name} ${name}.cpp)
+  target_link_libraries(fuzz-${name} PRIVATE ${ARGN})
+  add_dependencies(fuzz-all fuzz-${name})
+  if(ALLEY_FUZZ)
+    target_link_options(fuzz-${name} PRIVATE -fsanitize=fuzzer)
+  else()
+    target_sources(fuzz-${name} PRIVATE replay_main.cpp)
+    add_test(NAME fuzz.replay.${name} COMMAND fuzz-${name} ${ALLEY_FUZZ_CORPUS}/${name})
+    set_tests_properties(fuzz.replay.${name} PROPERTIES LABELS fuzz)
+  endif()
+endfunction()
+
+alley_fuzz_harness(frame_rx alley_native_node)
