@@ -19,4 +19,4 @@ function(alley_fuzz_harness name)
   endif()
 endfunction()
 
-alley_fuzz_harness(frame_rx alley_native_node)
+alley_fuzz_harness(frame_rx alley_radio alley_fw_host)
