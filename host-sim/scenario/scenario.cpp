@@ -3,79 +3,91 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <functional>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
-#include <toml++/toml.h>
+#include <toml.hpp>
 
 namespace sim {
 
 namespace {
 
+// toml11 (Debian's libtoml11-dev): tables keep their keys sorted, every value knows its file and line.
+using Value = toml::basic_value<toml::discard_comments, std::map, std::vector>;
+using Table = Value::table_type;
+using Array = Value::array_type;
+
+const Value* get(const Table& t, const std::string& key) {
+    const auto it = t.find(key);
+    return it == t.end() ? nullptr : &it->second;
+}
+
 class Reader {
 public:
-    Reader(const toml::table& root, std::string source) : root_(root), source_(std::move(source)) {}
+    explicit Reader(std::string source) : source_(std::move(source)) {}
 
-    [[noreturn]] void fail(const toml::node* at, const std::string& key, const std::string& what) const {
+    [[noreturn]] void fail(const Value* at, const std::string& key, const std::string& what) const {
         // A value given on the command line (--set) has no line in the file.
-        if (at && !at->source().begin.line && overridden)
+        const bool in_file = at && at->location().file_name() == source_;
+        if (at && !in_file && overridden)
             throw ScenarioError(fmt::format("{}: {}: {} (a --set value)", source_, key, what));
-        if (at && at->source().begin.line)
-            throw ScenarioError(fmt::format("{}:{}: {}: {}", source_, at->source().begin.line, key, what));
+        if (in_file) throw ScenarioError(fmt::format("{}:{}: {}: {}", source_, at->location().line(), key, what));
         throw ScenarioError(fmt::format("{}: {}: {}", source_, key, what));
     }
 
     // Rejects keys the format does not know (a typo must not pass silently).
-    void only(const toml::table& t, const std::string& where, std::initializer_list<const char*> keys) const {
+    void only(const Table& t, const std::string& where, std::initializer_list<const char*> keys) const {
         const std::set<std::string> known(keys.begin(), keys.end());
         for (const auto& [k, v] : t)
-            if (!known.count(std::string(k.str())))
-                fail(&v, where.empty() ? std::string(k.str()) : where + "." + std::string(k.str()), "unknown key");
+            if (!known.count(k)) fail(&v, where.empty() ? k : where + "." + k, "unknown key");
     }
 
+    // A number in [lo, hi]: finite (TOML's nan and inf are refused), whole for an integer field.
     template <class T>
-    void number(const toml::table& t, const std::string& where, const char* key, T& out, double lo, double hi) const {
-        const toml::node* n = t.get(key);
+    void number(const Table& t, const std::string& where, const char* key, T& out, double lo, double hi) const {
+        const Value* n = get(t, key);
         if (!n) return;
         const std::string name = where.empty() ? key : where + "." + key;
-        double v;
-        if (auto i = n->as_integer()) v = double(i->get());
-        else if (auto f = n->as_floating_point()) v = f->get();
+        double v = 0;
+        if (n->is_integer()) v = double(n->as_integer());
+        else if (n->is_floating()) v = n->as_floating();
         else fail(n, name, "must be a number");
-        if (std::is_integral<T>::value && v != double(int64_t(v))) fail(n, name, "must be a whole number");
+        if (!std::isfinite(v)) fail(n, name, fmt::format("must be a finite number, not {}", v));
+        if (std::is_integral<T>::value && std::trunc(v) != v) fail(n, name, "must be a whole number");
         if (v < lo || v > hi) fail(n, name, fmt::format("{} is out of range [{}, {}]", v, lo, hi));
         out = T(v);
     }
 
-    void boolean(const toml::table& t, const std::string& where, const char* key, bool& out) const {
-        const toml::node* n = t.get(key);
+    void boolean(const Table& t, const std::string& where, const char* key, bool& out) const {
+        const Value* n = get(t, key);
         if (!n) return;
-        if (auto b = n->as_boolean()) out = b->get();
+        if (n->is_boolean()) out = n->as_boolean();
         else fail(n, where + "." + key, "must be true or false");
     }
 
-    std::string string(const toml::table& t, const std::string& where, const char* key, const std::string& dflt) const {
-        const toml::node* n = t.get(key);
+    std::string string(const Table& t, const std::string& where, const char* key, const std::string& dflt) const {
+        const Value* n = get(t, key);
         if (!n) return dflt;
-        if (auto s = n->as_string()) return s->get();
+        if (n->is_string()) return n->as_string().str;
         fail(n, where.empty() ? key : where + "." + key, "must be a string");
     }
 
-    const toml::table* table(const toml::table& t, const char* key) const {
-        const toml::node* n = t.get(key);
+    const Table* table(const Table& t, const char* key) const {
+        const Value* n = get(t, key);
         if (!n) return nullptr;
-        if (auto tb = n->as_table()) return tb;
+        if (n->is_table()) return &n->as_table();
         fail(n, key, "must be a table ([" + std::string(key) + "])");
     }
 
-    const toml::table& root_;
     std::string source_;
     bool overridden = false;   // --set values were applied
 };
 
-core::InfoLevel parse_level(const Reader& r, const toml::node* n, const std::string& key, const std::string& s) {
+core::InfoLevel parse_level(const Reader& r, const Value* n, const std::string& key, const std::string& s) {
     static const std::pair<const char*, core::InfoLevel> levels[] = {
         {"RANDOM", core::InfoLevel::Random}, {"RANDOM-C", core::InfoLevel::RandomCommit},
         {"NOCOMM", core::InfoLevel::NoComm}, {"TYPES", core::InfoLevel::Types}, {"STATE", core::InfoLevel::State}};
@@ -88,17 +100,18 @@ core::InfoLevel parse_level(const Reader& r, const toml::node* n, const std::str
 // element by index or every element by * (robot.0.level, robot.*.runner); VALUE is TOML (5,
 // 0.5, true, "E") or, if it does not parse as TOML, a bare string (STATE). Tables on the way
 // are created; an index past the end or a step into a value is an error.
-void apply_override(toml::table& root, const std::string& assignment) {
+void apply_override(Value& root, const std::string& assignment) {
     const std::string where = "--set " + assignment;
     const auto eq = assignment.find('=');
     if (eq == std::string::npos || eq == 0) throw ScenarioError(where + ": expected KEY=VALUE");
     const std::string key = assignment.substr(0, eq), text = assignment.substr(eq + 1);
-    toml::table value_doc;
+    Value value;
     try {
-        value_doc = toml::parse("v = " + text, where);
-    } catch (const toml::parse_error&) {
-        value_doc = toml::parse("v = \"\"", where);
-        value_doc.insert_or_assign("v", text);
+        std::istringstream in("v = " + text);
+        const Value doc = toml::parse<toml::discard_comments, std::map, std::vector>(in, where);
+        value = doc.as_table().at("v");
+    } catch (const toml::exception&) {   // not TOML: a bare string (STATE)
+        value = Value(text);
     }
     std::vector<std::string> parts;
     for (size_t at = 0;;) {
@@ -110,27 +123,29 @@ void apply_override(toml::table& root, const std::string& assignment) {
     for (const auto& p : parts)
         if (p.empty()) throw ScenarioError(where + ": empty part in the key");
     // Walks the path from `node`, assigning at the end; '*' fans out over an array.
-    std::function<void(toml::node&, size_t)> walk = [&](toml::node& node, size_t i) {
+    std::function<void(Value&, size_t)> walk = [&](Value& node, size_t i) {
         const std::string& part = parts[i];
         const bool last = i + 1 == parts.size();
-        if (auto* t = node.as_table()) {
+        if (node.is_table()) {
+            Table& t = node.as_table();
             if (last) {
-                t->insert_or_assign(part, *value_doc.get("v"));
+                t[part] = value;
                 return;
             }
-            if (!t->get(part)) t->insert_or_assign(part, toml::table{});
-            walk(*t->get(part), i + 1);
-        } else if (auto* a = node.as_array()) {
+            if (!t.count(part)) t[part] = Value(Table{});
+            walk(t[part], i + 1);
+        } else if (node.is_array()) {
+            Array& a = node.as_array();
             if (last) throw ScenarioError(where + ": '" + part + "' would replace an element of an array");
             if (part == "*") {
-                for (auto& e : *a) walk(e, i + 1);
+                for (auto& e : a) walk(e, i + 1);
                 return;
             }
             char* end = nullptr;
             const unsigned long idx = std::strtoul(part.c_str(), &end, 10);
-            if (*end || idx >= a->size())
-                throw ScenarioError(fmt::format("{}: '{}': no such element (the array has {})", where, part, a->size()));
-            walk(*a->get(idx), i + 1);
+            if (*end || idx >= a.size())
+                throw ScenarioError(fmt::format("{}: '{}': no such element (the array has {})", where, part, a.size()));
+            walk(a[idx], i + 1);
         } else {
             throw ScenarioError(where + ": '" + parts[i - 1] + "' is a value, not a table");
         }
@@ -138,16 +153,26 @@ void apply_override(toml::table& root, const std::string& assignment) {
     walk(root, 0);
 }
 
-toml::table parse_toml(const std::string& text, const std::string& source) {
+// toml11's message is "[error] toml::parse_xxx: what went wrong" and then the lines around it.
+std::string toml_problem(const char* what) {
+    std::string m(what);
+    m = m.substr(0, m.find('\n'));
+    if (m.rfind("[error] ", 0) == 0) m.erase(0, 8);
+    if (m.rfind("toml::", 0) == 0 && m.find(": ") != std::string::npos) m.erase(0, m.find(": ") + 2);
+    return m;
+}
+
+Value parse_toml(const std::string& text, const std::string& source) {
+    std::istringstream in(text);
     try {
-        return toml::parse(text, source);
-    } catch (const toml::parse_error& e) {
-        throw ScenarioError(fmt::format("{}:{}: not valid TOML: {}", source, e.source().begin.line, e.description()));
+        return toml::parse<toml::discard_comments, std::map, std::vector>(in, source);
+    } catch (const toml::exception& e) {
+        throw ScenarioError(fmt::format("{}:{}: not valid TOML: {}", source, e.location().line(), toml_problem(e.what())));
     }
 }
 
 // The top-level keys: name, seed and the limits (the tables are read by the functions below).
-void read_top_level(const Reader& r, const toml::table& root, const std::string& source, Scenario& s) {
+void read_top_level(const Reader& r, const Table& root, const std::string& source, Scenario& s) {
     r.only(root, "", {"name", "seed", "time_limit_s", "slot_cap", "alley", "game", "sensors", "radio", "network",
                       "robot"});
     s.name = r.string(root, "", "name", source);
@@ -156,17 +181,17 @@ void read_top_level(const Reader& r, const toml::table& root, const std::string&
     r.number(root, "", "slot_cap", s.slot_cap, 1, 1e6);
 }
 
-void read_alley(const Reader& r, const toml::table& root, Scenario& s) {
+void read_alley(const Reader& r, const Table& root, Scenario& s) {
     auto t = r.table(root, "alley");
     if (!t) return;
     r.only(*t, "alley", {"cells", "cell_mm", "body_mm"});
     r.number(*t, "alley", "cells", s.cells, 2, 200);
     r.number(*t, "alley", "cell_mm", s.cell_mm, 100, 5000);
     r.number(*t, "alley", "body_mm", s.body_mm, 50, 5000);
-    if (s.body_mm >= s.cell_mm) r.fail(t->get("body_mm"), "alley.body_mm", "a robot must be shorter than a cell");
+    if (s.body_mm >= s.cell_mm) r.fail(get(*t, "body_mm"), "alley.body_mm", "a robot must be shorter than a cell");
 }
 
-void read_game(const Reader& r, const toml::table& root, Scenario& s) {
+void read_game(const Reader& r, const Table& root, Scenario& s) {
     auto t = r.table(root, "game");
     if (!t) return;
     r.only(*t, "game", {"k", "D", "tau", "w"});
@@ -176,14 +201,14 @@ void read_game(const Reader& r, const toml::table& root, Scenario& s) {
     r.number(*t, "game", "w", s.w, 1, 100000);
 }
 
-void read_sensors(const Reader& r, const toml::table& root, Scenario& s) {
+void read_sensors(const Reader& r, const Table& root, Scenario& s) {
     auto t = r.table(root, "sensors");
     if (!t) return;
     r.only(*t, "sensors", {"ir_noise_mv"});
     r.number(*t, "sensors", "ir_noise_mv", s.ir_noise_mv, 0, 1000);
 }
 
-void read_network(const Reader& r, const toml::table& root, Scenario& s) {
+void read_network(const Reader& r, const Table& root, Scenario& s) {
     auto t = r.table(root, "network");
     if (!t) return;
     r.only(*t, "network", {"channel", "pan_id", "beacon_id", "beacon_runner"});
@@ -192,10 +217,10 @@ void read_network(const Reader& r, const toml::table& root, Scenario& s) {
     r.number(*t, "network", "beacon_id", s.beacon_id, 1, 0xFFFD);
     s.beacon_runner = r.string(*t, "network", "beacon_runner", "simavr");
     if (s.beacon_runner != "simavr" && s.beacon_runner != "native")
-        r.fail(t->get("beacon_runner"), "network.beacon_runner", "must be \"simavr\" or \"native\"");
+        r.fail(get(*t, "beacon_runner"), "network.beacon_runner", "must be \"simavr\" or \"native\"");
 }
 
-void read_radio(const Reader& r, const toml::table& root, Scenario& s) {
+void read_radio(const Reader& r, const Table& root, Scenario& s) {
     auto t = r.table(root, "radio");
     if (!t) return;
     r.only(*t, "radio", {"ideal", "path_loss_exponent", "reference_loss_db", "tx_power_dbm", "extra_loss"});
@@ -209,48 +234,51 @@ void read_radio(const Reader& r, const toml::table& root, Scenario& s) {
 // The [[robot]] tables read so far: their nodes (for the lines of later errors), the ids
 // taken and the next default queue order of each group.
 struct RobotTables {
-    std::vector<const toml::table*> nodes;
+    std::vector<const Value*> nodes;
     std::set<uint16_t> ids;
     int next_order[2] = {0, 0};
 };
 
 // One [[robot]] table, robot[i]; its order defaults to the next free one of its group.
-ScenarioRobot read_robot(const Reader& r, const toml::table& t, size_t i, RobotTables& seen) {
+ScenarioRobot read_robot(const Reader& r, const Value& table, size_t i, RobotTables& seen) {
+    const Table& t = table.as_table();
     const std::string where = fmt::format("robot[{}]", i);
     r.only(t, where, {"id", "group", "level", "order", "runner"});
     ScenarioRobot rb;
-    if (!t.get("id")) r.fail(&t, where + ".id", "missing");
+    if (!get(t, "id")) r.fail(&table, where + ".id", "missing");
     r.number(t, where, "id", rb.id, 1, 0xFFFD);
-    if (!seen.ids.insert(rb.id).second) r.fail(t.get("id"), where + ".id", fmt::format("id {} is used twice", rb.id));
+    if (!seen.ids.insert(rb.id).second) r.fail(get(t, "id"), where + ".id", fmt::format("id {} is used twice", rb.id));
     const std::string g = r.string(t, where, "group", "");
     if (g == "E") rb.group = game::Group::kEast;
     else if (g == "W") rb.group = game::Group::kWest;
-    else r.fail(t.get("group") ? t.get("group") : &t, where + ".group", "must be \"E\" or \"W\"");
-    rb.level = parse_level(r, t.get("level"), where + ".level", r.string(t, where, "level", "NOCOMM"));
+    else r.fail(get(t, "group") ? get(t, "group") : &table, where + ".group", "must be \"E\" or \"W\"");
+    rb.level = parse_level(r, get(t, "level"), where + ".level", r.string(t, where, "level", "NOCOMM"));
     rb.order = seen.next_order[int(rb.group)]++;
     r.number(t, where, "order", rb.order, 0, 10000);
     rb.runner = r.string(t, where, "runner", "simavr");
     if (rb.runner != "simavr" && rb.runner != "native")
-        r.fail(t.get("runner"), where + ".runner", "must be \"simavr\" or \"native\"");
+        r.fail(get(t, "runner"), where + ".runner", "must be \"simavr\" or \"native\"");
     return rb;
 }
 
-RobotTables read_robots(const Reader& r, const toml::table& root, Scenario& s) {
-    const toml::node* robots = root.get("robot");
+RobotTables read_robots(const Reader& r, const Table& root, Scenario& s) {
+    const Value* robots = get(root, "robot");
     if (!robots) r.fail(nullptr, "robot", "no robots: add [[robot]] tables");
-    const toml::array* arr = robots->as_array();
-    if (!arr || !arr->is_array_of_tables()) r.fail(robots, "robot", "must be an array of tables ([[robot]])");
+    const bool tables = robots->is_array() && !robots->as_array().empty() &&
+                        std::all_of(robots->as_array().begin(), robots->as_array().end(),
+                                    [](const Value& e) { return e.is_table(); });
+    if (!tables) r.fail(robots, "robot", "must be an array of tables ([[robot]])");
     RobotTables seen;
-    for (size_t i = 0; i < arr->size(); ++i) {
-        const toml::table& t = *arr->get(i)->as_table();
-        s.robots.push_back(read_robot(r, t, i, seen));
-        seen.nodes.push_back(&t);
+    const Array& arr = robots->as_array();
+    for (size_t i = 0; i < arr.size(); ++i) {
+        s.robots.push_back(read_robot(r, arr[i], i, seen));
+        seen.nodes.push_back(&arr[i]);
     }
     return seen;
 }
 
 // Queue orders must be 0..n-1 within each group, each once.
-void check_orders(const Reader& r, const Scenario& s, const std::vector<const toml::table*>& robot_nodes) {
+void check_orders(const Reader& r, const Scenario& s, const std::vector<const Value*>& robot_nodes) {
     for (game::Group g : {game::Group::kEast, game::Group::kWest}) {
         std::set<int> orders;
         int n = 0;
@@ -258,7 +286,8 @@ void check_orders(const Reader& r, const Scenario& s, const std::vector<const to
             const ScenarioRobot& rb = s.robots[i];
             if (rb.group != g) continue;
             ++n;
-            const toml::node* at = robot_nodes[i]->get("order") ? robot_nodes[i]->get("order") : robot_nodes[i];
+            const Value* order = get(robot_nodes[i]->as_table(), "order");
+            const Value* at = order ? order : robot_nodes[i];
             if (!orders.insert(rb.order).second)
                 r.fail(at, fmt::format("robot[{}].order", i),
                        fmt::format("two robots of group {} have order {}", game::group_letter(g), rb.order));
@@ -274,9 +303,10 @@ void check_orders(const Reader& r, const Scenario& s, const std::vector<const to
 }  // namespace
 
 Scenario parse_scenario(const std::string& text, const std::string& source, const std::vector<std::string>& overrides) {
-    toml::table root = parse_toml(text, source);
-    for (const auto& o : overrides) apply_override(root, o);
-    Reader r(root, source);
+    Value doc = parse_toml(text, source);
+    for (const auto& o : overrides) apply_override(doc, o);
+    const Table& root = doc.as_table();
+    Reader r(source);
     r.overridden = !overrides.empty();
     Scenario s;
     s.source = source;
@@ -287,7 +317,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source, cons
     read_network(r, root, s);
     read_radio(r, root, s);
     const RobotTables robots = read_robots(r, root, s);
-    if (robots.ids.count(s.beacon_id)) r.fail(root.get("network"), "network.beacon_id", "collides with a robot id");
+    if (robots.ids.count(s.beacon_id)) r.fail(get(root, "network"), "network.beacon_id", "collides with a robot id");
     check_orders(r, s, robots.nodes);
     if (int(s.robots.size()) > 2 * s.cells) r.fail(nullptr, "robot", "more robots than the alley can ever hold");
     return s;

@@ -20,3 +20,12 @@ function(alley_fuzz_harness name)
 endfunction()
 
 alley_fuzz_harness(frame_rx alley_radio alley_fw_host)
+alley_fuzz_harness(eeprom_blocks alley_fw_host)
+alley_fuzz_harness(scenario alley_scenario)
+
+if(NOT ALLEY_FUZZ)
+  add_test(NAME fuzz.scenario_cli_exit_2
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scenario_cli_test.sh $<TARGET_FILE:alley-sim>
+                   ${ALLEY_FUZZ_CORPUS}/scenario ${CMAKE_SOURCE_DIR}/scenarios)
+  set_tests_properties(fuzz.scenario_cli_exit_2 PROPERTIES LABELS fuzz)
+endif()

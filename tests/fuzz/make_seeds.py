@@ -94,5 +94,48 @@ def frame_rx_seeds():
     }
 
 
+# --- eeprom_blocks: the node and experiment blocks as alley-eeprom writes them -------------
+def crc16_ccitt(data):
+    crc = 0xFFFF
+    for b in data:
+        crc ^= b << 8
+        for _ in range(8):
+            crc = ((crc << 1) ^ 0x1021) & 0xFFFF if crc & 0x8000 else (crc << 1) & 0xFFFF
+    return crc
+
+
+def node_block(node_id, group, role, channel, level, pan=PAN, tx_power=31):
+    b = struct.pack("<BBHBBBBHB3x", 0xA1, 1, node_id, group, role, channel, level, pan, tx_power)
+    return b + struct.pack("<H", crc16_ccitt(b))
+
+
+def experiment_block(L=20, D=2, k=10, tau2=120, w2=80, seed=0, n_east=1, n_west=1, index=0, order=0, start=3,
+                     hops=32):
+    b = struct.pack("<BBBBHHHQBBBBHB", 0xE5, 1, L, D, k, tau2, w2, seed, n_east, n_west, index, order, start, hops)
+    return b + struct.pack("<H", crc16_ccitt(b))
+
+
+def eeprom_seeds():
+    return {
+        "node-robot": bytes([1]) + node_block(3, 0, 0, 26, 4),
+        "node-beacon": bytes([1 | 4]) + node_block(254, 0, 1, 11, 2, pan=0x1234, tx_power=0),
+        "node-fix-crc": bytes([1 | 2]) + node_block(7, 1, 0, 20, 3)[:14] + b"\0\0",
+        "node-blank": bytes([1]) + b"\xff" * 16,
+        "experiment-paper": bytes([0]) + experiment_block(),
+        "experiment-3v3": bytes([0]) + experiment_block(n_east=3, n_west=3, index=4, order=1, seed=0x9E3779B97F4A7C15,
+                                                        hops=1),
+        "experiment-fix-crc": bytes([2]) + experiment_block(L=120, D=120, k=1000, tau2=8000, w2=512)[:25] + b"\0\0",
+    }
+
+
+# --- scenario: the shipped scenarios, and --set overrides ----------------------------------
+def scenario_seeds():
+    seeds = {p.stem: p.read_bytes() for p in sorted((ROOT / "scenarios").glob("*.toml"))}
+    seeds["with-sets"] = (b"#set game.k=5\n#set robot.*.level=STATE\n#set radio.extra_loss=0.25\n"
+                          + (ROOT / "scenarios" / "1v1.toml").read_bytes())
+    return seeds
+
 if __name__ == "__main__":
     write("frame_rx", frame_rx_seeds())
+    write("eeprom_blocks", eeprom_seeds())
+    write("scenario", scenario_seeds())

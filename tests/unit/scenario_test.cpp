@@ -99,3 +99,34 @@ TEST(Scenario, OverridesChangeKeysBeforeTheChecks) {
     EXPECT_EQ(error({"network.beacon_runner=qemu"}),
               "t.toml: network.beacon_runner: must be \"simavr\" or \"native\" (a --set value)");
 }
+
+// TOML's nan and inf are floats like any other: every number field refuses them by name and line
+// (they passed the range check before: NaN compares false with both bounds).
+TEST(Scenario, NanAndInfAreRefusedInEveryNumberField) {
+    const std::pair<const char*, const char*> fields[] = {
+        {"", "time_limit_s"},        {"alley", "cell_mm"},         {"alley", "body_mm"},
+        {"sensors", "ir_noise_mv"},  {"radio", "path_loss_exponent"}, {"radio", "reference_loss_db"},
+        {"radio", "tx_power_dbm"},   {"radio", "extra_loss"},      {"game", "k"},
+        {"", "seed"},                {"network", "channel"},       {"alley", "cells"}};
+    for (const auto& [table, key] : fields) {
+        for (const char* v : {"nan", "+inf", "-inf", "-nan"}) {
+            const std::string head = *table ? std::string("[") + table + "]\n" : "";
+            const std::string name = *table ? std::string(table) + "." + key : key;
+            const std::string text = head + key + " = " + v + "\n" + kTwo;
+            const std::string shown = std::string(v) == "+inf" ? "inf" : v;
+            EXPECT_EQ(error_of(text), "t.toml:" + std::to_string(*table ? 2 : 1) + ": " + name +
+                                          ": must be a finite number, not " + shown) << text;
+        }
+    }
+}
+
+// Inputs that crashed the previous TOML parser (toml++ 3.3.0: an assertion in parse_key, and
+// __builtin_unreachable in its Unicode whitespace table for U+00A1..U+0499 after a blank):
+// now a parse error with the line.
+TEST(Scenario, InputsThatBrokeTheOldParserAreParseErrors) {
+    EXPECT_EQ(error_of("[[[a]]\n"), "t.toml:1: not valid TOML: an invalid key appeared.");
+    EXPECT_EQ(error_of("name = \"x\"\na = \xcf\xbd\n"), "t.toml:2: not valid TOML: bad format: unknown value appeared");
+    EXPECT_EQ(error_of("a = 1 \xc3\xa9\n"), "t.toml:1: not valid TOML: invalid line format");
+    const auto s = parse_scenario(std::string("name = \"\xcf\xbd \xc3\xa9\"\n") + kTwo, "t.toml");   // in a string: fine
+    EXPECT_EQ(s.name, "\xcf\xbd \xc3\xa9");
+}
