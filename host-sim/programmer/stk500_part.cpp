@@ -49,7 +49,7 @@ uint8_t Atmega128Part::isp(const uint8_t c[4]) {
                 case 0x40: return c[3];  // 0xAC 0x53: programming enable (echo)
             }
             break;
-        case 0x30: return signature[c[2] & 3] ;                   // read signature byte (addr 3 reads 0xFF on chip)
+        case 0x30: return (c[2] & 3) < 3 ? signature[c[2] & 3] : 0xFF;  // read signature byte (addr 3 reads 0xFF on chip)
         case 0x38: return calibration[c[2] & 3];                  // read calibration byte
         case 0x50:
             if (c[1] == 0x00) return lfuse;                        // read fuse bits

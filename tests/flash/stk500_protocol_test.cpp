@@ -62,6 +62,14 @@ TEST(Stk500, SignatureAndFusesThroughUniversal) {
     EXPECT_EQ(part.unknown_isp, 0u);
 }
 
+// Found by tests/fuzz (stk500): signature address 3 read past the 3-byte signature (the
+// calibration byte came back). The chip answers 0xFF there.
+TEST(Stk500, SignatureAddressThreeReadsFF) {
+    Atmega128Part part;
+    Protocol p(part);
+    EXPECT_EQ(send(p, {0x56, 0x30, 0x00, 0x03, 0x00, 0x20}), (Bytes{0x14, 0xFF, 0x10}));
+}
+
 TEST(Stk500, FlashPagesUseWordAddressesEepromPagesByteAddresses) {
     Atmega128Part part;
     Protocol p(part);

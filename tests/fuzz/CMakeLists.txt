@@ -22,6 +22,9 @@ endfunction()
 alley_fuzz_harness(frame_rx alley_radio alley_fw_host)
 alley_fuzz_harness(eeprom_blocks alley_fw_host)
 alley_fuzz_harness(scenario alley_scenario)
+alley_fuzz_harness(stk500 alley_programmer)
+alley_fuzz_harness(ihex alley_image)
+alley_fuzz_harness(cc2420_spi alley_radio)
 
 if(NOT ALLEY_FUZZ)
   add_test(NAME fuzz.scenario_cli_exit_2

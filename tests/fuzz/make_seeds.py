@@ -135,7 +135,64 @@ def scenario_seeds():
                           + (ROOT / "scenarios" / "1v1.toml").read_bytes())
     return seeds
 
+# --- stk500: what avrdude -c stk500v1 sends (AVR061) ----------------------------------------
+def stk500_seeds():
+    eop = b"\x20"
+    sync = b"\x30" + eop
+    params = b"\x41\x81" + eop + b"\x41\x82" + eop + b"\x40\x89\x07" + eop
+    set_device = b"\x42" + bytes([0xB2, 0, 0, 1, 1, 1, 1, 3, 0xFF, 0xFF, 0xFF, 0xFF, 1, 0, 0, 0x10, 0, 2, 0, 0, 0]) + eop
+    set_device_ext = b"\x45\x05\x04\xd7\xc2\x00" + eop
+    enter = b"\x50" + eop
+    signature = b"".join(b"\x56\x30\x00" + bytes([i]) + b"\x00" + eop for i in range(3))
+    erase = b"\x52" + eop
+    flash_page = b"\x55\x00\x00" + eop + b"\x64\x01\x00F" + bytes(range(256)) + eop
+    read_back = b"\x55\x00\x00" + eop + b"\x74\x01\x00F" + eop
+    eeprom = b"\x55\x20\x00" + eop + b"\x64\x00\x04E\xa1\x01\x03\x00" + eop + b"\x74\x00\x04E" + eop
+    fuses = b"\x56\xac\xa0\x00\x9f" + eop + b"\x56\x50\x00\x00\x00" + eop + b"\x75" + eop + b"\x77" + eop
+    leave = b"\x51" + eop
+    session = sync + params + set_device + set_device_ext + enter + signature
+    return {
+        "avrdude-flash": bytes([1 | (63 << 2)]) + session + erase + flash_page + read_back + leave,
+        "avrdude-eeprom-fuses": bytes([1 | 2 | (7 << 2)]) + session + eeprom + fuses + leave,
+        "no-target": bytes([0]) + sync + enter + b"\x99" + eop + b"\x30\x21" + sync,
+    }
+
+
+# --- ihex: image files as alley-eeprom and avr-objcopy write them ---------------------------
+def ihex_record(kind, addr, data):
+    b = bytes([len(data), addr >> 8, addr & 0xFF, kind]) + data
+    return ":" + (b + bytes([(-sum(b)) & 0xFF])).hex().upper() + "\n"
+
+
+def ihex_seeds():
+    eep = ihex_record(0, 0x20, node_block(3, 0, 0, 26, 4)) + ihex_record(0, 0x40, experiment_block()[:16])
+    eep += ihex_record(0, 0x50, experiment_block()[16:]) + ihex_record(1, 0, b"")
+    flash = ihex_record(2, 0, b"\x10\x00") + ihex_record(0, 0xFFF0, bytes(range(16))) + ihex_record(4, 0, b"\x00\x01")
+    flash += ihex_record(0, 0, b"\x0c\x94\x46\x00") + ihex_record(5, 0, b"\x00\x00\x00\x00") + ihex_record(1, 0, b"")
+    return {"eeprom-image": eep.encode(), "flash-extended": flash.replace("\n", "\r\n").encode()}
+
+
+# --- cc2420_spi: what the driver sends the chip (firmware/drivers/cc2420.hpp) ----------------
+def cc2420_seeds():
+    def rec(wait_32us, spi, ctl=0):
+        return bytes([ctl | wait_32us, len(spi)]) + spi
+    reg_w = lambda r, v: bytes([r, v >> 8, v & 0xFF])
+    fsctrl = 0x4000 | (357 + 5 * 15)
+    mdmctrl0 = 0x0AE2   # the reset value: ADR_DECODE and AUTOCRC on
+    ram_w = lambda a, data: bytes([0x80 | (a & 0x7F), (a >> 7) << 6]) + data
+    init = rec(0, b"\x01") + rec(63, b"\x00") + rec(0, reg_w(0x11, mdmctrl0) + reg_w(0x18, fsctrl))
+    init += rec(0, ram_w(0x168, b"\x1e\xa1\x01\x00"))
+    mpdu = bytes([0x41, 0x88, 1, 0x1E, 0xA1, 0xFF, 0xFF, 2, 0]) + b"\x01\x03\x02\x00\x01\x05\x02\x00"
+    tx = rec(0, b"\x09") + rec(0, bytes([0x3E, len(mpdu) + 2]) + mpdu) + rec(0, b"\x04")
+    rx = rec(0, b"\x03") + rec(63, b"\x7f" + b"\x00" * 20) + rec(0, b"\x08\x08")
+    regs = rec(0, bytes([0x40 | 0x1E, 0, 0, 0x40 | 0x1F, 0, 0, 0x40 | 0x13, 0, 0]))
+    return {"driver-init-tx": init + tx + rec(63, b"\x00"), "driver-rx": init + rx + regs,
+            "power-cycle": init + rec(10, b"\x00", 0x80) + rec(10, b"\x00", 0x80) + rec(0, b"\x01", 0x40)}
+
 if __name__ == "__main__":
     write("frame_rx", frame_rx_seeds())
     write("eeprom_blocks", eeprom_seeds())
     write("scenario", scenario_seeds())
+    write("stk500", stk500_seeds())
+    write("ihex", ihex_seeds())
+    write("cc2420_spi", cc2420_seeds())
