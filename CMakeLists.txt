@@ -40,10 +40,9 @@ if(ALLEY_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "ALLEY_FUZZ needs clang: configure with CC=clang CXX=clang++")
   endif()
-  set(ALLEY_FUZZ_SANITIZE "address,undefined" CACHE STRING "the sanitizers of the fuzz tree")
-  add_compile_options(-fsanitize=fuzzer-no-link,${ALLEY_FUZZ_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
                       -fsanitize-coverage-ignorelist=${CMAKE_SOURCE_DIR}/tests/fuzz/coverage_ignore.txt)
-  add_link_options(-fsanitize=${ALLEY_FUZZ_SANITIZE})
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 # --- host ---------------------------------------------------------------------
