@@ -12,14 +12,14 @@
 //   n   (1 byte: bits 0-6 the length; bit 7 clear: n bytes of MPDU, the FCS appended
 //        (n <= 125); bit 7 set: the n bytes (<= 127) are the whole MPDU, FCS as given)
 //   the bytes
-// At most 48 records and 16 s of simulated time per input.
+// At most 48 records and 16 s of simulated time per input. A sanitizer report, an uncaught
+// exception or a hang is the failure. With FRAME_RX_LOG set, the node's UART log goes to stderr.
 //
 // Speed: a node boots once per configuration (the radio's start-up takes most of a short
 // input's time); each input starts from a copy of that booted state: the Device and the
 // chip model copied back, the application's bytes too (NodeApp is trivially copyable), a
 // fresh medium. So every input runs from the same state: deterministic, and a crash input
-// replays alone. A sanitizer report, an uncaught
-// exception or a hang is the failure. With FRAME_RX_LOG set, the node's UART log goes to stderr.
+// replays alone.
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
