@@ -21,7 +21,7 @@ include(ExternalProject)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SIMAVR REQUIRED IMPORTED_TARGET simavr)
 pkg_check_modules(LIBELF REQUIRED IMPORTED_TARGET libelf)
-pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+find_package(toml11 CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(fmt REQUIRED)
 find_package(GTest REQUIRED)
@@ -38,6 +38,19 @@ ExternalProject_Add(firmware-avr
   BUILD_ALWAYS ON
   INSTALL_COMMAND ""
   USES_TERMINAL_BUILD ON)
+
+# --- ./alley fuzz: a build tree of its own (build-fuzz/), clang only ------------
+# With -DALLEY_FUZZ=ON every host library is compiled with libFuzzer's coverage, ASan and
+# UBSan (a report aborts) and tests/fuzz links its harnesses with libFuzzer.
+option(ALLEY_FUZZ "build the libFuzzer harnesses of tests/fuzz (clang; a separate build tree)" OFF)
+if(ALLEY_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ALLEY_FUZZ needs clang: configure with CC=clang CXX=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+                      -fsanitize-coverage-ignorelist=${CMAKE_SOURCE_DIR}/tests/fuzz/coverage_ignore.txt)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # --- host ---------------------------------------------------------------------
 add_subdirectory(hal)
