@@ -25,8 +25,17 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "alley-plot: cannot read %s\n", trace_path.c_str());
         return cli::kExitUsage;
     }
-    std::ostringstream text;
-    text << in.rdbuf();
+    // At most 256 MiB (a 10v10 run of 600 slots is about 300 KB): a device that never ends,
+    // such as /dev/zero, is refused instead of read forever.
+    constexpr size_t kMaxTraceBytes = size_t{256} << 20;
+    std::string text;
+    char chunk[1 << 16];
+    while (text.size() <= kMaxTraceBytes && in.read(chunk, sizeof chunk).gcount() > 0)
+        text.append(chunk, size_t(in.gcount()));
+    if (text.size() > kMaxTraceBytes) {
+        std::fprintf(stderr, "alley-plot: %s is larger than 256 MiB: not a trace\n", trace_path.c_str());
+        return cli::kExitUsage;
+    }
     if (out_path.empty()) {
         out_path = trace_path;
         if (auto dot = out_path.rfind('.'); dot != std::string::npos && out_path.find('/', dot) == std::string::npos)
@@ -34,7 +43,7 @@ int main(int argc, char** argv) {
         out_path += ".svg";
     }
     try {
-        const sim::Trace t = sim::parse_trace(text.str(), trace_path);
+        const sim::Trace t = sim::parse_trace(text, trace_path);
         std::ofstream out(out_path, std::ios::binary);
         out << sim::space_time_svg(t, title);
         if (!out.flush()) {

@@ -77,7 +77,7 @@ Trace parse_trace(const std::string& csv, const std::string& source) {
     auto it = t.meta.find("L");
     if (it == t.meta.end()) throw TraceError(source + ": the '# alley trace v1:' line has no L=");
     t.L = to_int(it->second, source + ": L");
-    if (t.L < 1) throw TraceError(source + ": L must be at least 1");
+    if (t.L < 1 || t.L > 1000) throw TraceError(source + ": L must be 1..1000 (the game plays at most 120 cells)");
     return t;
 }
 

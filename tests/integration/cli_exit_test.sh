@@ -72,6 +72,7 @@ case "$name" in
     expect 2 "alley-plot: cannot read $work/none.csv" "$work/none.csv"
     printf 'not a trace\n' > "$work/bad.csv"
     expect 2 "alley-plot: $work/bad.csv" "$work/bad.csv"
+    expect 2 "alley-plot: /dev/zero is larger than 256 MiB: not a trace" /dev/zero   # was read forever
     ;;
   alley-programmer)
     grep -qF "3  the flash is erased" <("$prog" --help) || fail "--help lacks exit code 3"
