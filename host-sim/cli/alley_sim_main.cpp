@@ -48,17 +48,17 @@ struct UartInput {
 // "ID@SECONDS:TEXT", e.g. "2@1.5:hang"; a newline is appended. SECONDS: within the run.
 UartInput parse_uart_input(const std::string& s, double duration) {
     const auto at = s.find('@'), colon = s.find(':');
-    const CLI::ValidationError bad("--uart", "expected ID@SECONDS:TEXT, got '" + s + "'");
-    if (at == std::string::npos || colon == std::string::npos || colon < at) throw bad;
+    const auto bad = [&s] { return CLI::ValidationError("--uart", "expected ID@SECONDS:TEXT, got '" + s + "'"); };
+    if (at == std::string::npos || colon == std::string::npos || colon < at) throw bad();
     UartInput u;
     try {
         size_t id_end = 0, t_end = 0;
         const std::string id = s.substr(0, at), t = s.substr(at + 1, colon - at - 1);
         const unsigned long n = std::stoul(id, &id_end);
         u = UartInput{uint16_t(n), std::stod(t, &t_end), s.substr(colon + 1) + "\n"};
-        if (id_end != id.size() || t_end != t.size() || n > 0xFFFF) throw bad;
+        if (id_end != id.size() || t_end != t.size() || n > 0xFFFF) throw bad();
     } catch (const std::logic_error&) {
-        throw bad;
+        throw bad();
     }
     if (!std::isfinite(u.at) || u.at < 0 || u.at > duration)
         throw CLI::ValidationError("--uart", fmt::format("the time must be in [0, {}] s (the run's --duration), "

@@ -43,7 +43,7 @@ public:
     void only(const Table& t, const std::string& where, std::initializer_list<const char*> keys) const {
         const std::set<std::string> known(keys.begin(), keys.end());
         for (const auto& [k, v] : t)
-            if (!known.count(k)) fail(&v, where.empty() ? k : where + "." + k, "unknown key");
+            if (!known.count(k)) fail(&v, where.empty() ? k : fmt::format("{}.{}", where, k), "unknown key");
     }
 
     // A number in [lo, hi]: finite (TOML's nan and inf are refused), whole for an integer field.

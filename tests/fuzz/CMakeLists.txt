@@ -25,6 +25,8 @@ alley_fuzz_harness(scenario alley_scenario)
 alley_fuzz_harness(stk500 alley_programmer)
 alley_fuzz_harness(ihex alley_image)
 alley_fuzz_harness(cc2420_spi alley_radio)
+alley_fuzz_harness(roster alley_eeprom_image)
+alley_fuzz_harness(elf alley_avr_node)
 
 if(NOT ALLEY_FUZZ)
   add_test(NAME fuzz.scenario_cli_exit_2
