@@ -162,7 +162,30 @@ std::string toml_problem(const char* what) {
     return m;
 }
 
+// The line of the first byte that is not well-formed UTF-8 (RFC 3629: no overlongs, no
+// surrogates, at most U+10FFFF), or 0. A TOML file is UTF-8, and toml11 3.7.1 reads past the
+// end of its buffer on some invalid sequences (found by the scenario harness), so they are
+// refused before it sees them.
+int first_invalid_utf8_line(const std::string& t) {
+    int line = 1;
+    for (size_t i = 0; i < t.size();) {
+        const auto b = static_cast<unsigned char>(t[i]);
+        if (b == '\n') ++line;
+        size_t n = b < 0x80 ? 1 : (b >= 0xC2 && b <= 0xDF) ? 2 : (b >= 0xE0 && b <= 0xEF) ? 3 : (b >= 0xF0 && b <= 0xF4) ? 4 : 0;
+        if (n == 0 || i + n > t.size()) return line;
+        for (size_t k = 1; k < n; ++k)
+            if ((static_cast<unsigned char>(t[i + k]) & 0xC0) != 0x80) return line;
+        const auto c1 = static_cast<unsigned char>(n > 1 ? t[i + 1] : 0);
+        if ((b == 0xE0 && c1 < 0xA0) || (b == 0xED && c1 > 0x9F) || (b == 0xF0 && c1 < 0x90) || (b == 0xF4 && c1 > 0x8F))
+            return line;
+        i += n;
+    }
+    return 0;
+}
+
 Value parse_toml(const std::string& text, const std::string& source) {
+    if (const int bad = first_invalid_utf8_line(text))
+        throw ScenarioError(fmt::format("{}:{}: not valid TOML: the file is not UTF-8", source, bad));
     std::istringstream in(text);
     try {
         return toml::parse<toml::discard_comments, std::map, std::vector>(in, source);
