@@ -12,12 +12,12 @@ import shutil
 import subprocess
 import sys
 import tempfile
-import time
 import unittest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import flash_e2e_test as e2e  # noqa: E402  (Programmer, free_port)
+import pty_test  # noqa: E402  (Programmer on a pty, avrdude)
 
 ROOT = e2e.ROOT
 SCENARIO = os.path.join(ROOT, "scenarios", "testbed-3.toml")
@@ -36,7 +36,7 @@ class FleetBase(unittest.TestCase):
     def setUp(self):
         self.tmp = tempfile.mkdtemp(prefix="alley-fleet-test-")
         self.addCleanup(shutil.rmtree, self.tmp, True)
-        e2e.BUILD = BUILD
+        e2e.BUILD = pty_test.BUILD = BUILD
         self.avrdude_log = os.path.join(self.tmp, "avrdude.calls")
         # Logs every call, then runs the real avrdude (or fails, with FAKE_FAIL set).
         self.avrdude = write(os.path.join(self.tmp, "avrdude"),
@@ -232,38 +232,13 @@ class EmitAndBoot(FleetBase):
         self.check_scenario("3v3")
 
 
-class PtyProgrammer:
-    """alley-programmer on a pseudo-terminal (as a USB serial adapter or the MIB510 appears), linked as `name`."""
-
-    def __init__(self, tmp, name, *args):
-        self.link = os.path.join(tmp, name)
-        port_file = os.path.join(tmp, name + ".path")
-        self.log = open(os.path.join(tmp, name + ".log"), "w")
-        self.proc = subprocess.Popen([os.path.join(BUILD, "host-sim", "alley-programmer"), "--pty", "--pty-link",
-                                      self.link, "--port-file", port_file] + list(args),
-                                     stdout=self.log, stderr=subprocess.STDOUT)
-        deadline = time.time() + 10
-        while not (os.path.exists(port_file) and os.path.islink(self.link)):
-            if self.proc.poll() is not None or time.time() > deadline:
-                raise RuntimeError("alley-programmer --pty did not start: " + open(self.log.name).read())
-            time.sleep(0.02)
-
-    def stop(self):
-        if self.proc.poll() is None:
-            self.proc.terminate()
-            self.proc.wait(20)
-        self.log.close()
-        with open(self.log.name) as f:
-            return f.read()
-
-
 class PtyFleet(FleetBase):
     """The fleet of the test-bed flashed with the real avrdude over ptys, read back with avrdude,
     and the read-backs booted in alley-sim: the run of `./alley sim`, byte for byte."""
 
     def fleet_over_pty(self, programmer):
         extra = ["--mib510"] if programmer == "mib510" else []
-        progs = [PtyProgrammer(self.tmp, "tty%s%d" % (programmer, i), "--sessions", "0", "--no-boot", *extra)
+        progs = [pty_test.Programmer(self.tmp, "--sessions", "0", "--no-boot", *extra, name="tty%s%d" % (programmer, i))
                  for i in range(4)]
         for p in progs:
             self.addCleanup(p.stop)
@@ -272,15 +247,10 @@ class PtyFleet(FleetBase):
         self.assertEqual(rc, 0, out + err)
         self.assertIn("4 of 4 nodes flashed", out)
         sim_args = []
-        part = ["-C", "+" + os.path.join(ROOT, "tools", "flash", "avrdude-mib510.conf"), "-p", "m128mib"] \
-            if programmer == "mib510" else ["-p", "m128"]
         for node, p in zip((1, 2, 3, 254), progs):
             f, e = os.path.join(self.tmp, "flash-%d.hex" % node), os.path.join(self.tmp, "eeprom-%d.hex" % node)
-            r = subprocess.run(["avrdude", "-q", "-q", "-c", programmer, "-P", p.link] + part +
-                               ["-U", "flash:r:%s:i" % f, "-U", "eeprom:r:%s:i" % e, "-U", "lfuse:r:-:h",
-                                "-U", "hfuse:r:-:h", "-U", "efuse:r:-:h"],
-                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=120)
-            self.assertEqual(r.returncode, 0, r.stdout)
+            r = pty_test.avrdude(programmer, p.link, "flash:r:%s:i" % f, "eeprom:r:%s:i" % e, "lfuse:r:-:h",
+                                 "hfuse:r:-:h", "efuse:r:-:h")
             self.assertEqual(r.stdout.split()[-3:], ["0x9f", "0xd9", "0xff"], r.stdout)   # the board's fuses
             sim_args += ["--image", "%d=%s" % (node, f), "--eeprom", "%d=%s" % (node, e)]
         sim = os.path.join(BUILD, "host-sim", "alley-sim")
@@ -301,7 +271,7 @@ class PtyFleet(FleetBase):
         self.fleet_over_pty("mib510")
 
     def test_monitor_after_flashing_shows_the_robot_booting(self):
-        prog = PtyProgrammer(self.tmp, "ttyMIB0", "--mib510", "--sessions", "1", "--boot-seconds", "3")
+        prog = pty_test.Programmer(self.tmp, "--mib510", "--sessions", "1", "--boot-seconds", "3")
         self.addCleanup(prog.stop)
         rc, out, err = self.flash("--scenario", SCENARIO, "--robot", "3", "--port", prog.link, "--programmer",
                                   "mib510", "--monitor", "--monitor-until", "^hb 1$", "--monitor-seconds", "30")

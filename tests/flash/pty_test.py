@@ -58,10 +58,10 @@ def same_image(written, read_back):
 class Programmer:
     """alley-programmer --pty: its pty's path and a stable link to it."""
 
-    def __init__(self, tmp, *args):
-        self.link = os.path.join(tmp, "ttyMIB0")
-        port_file = os.path.join(tmp, "pty-path")
-        self.log_path = os.path.join(tmp, "programmer.log")
+    def __init__(self, tmp, *args, name="ttyMIB0"):
+        self.link = os.path.join(tmp, name)
+        port_file = os.path.join(tmp, name + ".path")
+        self.log_path = os.path.join(tmp, name + ".log")
         self.log = open(self.log_path, "w")
         self.proc = subprocess.Popen([os.path.join(BUILD, "host-sim", "alley-programmer"), "--pty", "--pty-link",
                                       self.link, "--port-file", port_file] + list(args),
@@ -77,6 +77,11 @@ class Programmer:
     def output(self):
         with open(self.log_path) as f:
             return f.read()
+
+    def stop(self):
+        if self.proc.poll() is None:
+            self.proc.terminate()
+        return self.finish()
 
     def finish(self, timeout=60):
         try:
