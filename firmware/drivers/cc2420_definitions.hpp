@@ -31,6 +31,14 @@ constexpr uint8_t kRamRead = 0x20;   // RAM second byte bit 5: read
 // RAM (datasheet 13.5, figure 17): byte addresses, little endian fields
 constexpr uint16_t RAM_TXFIFO = 0x000;
 constexpr uint16_t RAM_RXFIFO = 0x080;
+// Security RAM (datasheet 21.1, table 6): 16 bytes each. Keys and nonces are little endian
+// (the standard's last octet at the lowest address); SABUF holds the block in its own order.
+constexpr uint16_t RAM_KEY0 = 0x100;
+constexpr uint16_t RAM_RXNONCE = 0x110;
+constexpr uint16_t RAM_SABUF = 0x120;
+constexpr uint16_t RAM_KEY1 = 0x130;
+constexpr uint16_t RAM_TXNONCE = 0x140;
+constexpr uint16_t RAM_CBCSTATE = 0x150;
 constexpr uint16_t RAM_IEEEADR = 0x160;
 constexpr uint16_t RAM_PANID = 0x168;
 constexpr uint16_t RAM_SHORTADR = 0x16A;
@@ -54,6 +62,17 @@ constexpr uint16_t IOCFG0_FIFOP_POLARITY = 1u << 9;
 constexpr uint16_t IOCFG0_FIFO_POLARITY = 1u << 10;
 constexpr uint16_t IOCFG0_BCN_ACCEPT = 1u << 11;
 constexpr uint16_t SECCTRL0_RXFIFO_PROTECTION = 1u << 9;
+constexpr uint16_t SECCTRL0_SEC_CBC_HEAD = 1u << 8;
+constexpr uint16_t SECCTRL0_SEC_SAKEYSEL = 1u << 7;   // 0: KEY0, 1: KEY1
+constexpr uint16_t SECCTRL0_SEC_TXKEYSEL = 1u << 6;
+constexpr uint16_t SECCTRL0_SEC_RXKEYSEL = 1u << 5;
+constexpr uint8_t SECCTRL0_SEC_M_SHIFT = 2;           // 3 bits: (M - 2) / 2, M the MIC bytes
+constexpr uint16_t SECCTRL0_SEC_MODE_MASK = 0x3;
+constexpr uint16_t SEC_MODE_OFF = 0, SEC_MODE_CBC_MAC = 1, SEC_MODE_CTR = 2, SEC_MODE_CCM = 3;
+constexpr uint8_t SECCTRL1_SEC_TXL_SHIFT = 8;         // 7 bits: bytes after the length byte in clear (TX)
+constexpr uint16_t SECCTRL1_SEC_RXL_MASK = 0x7F;      // the same for RX
+constexpr uint8_t kSecMicOk = 0x00;                   // SRXDEC: the last MIC byte after the check
+constexpr uint8_t kSecMicFailed = 0xFF;
 constexpr uint16_t TXCTRL_PA_LEVEL_MASK = 0x1F;
 constexpr uint16_t FSCTRL_FREQ_MASK = 0x3FF;
 constexpr uint16_t MDMCTRL1_CORR_THR_SHIFT = 6;

@@ -31,6 +31,7 @@ void Cc2420Model::start_rx(uint64_t t) {
 void Cc2420Model::start_tx() {
     abort_rx();
     last_rx_ackable_ = false;
+    if (regs_[SECCTRL0] & SECCTRL0_SEC_MODE_MASK) sec_inline_tx();   // in-line security, in place
     const bool autocrc = regs_[MDMCTRL0] & MDMCTRL0_AUTOCRC;
     const uint8_t len = uint8_t(ram_[RAM_TXFIFO] & 0x7F);
     std::vector<uint8_t> mpdu;
@@ -84,6 +85,9 @@ void Cc2420Model::flush_rx() {
     rxfifo_.clear();
     rx_frames_.clear();
     rx_head_read_ = 0;
+    rx_head_popped_.clear();
+    ++rx_head_gen_;
+    rx_write_left_ = rx_write_size_ = 0;
     rx_overflow_ = false;
     update_pins();
 }
@@ -188,13 +192,32 @@ uint8_t Cc2420Model::rx_pop() {
     const uint8_t b = rxfifo_.front();
     rxfifo_.pop_front();
     if (!rx_frames_.empty()) {
+        rx_head_popped_.push_back(b);
         if (++rx_head_read_ >= rx_frames_.front()) {
             rx_frames_.pop_front();
             rx_head_read_ = 0;
+            rx_head_popped_.clear();
+            ++rx_head_gen_;
         }
     }
     update_pins();
     return b;
+}
+
+// A frame written into the RX FIFO over SPI: the first byte is its length; the frame counts
+// as received (FIFOP, SRXDEC) once that many bytes followed. Nothing is written past 128 bytes.
+void Cc2420Model::rx_fifo_write(uint8_t b) {
+    if (rx_overflow_ || rxfifo_.size() >= kFifoSize) return;
+    rxfifo_.push_back(b);
+    if (rx_write_left_ == 0) {
+        rx_write_left_ = b & 0x7F;
+        rx_write_size_ = 1;
+    } else {
+        ++rx_write_size_;
+        --rx_write_left_;
+    }
+    if (rx_write_left_ == 0) rx_frames_.push_back(rx_write_size_);
+    update_pins();
 }
 
 }  // namespace sim

@@ -49,6 +49,9 @@ void Cc2420Model::reset_chip() {
     tx_frame_ = 0;
     ack_pending_ = manual_ack_ = last_rx_ackable_ = false;
     cca_energy_busy_ = false;
+    rx_head_popped_.clear();
+    rx_write_left_ = rx_write_size_ = 0;
+    sec_reset();
     clear_events();
     arm_wake();
     check_channel();
@@ -139,6 +142,7 @@ uint8_t Cc2420Model::status() {
     if (fsm_ == Fsm::TxCalibrate || fsm_ == Fsm::Tx) s |= TX_ACTIVE;
     if (fsm_ == Fsm::Rx || fsm_ == Fsm::Tx || fsm_ == Fsm::RxCalibrate || fsm_ == Fsm::TxCalibrate) s |= LOCK;
     if (rssi_valid()) s |= RSSI_VALID;
+    if (sec_busy()) s |= ENC_BUSY;
     return s;
 }
 
@@ -217,6 +221,9 @@ void Cc2420Model::handle(const Event& e, uint64_t t) {
     case kEvTxSfd:
         fsm_ = Fsm::Tx;
         break;
+    case kEvSecDone:
+        sec_done();
+        break;
     case kEvTxEnd:
         tx_frame_ = 0;
         // After TX the chip calibrates and returns to RX (12 symbols).
@@ -256,8 +263,11 @@ void Cc2420Model::update_pins() {
         const size_t thr = io & IOCFG0_FIFOP_THR_MASK;
         // A complete frame not yet started on, or the threshold reached, raises FIFOP.
         const size_t untouched = rx_frames_.size() - (rx_head_read_ > 0 && !rx_frames_.empty() ? 1 : 0);
-        const bool fifo = !rxfifo_.empty() && !rx_overflow_;
-        const bool fifop = rx_overflow_ || untouched > 0 || (thr > 0 && rxfifo_.size() >= thr && !rx_frames_.empty());
+        // SRXDEC running: both inactive, nothing may be read before it is decrypted (datasheet 21.4).
+        const bool decrypting = sec_op_ == SecOp::RxDec;
+        const bool fifo = !rxfifo_.empty() && !rx_overflow_ && !decrypting;
+        const bool fifop = !decrypting &&
+                           (rx_overflow_ || untouched > 0 || (thr > 0 && rxfifo_.size() >= thr && !rx_frames_.empty()));
         const bool sfd = locked_frame_ != 0 || fsm_ == Fsm::Tx;
         const bool cca = fsm_ == Fsm::Rx && cca_clear();
         const uint16_t io1 = regs_[IOCFG1];

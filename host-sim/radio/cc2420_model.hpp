@@ -10,6 +10,8 @@
 // MDMCTRL0.CCA_MODE with threshold and hysteresis, RX overflow, TX underflow,
 // and the state machine with the chip's timing: oscillator start 860 us,
 // 12-symbol RX/TX calibration, 32 us per byte, SFD after preamble and SFD byte.
+// The security engine (SAES, STXENC, SRXDEC, in-line TX security at STXON/STXONCCA; CTR,
+// CBC-MAC, CCM; ENC_BUSY) is in cc2420_security_ops.cpp, its arithmetic in cc2420_security.hpp.
 //
 // Independent of simavr: the binding (cc2420_avr.cpp for simavr nodes, a
 // host-HAL test harness) feeds MCU pin levels and SPI bytes in, drives the
@@ -42,6 +44,7 @@ class Medium;
 struct Cc2420Counters {
     uint64_t tx_frames = 0, tx_underflow = 0, rx_locked = 0, rx_ok = 0, rx_crc_bad = 0, rx_address_rejected = 0,
              rx_overflow = 0, spi_bytes = 0, strobes_ignored = 0, acks_sent = 0;
+    uint64_t sec_ops = 0, sec_mic_failed = 0;   // security operations run; SRXDEC MIC checks failed
 };
 
 class Cc2420Model {
@@ -98,7 +101,7 @@ public:
 
 private:
     enum class Fsm : uint8_t { Off, PowerDown, Idle, RxCalibrate, Rx, TxCalibrate, Tx };
-    enum EventKind : int { kEvRxOn = 100, kEvRssiValid, kEvTxSfd, kEvTxEnd, kEvOscStable };
+    enum EventKind : int { kEvRxOn = 100, kEvRssiValid, kEvTxSfd, kEvTxEnd, kEvOscStable, kEvSecDone };
     struct Event {
         int kind;
         uint64_t frame;
@@ -139,6 +142,17 @@ private:
     void flush_rx();
     void update_pins();
     uint16_t ram16(uint16_t a) const { return uint16_t(ram_[a] | (ram_[a + 1] << 8)); }
+    void rx_fifo_write(uint8_t b);   // a byte written to the RXFIFO register over SPI
+    // Security engine (cc2420_security_ops.cpp)
+    void sec_reset();
+    bool sec_busy() const { return now() < sec_busy_until_; }
+    void sec_strobe(uint8_t s);       // SAES, STXENC, SRXDEC
+    void sec_try_txenc();             // STXENC once the TX FIFO holds the plaintext
+    void sec_inline_tx();             // at STXON / STXONCCA with SEC_MODE != 0
+    void sec_done();                  // the operation's result lands when ENC_BUSY ends
+    void sec_cancel_tx();             // SFLUSHTX drops a TX operation
+    std::vector<uint8_t> tx_frame_bytes() const;
+    std::vector<uint8_t> rx_head_frame() const;
 
     Env env_;
     Medium* medium_ = nullptr;
@@ -153,7 +167,7 @@ private:
     bool tx_underflow_ = false;
 
     // SPI frame state
-    enum class Spi : uint8_t { Address, RegHi, RegLo, RamAddr2, RamData, TxFifo, RxFifo, Ignore };
+    enum class Spi : uint8_t { Address, RegHi, RegLo, RamAddr2, RamData, TxFifo, RxFifo, RxFifoWrite, Ignore };
     Spi spi_ = Spi::Address;
     uint8_t spi_reg_ = 0;
     bool spi_read_ = false;
@@ -171,6 +185,13 @@ private:
     bool last_rx_ackable_ = false;    // the last frame received can be acked by a strobe now
     uint8_t last_rx_dsn_ = 0;
 
+    // Security engine: one operation at a time; its result is applied when it ends.
+    enum class SecOp : uint8_t { None, Saes, TxWait, TxEnc, RxDec };
+    SecOp sec_op_ = SecOp::None;
+    uint64_t sec_busy_until_ = 0;      // ENC_BUSY until then
+    std::vector<uint8_t> sec_result_;  // SABUF, or the TX / RX FIFO frame (length byte first)
+    uint64_t sec_rx_gen_ = 0;          // the RX head frame SRXDEC worked on
+
     // CCA: the energy comparison with hysteresis (busy at the threshold, clear below it minus CCA_HYST)
     bool cca_energy_busy_ = false;
 
@@ -178,6 +199,9 @@ private:
     std::deque<uint8_t> rxfifo_;
     std::deque<size_t> rx_frames_;   // sizes of the complete frames in the FIFO, oldest first
     size_t rx_head_read_ = 0;        // bytes already read of the oldest frame
+    std::vector<uint8_t> rx_head_popped_;   // those bytes (SRXDEC works on the whole frame)
+    uint64_t rx_head_gen_ = 0;       // counts the frames that left the head (read out, flushed)
+    size_t rx_write_left_ = 0, rx_write_size_ = 0;   // a frame being written over SPI
     bool rx_overflow_ = false;
     uint64_t locked_frame_ = 0;      // 0: none
 

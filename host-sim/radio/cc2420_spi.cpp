@@ -31,7 +31,7 @@ uint8_t Cc2420Model::spi_byte(uint8_t b) {
         } else if ((b & 0x3F) == TXFIFO) {
             spi_ = (b & kRegRead) ? Spi::Ignore : Spi::TxFifo;
         } else if ((b & 0x3F) == RXFIFO) {
-            spi_ = (b & kRegRead) ? Spi::RxFifo : Spi::Ignore;
+            spi_ = (b & kRegRead) ? Spi::RxFifo : Spi::RxFifoWrite;
         } else {
             spi_reg_ = uint8_t(b & 0x3F);
             spi_read_ = b & kRegRead;
@@ -75,7 +75,11 @@ uint8_t Cc2420Model::spi_byte(uint8_t b) {
         if (osc_stable()) {
             if (tx_count_ < kFifoSize) ram_[RAM_TXFIFO + tx_count_++] = b;
             else tx_underflow_ = true;   // the datasheet calls a TXFIFO overflow an underflow too
+            if (sec_op_ == SecOp::TxWait) sec_try_txenc();   // STXENC waits for its plaintext
         }
+        return status();
+    case Spi::RxFifoWrite:   // the datasheet's way to decrypt a frame not received over RF
+        if (osc_stable()) rx_fifo_write(b);
         return status();
     case Spi::RxFifo:
         return osc_stable() ? rx_pop() : 0;
@@ -159,6 +163,7 @@ void Cc2420Model::strobe(uint8_t s) {
     case SFLUSHTX:
         tx_count_ = 0;
         tx_underflow_ = false;
+        sec_cancel_tx();
         return;
     default: break;
     }
@@ -191,8 +196,13 @@ void Cc2420Model::strobe(uint8_t s) {
     case SACKPEND:
         strobe_ack(s == SACKPEND);
         break;
+    case SRXDEC:
+    case STXENC:
+    case SAES:
+        sec_strobe(s);
+        break;
     default:
-        ++counters_.strobes_ignored;   // the security strobes are not modelled
+        ++counters_.strobes_ignored;
         break;
     }
 }
