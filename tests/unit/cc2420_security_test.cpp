@@ -7,6 +7,7 @@
 #include <openssl/evp.h>
 
 #include <random>
+#include <tuple>
 
 #include "cc2420_peer.hpp"
 #include "radio/cc2420_security.hpp"
@@ -305,6 +306,203 @@ TEST(Cc2420Security, InlineTxAtStxonAndSrxdecOverTheAir) {
     EXPECT_EQ(Bytes(got.begin() + 1 + long(hdr.size()), got.begin() + 1 + long(hdr.size() + body.size())), body);
     EXPECT_EQ(got[got.size() - 3], c::kSecMicOk);
     EXPECT_TRUE(got.back() & c::kFooterCrcOk);   // the FCS on air covered the encrypted frame
+}
+
+}  // namespace
+
+namespace {
+
+// SEC_MODE 1: CBC-MAC with a zero IV over [length of the body] + body, every MIC length,
+// against OpenSSL's AES-128-CBC (the last ciphertext block of the zero-padded input).
+TEST(Cc2420Security, CbcMacEveryMicLengthAgainstOpenSslCbc) {
+    std::mt19937 rng(15);
+    for (int mic = 4; mic <= 16; mic += 2) {
+        Chip ch;
+        const Bytes key = random_bytes(rng, 16), hdr = random_bytes(rng, 11), body = random_bytes(rng, 20 + mic);
+        ch.write_ram_reversed(c::RAM_KEY0, key);
+        ch.write_reg(c::SECCTRL0, secctrl0(c::SEC_MODE_CBC_MAC, mic));   // TXKEYSEL 0
+        ch.write_reg(c::SECCTRL1, uint16_t(hdr.size() << c::SECCTRL1_SEC_TXL_SHIFT | hdr.size()));
+        ch.strobe(c::SFLUSHTX);
+        ch.load_fifo(c::TXFIFO, fifo_frame(hdr, body, size_t(mic)));
+        ch.strobe(c::STXENC);
+        ch.wait_idle();
+        Bytes in{uint8_t(body.size())};
+        in.insert(in.end(), body.begin(), body.end());
+        in.resize((in.size() + 15) / 16 * 16, 0);
+        Bytes cbc(in.size());
+        const uint8_t iv[16] = {};
+        int n = 0;
+        EVP_CIPHER_CTX* ctx = EVP_CIPHER_CTX_new();
+        EVP_EncryptInit_ex(ctx, EVP_aes_128_cbc(), nullptr, key.data(), iv);
+        EVP_CIPHER_CTX_set_padding(ctx, 0);
+        EVP_EncryptUpdate(ctx, cbc.data(), &n, in.data(), int(in.size()));
+        EVP_CIPHER_CTX_free(ctx);
+        const Bytes want(cbc.end() - 16, cbc.end() - 16 + mic);
+        EXPECT_EQ(ch.read_ram(uint16_t(1 + hdr.size() + body.size()), size_t(mic)), want) << "M " << mic;
+        EXPECT_EQ(ch.read_ram(uint16_t(1 + hdr.size()), body.size()), body);   // not encrypted
+        // The same frame verified by SRXDEC (RX key KEY1 at reset: select KEY0).
+        ch.write_reg(c::SECCTRL0, secctrl0(c::SEC_MODE_CBC_MAC, mic));
+        Bytes f = fifo_frame(hdr, body, 0);
+        f[0] = uint8_t(f[0] + mic);
+        f.insert(f.end() - 2, want.begin(), want.end());
+        ch.load_fifo(c::RXFIFO, f);
+        ch.strobe(c::SRXDEC);
+        ch.wait_idle();
+        EXPECT_EQ(peer_read_frame(ch.m)[f.size() - 3], c::kSecMicOk) << "M " << mic;
+    }
+}
+
+// Random CCM frames at every MIC length, each protected by STXENC on one chip and checked by
+// SRXDEC on another: the plaintext comes back and the MIC result is 0x00.
+TEST(Cc2420Security, CcmRoundTripEveryMicLength) {
+    std::mt19937 rng(7);
+    for (int mic = 4; mic <= 16; mic += 2) {
+        Chip a, b;
+        const Bytes key = random_bytes(rng, 16), n13 = random_bytes(rng, 13);
+        const Bytes hdr = random_bytes(rng, 15), body = random_bytes(rng, 40);
+        for (Chip* ch : {&a, &b}) {
+            ch->write_ram_reversed(c::RAM_KEY1, key);   // reset KEYSELs: KEY1
+            ch->write_ram_reversed(c::RAM_TXNONCE, nonce_block(n13, true));
+            ch->write_ram_reversed(c::RAM_RXNONCE, nonce_block(n13, true));
+            ch->write_reg(c::SECCTRL0, uint16_t(secctrl0(c::SEC_MODE_CCM, mic) | 0xE0));
+            ch->write_reg(c::SECCTRL1, uint16_t(15 << c::SECCTRL1_SEC_TXL_SHIFT | 15));
+        }
+        const Bytes f = fifo_frame(hdr, body, size_t(mic));
+        a.load_fifo(c::TXFIFO, f);
+        a.strobe(c::STXENC);
+        a.wait_idle();
+        Bytes sent = a.read_ram(c::RAM_TXFIFO, f.size() - 2);
+        EXPECT_NE(Bytes(sent.begin() + 16, sent.begin() + 56), body);   // encrypted
+        sent.push_back(0x00);
+        sent.push_back(0x80);
+        b.load_fifo(c::RXFIFO, sent);
+        b.strobe(c::SRXDEC);
+        b.wait_idle();
+        const Bytes got = peer_read_frame(b.m);
+        EXPECT_EQ(Bytes(got.begin() + 16, got.begin() + 56), body) << "M " << mic;
+        EXPECT_EQ(got[got.size() - 3], c::kSecMicOk) << "M " << mic;
+    }
+}
+
+// FIPS-197 appendix C.1: SAES encrypts SABUF in place with the SAKEYSEL key in 14 us.
+TEST(Cc2420Security, SaesFips197VectorAndItsTime) {
+    Chip ch;
+    Bytes key(16), pt(16);
+    for (int i = 0; i < 16; ++i) {
+        key[size_t(i)] = uint8_t(i);
+        pt[size_t(i)] = uint8_t(i * 0x11);
+    }
+    ch.write_ram_reversed(c::RAM_KEY1, key);   // SEC_SAKEYSEL = 1 at reset
+    ch.write_ram(c::RAM_SABUF, pt);
+    ch.strobe(c::SAES);
+    EXPECT_EQ(ch.read_ram(c::RAM_SABUF, 16), pt) << "the result lands when ENC_BUSY ends";
+    const uint64_t busy = ch.wait_idle();
+    EXPECT_EQ(busy, 14000u);
+    EXPECT_EQ(ch.read_ram(c::RAM_SABUF, 16), hex_bytes({0x69, 0xC4, 0xE0, 0xD8, 0x6A, 0x7B, 0x04, 0x30, 0xD8, 0xCD,
+                                                        0xB7, 0x80, 0x70, 0xB4, 0xC5, 0x5A}));
+}
+
+// The operation times against the datasheet's table 8 (within 3 us): CCM l(a)=50 l(m)=69 M=8
+// 222 us, CTR l(m)=15 99 us, CBC-MAC l(a)=17 l(m)=98 M=12 99 us, stand-alone 14 us. (The table's
+// CCM and CBC-MAC frames are longer than a FIFO frame can be, so they are checked on the formula.)
+TEST(Cc2420Security, OperationTimesMatchTheDatasheetTable) {
+    namespace s = sim::cc2420_sec;
+    EXPECT_NEAR(double(s::inline_ns(s::Mode::Ccm, 50, 69, true)) / 1000, 222, 3);
+    EXPECT_NEAR(double(s::inline_ns(s::Mode::Ctr, 0, 15, true)) / 1000, 99, 3);
+    EXPECT_NEAR(double(s::inline_ns(s::Mode::CbcMac, 17, 98, true)) / 1000, 99, 3);
+    EXPECT_EQ(s::saes_ns(), 14000u);
+}
+
+// ENC_BUSY over SPI for our frame shape: CCM l(a)=15 l(m)=20 M=4 is B0, 2 header blocks, 2 body
+// blocks, A0 and 2 key stream blocks: 8 AES blocks, 112 us. CTR over 20 bytes: 85 + 2 x 14 us.
+TEST(Cc2420Security, EncBusyLastsTheOperationTime) {
+    for (const auto& [mode, mic, us] : {std::tuple<uint16_t, int, uint64_t>{c::SEC_MODE_CCM, 4, 112},
+                                        std::tuple<uint16_t, int, uint64_t>{c::SEC_MODE_CTR, 0, 113}}) {
+        Chip ch;
+        ch.write_reg(c::SECCTRL0, secctrl0(mode, mic ? mic : 4));
+        ch.write_reg(c::SECCTRL1, uint16_t(15 << c::SECCTRL1_SEC_TXL_SHIFT | 15));
+        ch.load_fifo(c::TXFIFO, fifo_frame(Bytes(15, 0x11), Bytes(20, 0x22), size_t(mic)));
+        ch.strobe(c::STXENC);
+        EXPECT_EQ(ch.wait_idle(), us * 1000) << "mode " << mode;
+    }
+}
+
+TEST(Cc2420Security, StrobesWhileBusyAreIgnored) {
+    Chip ch;
+    ch.write_ram(c::RAM_SABUF, Bytes(16, 0x00));
+    ch.strobe(c::SAES);
+    ch.advance_ns(5000);
+    ch.strobe(c::SAES);   // ignored: one encryption, not two
+    ch.wait_idle();
+    uint8_t once[16], zero[16] = {}, key[16] = {};
+    sim::cc2420_sec::aes128_encrypt(key, zero, once);
+    EXPECT_EQ(ch.read_ram(c::RAM_SABUF, 16), Bytes(once, once + 16));
+    EXPECT_EQ(ch.m.counters().sec_ops, 1u);
+    EXPECT_EQ(ch.m.counters().strobes_ignored, 1u);
+}
+
+TEST(Cc2420Security, SrxdecWithoutAFrameIsIgnoredAndAShortFrameFails) {
+    Chip ch;
+    ch.write_reg(c::SECCTRL0, secctrl0(c::SEC_MODE_CCM, 8));
+    ch.write_reg(c::SECCTRL1, 15);
+    ch.strobe(c::SRXDEC);
+    EXPECT_FALSE(ch.busy());
+    EXPECT_EQ(ch.m.counters().sec_ops, 0u);
+    const Bytes f = {9, 1, 2, 3, 4, 5, 6, 7, 0xD0, 0x80};   // 9 bytes: no room for 15 + 8
+    ch.load_fifo(c::RXFIFO, f);
+    ch.strobe(c::SRXDEC);
+    ch.wait_idle();
+    const Bytes got = peer_read_frame(ch.m);
+    EXPECT_EQ(Bytes(got.begin(), got.begin() + 7), Bytes(f.begin(), f.begin() + 7));
+    EXPECT_EQ(got[7], c::kSecMicFailed);
+    EXPECT_EQ(ch.m.counters().sec_mic_failed, 1u);
+}
+
+// STXENC before the frame is loaded waits with ENC_BUSY set; SFLUSHTX drops it.
+TEST(Cc2420Security, StxencWaitsForThePlaintextAndSflushtxDropsIt) {
+    const Vector v = annex_c()[2];
+    Chip ch;
+    configure(ch, v);
+    ch.strobe(c::STXENC);
+    ch.advance_ns(1000000);
+    EXPECT_TRUE(ch.busy());
+    const Bytes f = fifo_frame(v.hdr, v.body, v.mic.size());
+    ch.load_fifo(c::TXFIFO, Bytes(f.begin(), f.end() - 2 - long(v.mic.size())));
+    ch.wait_idle();
+    EXPECT_EQ(ch.read_ram(c::RAM_TXFIFO + 1, f[0] - 2u), secured_mpdu(v));
+    ch.strobe(c::SFLUSHTX);
+    ch.strobe(c::STXENC);
+    ch.advance_ns(1000000);
+    EXPECT_TRUE(ch.busy());
+    ch.strobe(c::SFLUSHTX);
+    EXPECT_FALSE(ch.busy());
+    EXPECT_EQ(ch.m.counters().sec_ops, 1u);
+}
+
+// STXON while STXENC still runs sends STXENC's result once, not encrypted twice.
+TEST(Cc2420Security, StxonDuringStxencSendsItsResult) {
+    const Vector v = annex_c()[2];
+    Chip ch;
+    configure(ch, v);
+    const Bytes f = fifo_frame(v.hdr, v.body, v.mic.size());
+    ch.load_fifo(c::TXFIFO, f);
+    ch.strobe(c::STXENC);
+    ch.strobe(c::STXON);
+    ch.wait_idle();
+    EXPECT_EQ(ch.read_ram(c::RAM_TXFIFO + 1, f[0] - 2u), secured_mpdu(v));
+    EXPECT_EQ(ch.m.counters().sec_ops, 1u);
+}
+
+// SEC_MODE 0: STXON leaves the TX FIFO as it was and the engine idle.
+TEST(Cc2420Security, SecModeOffTouchesNothing) {
+    Chip ch;
+    ch.write_reg(c::SECCTRL0, c::kResetSecctrl0);
+    const Bytes f = fifo_frame(Bytes(15, 0x33), Bytes(20, 0x44), 4);
+    ch.load_fifo(c::TXFIFO, f);
+    ch.strobe(c::STXON);
+    EXPECT_FALSE(ch.busy());
+    EXPECT_EQ(ch.read_ram(c::RAM_TXFIFO, f.size() - 2), Bytes(f.begin(), f.end() - 2));
+    EXPECT_EQ(ch.m.counters().sec_ops, 0u);
 }
 
 }  // namespace
