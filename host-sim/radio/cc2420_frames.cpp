@@ -88,6 +88,7 @@ void Cc2420Model::flush_rx() {
     rx_head_popped_.clear();
     ++rx_head_gen_;
     rx_write_left_ = rx_write_size_ = 0;
+    rx_ram_pos_ = 0;
     rx_overflow_ = false;
     update_pins();
 }
@@ -178,12 +179,12 @@ void Cc2420Model::rx_push(const std::vector<uint8_t>& bytes) {
     if (rx_overflow_) return;
     if (rxfifo_.size() + bytes.size() > kFifoSize) {
         // Overflow: what fits is written, then the chip stops receiving until SFLUSHRX.
-        while (rxfifo_.size() < kFifoSize) rxfifo_.push_back(bytes[rxfifo_.size() % bytes.size()]);
+        while (rxfifo_.size() < kFifoSize) rx_store(bytes[rxfifo_.size() % bytes.size()]);
         rx_overflow_ = true;
         ++counters_.rx_overflow;
         return;
     }
-    rxfifo_.insert(rxfifo_.end(), bytes.begin(), bytes.end());
+    for (uint8_t b : bytes) rx_store(b);
     rx_frames_.push_back(bytes.size());
 }
 
@@ -208,7 +209,7 @@ uint8_t Cc2420Model::rx_pop() {
 // as received (FIFOP, SRXDEC) once that many bytes followed. Nothing is written past 128 bytes.
 void Cc2420Model::rx_fifo_write(uint8_t b) {
     if (rx_overflow_ || rxfifo_.size() >= kFifoSize) return;
-    rxfifo_.push_back(b);
+    rx_store(b);
     if (rx_write_left_ == 0) {
         rx_write_left_ = b & 0x7F;
         rx_write_size_ = 1;

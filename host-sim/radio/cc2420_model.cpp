@@ -51,6 +51,7 @@ void Cc2420Model::reset_chip() {
     cca_energy_busy_ = false;
     rx_head_popped_.clear();
     rx_write_left_ = rx_write_size_ = 0;
+    rx_ram_pos_ = 0;
     sec_reset();
     clear_events();
     arm_wake();

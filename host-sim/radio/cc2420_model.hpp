@@ -143,6 +143,13 @@ private:
     void update_pins();
     uint16_t ram16(uint16_t a) const { return uint16_t(ram_[a] | (ram_[a + 1] << 8)); }
     void rx_fifo_write(uint8_t b);   // a byte written to the RXFIFO register over SPI
+    // A byte into the RX FIFO, and into its RAM (0x080-0x0FF, circular) where RAM reads see it.
+    void rx_store(uint8_t b) {
+        rxfifo_.push_back(b);
+        ram_[rx_ram_at(rx_ram_pos_)] = b;
+        rx_ram_pos_ = uint8_t((rx_ram_pos_ + 1) & 0x7F);
+    }
+    static uint16_t rx_ram_at(size_t pos) { return uint16_t(cc2420::RAM_RXFIFO + (pos & 0x7F)); }
     // Security engine (cc2420_security_ops.cpp)
     void sec_reset();
     bool sec_busy() const { return now() < sec_busy_until_; }
@@ -202,6 +209,7 @@ private:
     std::vector<uint8_t> rx_head_popped_;   // those bytes (SRXDEC works on the whole frame)
     uint64_t rx_head_gen_ = 0;       // counts the frames that left the head (read out, flushed)
     size_t rx_write_left_ = 0, rx_write_size_ = 0;   // a frame being written over SPI
+    uint8_t rx_ram_pos_ = 0;         // where the next RX FIFO byte goes in RAM
     bool rx_overflow_ = false;
     uint64_t locked_frame_ = 0;      // 0: none
 

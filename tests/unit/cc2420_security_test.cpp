@@ -506,3 +506,60 @@ TEST(Cc2420Security, SecModeOffTouchesNothing) {
 }
 
 }  // namespace
+
+namespace {
+
+// The RX FIFO's RAM (0x080-0x0FF) holds the frames as received, and the decrypted frame after
+// SRXDEC: a driver may read the plaintext by RAM access, as OpenWSN's does.
+TEST(Cc2420Security, SrxdecResultIsInTheRxFifoRam) {
+    const Vector v = annex_c()[2];
+    Chip ch;
+    configure(ch, v);
+    ch.load_fifo(c::RXFIFO, {3, 0x02, 0x00, 0x00});   // one 3-byte frame first: ours starts at 0x084
+    peer_read_frame(ch.m);
+    Bytes f{uint8_t(secured_mpdu(v).size() + 2)};
+    const Bytes mpdu = secured_mpdu(v);
+    f.insert(f.end(), mpdu.begin(), mpdu.end());
+    f.insert(f.end(), {0xD0, 0xEC});
+    ch.load_fifo(c::RXFIFO, f);
+    EXPECT_EQ(ch.read_ram(c::RAM_RXFIFO + 4, f.size()), f);
+    ch.strobe(c::SRXDEC);
+    ch.wait_idle();
+    const Bytes ram = ch.read_ram(uint16_t(c::RAM_RXFIFO + 4), f.size());
+    EXPECT_EQ(ram[1 + v.hdr.size()], 0xCE);                 // the plaintext
+    EXPECT_EQ(ram[f.size() - 3], c::kSecMicOk);             // the MIC result
+    EXPECT_EQ(peer_read_frame(ch.m), ram);                  // the same through the RXFIFO register
+}
+
+// STXONCCA: in-line security when it sends; when it does not (not in RX), the FIFO is untouched.
+TEST(Cc2420Security, StxonccaSecuresOnlyWhenItSends) {
+    const Vector v = annex_c()[2];
+    Chip ch;
+    configure(ch, v);
+    const Bytes f = fifo_frame(v.hdr, v.body, v.mic.size());
+    ch.load_fifo(c::TXFIFO, f);
+    ch.strobe(c::STXONCCA);   // idle, not receiving: refused
+    EXPECT_EQ(ch.read_ram(c::RAM_TXFIFO, f.size() - 2), Bytes(f.begin(), f.end() - 2));
+    EXPECT_EQ(ch.m.counters().sec_ops, 0u);
+    EXPECT_EQ(ch.m.counters().tx_frames, 0u);
+    // On a medium, listening on a clear channel: it sends, secured.
+    Bench b;
+    Model& tx = b.add_peer({0, 0});
+    peer_write_ram(tx, c::RAM_KEY0, Bytes(kKeyC0.rbegin(), kKeyC0.rend()));
+    const Bytes nb = nonce_block(nonce13(5, v.level), true);
+    peer_write_ram(tx, c::RAM_TXNONCE, Bytes(nb.rbegin(), nb.rend()));
+    Bench::write_reg(tx, c::SECCTRL0, secctrl0(c::SEC_MODE_CCM, 8));
+    Bench::write_reg(tx, c::SECCTRL1, uint16_t(v.hdr.size() << c::SECCTRL1_SEC_TXL_SHIFT));
+    Bench::strobe(tx, c::SRXON);
+    b.advance_us(400);
+    tx.set_csn(false);
+    tx.spi_byte(c::TXFIFO);
+    for (uint8_t x : f) tx.spi_byte(x);
+    tx.set_csn(true);
+    Bench::strobe(tx, c::STXONCCA);
+    EXPECT_EQ(tx.counters().tx_frames, 1u);
+    const Bytes want = secured_mpdu(v);
+    for (size_t i = 0; i < want.size(); ++i) EXPECT_EQ(tx.ram(uint16_t(1 + i)), want[i]) << i;
+}
+
+}  // namespace
