@@ -14,8 +14,6 @@
 
 namespace sim::cc2420_sec {
 
-using Block = uint8_t[16];
-
 // AES-128 encryption of one block (EVP AES-128-ECB, no padding), key in the standard's order.
 void aes128_encrypt(const uint8_t key[16], const uint8_t in[16], uint8_t out[16]);
 
