@@ -166,6 +166,12 @@ bool protect(const Setup& s, std::vector<uint8_t>& f) {
     return true;
 }
 
+void encrypt_loaded(const Setup& s, std::vector<uint8_t>& f, size_t end) {
+    const Layout l = layout(s, f);
+    if (!l.fits || (s.mode != Mode::Ctr && s.mode != Mode::Ccm) || end <= l.body_begin) return;
+    ctr_xor(Aes(s.key), s, first_counter(s), f, l.body_begin, std::min(end, l.body_end));
+}
+
 bool unprotect(const Setup& s, std::vector<uint8_t>& f) {
     const Layout l = layout(s, f);
     const bool has_mic = s.mode == Mode::CbcMac || s.mode == Mode::Ccm;

@@ -48,6 +48,9 @@ Layout layout(const Setup& s, const std::vector<uint8_t>& frame);
 // TX: encrypts / authenticates the frame in place (the MIC is written before the FCS).
 // Returns false, with the frame untouched, when it does not fit (a misuse: too short).
 bool protect(const Setup& s, std::vector<uint8_t>& frame);
+// TX with the plaintext loaded only up to `end` (an underflow): the loaded body bytes are
+// encrypted (CTR, CCM), so what goes on air is never plaintext; no MIC.
+void encrypt_loaded(const Setup& s, std::vector<uint8_t>& frame, size_t end);
 // RX: decrypts / verifies in place. For CBC-MAC and CCM the last MIC byte is replaced by the
 // result as the chip reports it: 0x00 the MIC matched, 0xFF it did not (also when the frame is
 // too short to hold one). Returns whether the MIC matched (true for CTR).

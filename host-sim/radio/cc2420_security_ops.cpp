@@ -136,8 +136,10 @@ void Cc2420Model::sec_inline_tx() {
     const sec::Setup st = setup_from(regs_, ram_, true);
     std::vector<uint8_t> f = tx_frame_bytes();
     const sec::Layout l = sec::layout(st, f);
-    if (l.fits && tx_count_ < l.body_end) return;   // an underflow: the frame is cut anyway
-    if (sec::protect(st, f)) {
+    if (l.fits && tx_count_ < l.body_end) {   // an underflow: cut on air, but not in plaintext
+        sec::encrypt_loaded(st, f, tx_count_);
+        std::copy(f.begin(), f.begin() + long(tx_count_), ram_ + RAM_TXFIFO);
+    } else if (sec::protect(st, f)) {
         std::copy(f.begin(), f.begin() + long(l.fcs_begin), ram_ + RAM_TXFIFO);
         tx_count_ = uint8_t(std::max<size_t>(tx_count_, l.fcs_begin));   // the MIC is in the FIFO now
     }

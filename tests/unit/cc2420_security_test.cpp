@@ -563,3 +563,33 @@ TEST(Cc2420Security, StxonccaSecuresOnlyWhenItSends) {
 }
 
 }  // namespace
+
+namespace {
+
+// STXON with only part of the body loaded: a TX underflow, and the part on air is ciphertext
+// (the same bytes the whole frame would have had there), never the plaintext.
+TEST(Cc2420Security, InlineUnderflowSendsNoPlaintext) {
+    const Bytes hdr(15, 0x11), body = {'p', 'l', 'a', 'i', 'n', 't', 'e', 'x', 't', '!'};
+    Bytes whole;
+    for (int part = 0; part < 2; ++part) {
+        Chip ch;
+        ch.write_ram_reversed(c::RAM_KEY0, kKeyC0);
+        ch.write_ram_reversed(c::RAM_TXNONCE, nonce_block(nonce13(9, 5), true));
+        ch.write_reg(c::SECCTRL0, secctrl0(c::SEC_MODE_CCM, 4));
+        ch.write_reg(c::SECCTRL1, uint16_t(15 << c::SECCTRL1_SEC_TXL_SHIFT));
+        const Bytes f = fifo_frame(hdr, body, 4);
+        ch.load_fifo(c::TXFIFO, Bytes(f.begin(), f.begin() + (part ? 16 + 6 : 16 + 10)));
+        ch.strobe(c::STXON);
+        const Bytes out = ch.read_ram(c::RAM_TXFIFO + 16, 6);
+        if (!part) {
+            whole = out;
+            EXPECT_EQ(ch.m.counters().tx_underflow, 0u);
+        } else {
+            EXPECT_EQ(out, whole);   // the first 6 body bytes, encrypted as in the whole frame
+            EXPECT_NE(out, Bytes(body.begin(), body.begin() + 6));
+            EXPECT_EQ(ch.m.counters().tx_underflow, 1u);
+        }
+    }
+}
+
+}  // namespace
