@@ -5,6 +5,7 @@ set(ALLEY_FW_CORE_SOURCES
   core/experiment_config.cpp
   core/journal.cpp
   core/boot_record.cpp
+  core/key_store.cpp
 )
 # The narrow-alley game model (plain C++14, no HAL): the decision the robot makes and
 # the world rules the Monte Carlo runner uses.

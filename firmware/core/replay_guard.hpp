@@ -1,0 +1,204 @@
+#pragma once
+// The receiver's replay guard: for each of up to N senders the lowest frame counter it
+// still accepts (one past the highest it accepted), kept across the receiver's reboots.
+// Call accept() only for frames whose MIC checked: the table then holds genuine fleet
+// members only, which a forger cannot fill or push out.
+//
+// Persistence: persist(), at the end of each comm window, writes one record for each
+// sender whose entry changed since the last persist(), into a ring of kReplaySlots records
+// of 8 bytes at EEPROM 0x0400..0x07FF (little endian):
+//   0  sender (u16)   2  floor (u32: the lowest counter accepted)
+//   6  CRC-16/CCITT-FALSE of the tag byte 0x52 then bytes 0-5
+// Each record goes into the next slot that holds no other sender's live record, so the
+// newest record of every sender in the table survives the ring going round, and the wear
+// spreads over all slots; the record an entry replaces stays valid until its successor is
+// complete (a reset mid-write leaves the older floor). boot() takes, per sender, the highest
+// floor in the ring (older and evicted senders' stale records are lower or harmless).
+//
+// Restoring after a reboot: floor = stored + Margin (default kReplayRebootMargin, 16).
+// Frames accepted between the last persist() and the reboot are at most one comm window's;
+// the margin rejects the first Margin counters above the stored floor, so a replay of them
+// is refused as long as a sender sent at most Margin frames in that window (testbed-3: about
+// 6 a sender). The price: after a reboot, each sender's next (Margin - frames it sent since
+// the persist) genuine frames are dropped, at most 16 (about 2-3 comm windows in testbed-3).
+//
+// Cost: a record is written by update (only the bytes that differ from the slot's old
+// record: 4 to 8 of 8), about 50 ms blocking per changed sender per persist() on the
+// ATmega128. Wear: with S senders changing every window, a slot is rewritten every
+// kReplaySlots / S windows (testbed-3, S = 3, 4 s slots: every 170 s, 21 writes per cell
+// an hour, 4700 hours of game to the ATmega128's 100 000 cycles).
+//
+// More than N senders: a new sender takes the least recently accepted entry; the evicted
+// sender's frames are then guarded only by what it sends next (its older frames replay).
+#include <stdint.h>
+
+#include "core/crc16.hpp"
+#include "net/byte_order.hpp"
+
+namespace core {
+
+constexpr uint16_t kReplayAddress = 0x0400;
+constexpr uint16_t kReplayEnd = 0x0800;   // one past the ring
+constexpr uint8_t kReplayRecordSize = 8;
+constexpr uint8_t kReplaySlots = uint8_t((kReplayEnd - kReplayAddress) / kReplayRecordSize);
+constexpr uint8_t kReplayRebootMargin = 16;
+constexpr uint16_t kReplayNoSender = 0xFFFF;   // 802.15.4 broadcast: never a sender
+constexpr uint16_t kReplayFree = 0;            // no node has id 0 (core/node_config): a free entry
+
+inline uint16_t replay_record_crc(const uint8_t* rec) { return crc16_ccitt(rec, 6, crc16_ccitt_update(0xFFFF, 0x52)); }
+
+inline void encode_replay_record(uint16_t sender, uint32_t floor, uint8_t (&out)[kReplayRecordSize]) {
+    net::le::put16(out, sender);
+    net::le::put32(out + 2, floor);
+    net::le::put16(out + 6, replay_record_crc(out));
+}
+
+// False for an erased, torn or foreign record.
+inline bool decode_replay_record(const uint8_t (&in)[kReplayRecordSize], uint16_t& sender, uint32_t& floor) {
+    if (net::le::get16(in + 6) != replay_record_crc(in)) return false;
+    const uint16_t s = net::le::get16(in);
+    if (s == kReplayNoSender || s == kReplayFree) return false;
+    sender = s;
+    floor = net::le::get32(in + 2);
+    return true;
+}
+
+template <class Eeprom, uint8_t N, uint8_t Margin = kReplayRebootMargin>
+class ReplayGuard {
+    static_assert(N > 0 && N < kReplaySlots, "the ring must hold every entry's record and more");
+
+public:
+    // Loads the stored floors (+ Margin). Once per boot, before accept().
+    void boot() {
+        for (Entry& e : table_) e = Entry{};
+        uint8_t last = kReplaySlots - 1;
+        bool any = false;
+        uint8_t raw[kReplayRecordSize];
+        for (uint8_t i = 0; i < kReplaySlots; ++i) {
+            Eeprom::read(slot_address(i), raw, kReplayRecordSize);
+            uint16_t sender = 0;
+            uint32_t floor = 0;
+            if (decode_replay_record(raw, sender, floor) && load(sender, floor, i)) {
+                any = true;
+                last = i;
+            }
+        }
+        // Any start is correct (live slots are skipped); after the last loaded one spreads wear.
+        cursor_ = any ? uint8_t((last + 1) % kReplaySlots) : 0;
+        for (Entry& e : table_) {
+            if (e.sender == kReplayFree) continue;
+            e.floor = e.floor > 0xFFFFFFFFu - Margin ? 0xFFFFFFFFu : e.floor + Margin;
+        }
+    }
+
+    // True when `counter` is above everything accepted from `sender`: the frame is fresh.
+    bool accept(uint16_t sender, uint32_t counter) {
+        if (sender == kReplayNoSender || sender == kReplayFree || counter == 0xFFFFFFFFu) return false;
+        Entry* e = find(sender);
+        if (e && counter < e->floor) return false;
+        if (!e) e = take(sender);
+        e->floor = counter + 1;
+        e->dirty = true;
+        e->used = ++tick_;
+        return true;
+    }
+
+    // Writes the changed entries (blocking: Eeprom::write). At the end of each comm window.
+    void persist() {
+        for (Entry& e : table_) {
+            if (e.sender == kReplayFree || !e.dirty) continue;
+            const uint8_t slot = free_slot();
+            uint8_t raw[kReplayRecordSize];
+            encode_replay_record(e.sender, e.floor, raw);
+            Eeprom::write(slot_address(slot), raw, kReplayRecordSize);
+            e.slot1 = uint8_t(slot + 1);
+            e.dirty = false;
+            cursor_ = uint8_t((slot + 1) % kReplaySlots);
+            ++records_;
+        }
+    }
+
+    // The lowest counter accepted from `sender` (0 for one not in the table).
+    uint32_t floor(uint16_t sender) const {
+        for (const Entry& e : table_) {
+            if (e.sender == sender && sender != kReplayFree) return e.floor;
+        }
+        return 0;
+    }
+    uint8_t senders() const {
+        uint8_t n = 0;
+        for (const Entry& e : table_) n = uint8_t(n + (e.sender != kReplayFree));
+        return n;
+    }
+    uint32_t evictions() const { return evictions_; }
+    uint32_t records() const { return records_; }   // written since construction
+
+private:
+    // All zero is a free entry (so the table starts in .bss, not copied from flash).
+    struct Entry {
+        uint16_t sender;   // kReplayFree: none
+        uint32_t floor;
+        uint32_t used;     // tick_ of its last accept (least recently used goes first)
+        uint8_t slot1;     // its live record's slot + 1, 0 none
+        bool dirty;
+    };
+
+    static uint16_t slot_address(uint8_t i) { return uint16_t(kReplayAddress + uint16_t(i) * kReplayRecordSize); }
+
+    Entry* find(uint16_t sender) {
+        for (Entry& e : table_) {
+            if (e.sender == sender) return &e;
+        }
+        return nullptr;
+    }
+
+    // A free entry, else the least recently used one (evicted), for a new sender.
+    Entry* take(uint16_t sender) {
+        Entry* pick = &table_[0];
+        for (Entry& e : table_) {
+            if (e.sender == kReplayFree) {
+                pick = &e;
+                break;
+            }
+            if (e.used < pick->used) pick = &e;
+        }
+        if (pick->sender != kReplayFree) ++evictions_;
+        *pick = Entry{};
+        pick->sender = sender;
+        return pick;
+    }
+
+    // A stored record at boot: the highest floor per sender; a full table keeps the higher.
+    bool load(uint16_t sender, uint32_t floor, uint8_t slot) {
+        Entry* e = find(sender);
+        if (!e) e = find(kReplayFree);
+        if (!e) {
+            e = &table_[0];
+            for (Entry& x : table_) e = x.floor < e->floor ? &x : e;
+            if (floor <= e->floor) return false;
+            e->sender = kReplayFree;
+        }
+        if (e->sender == sender && floor <= e->floor) return false;
+        e->sender = sender;
+        e->floor = floor;
+        e->slot1 = uint8_t(slot + 1);
+        return true;
+    }
+
+    // The next slot from cursor_ that holds no entry's live record (there are more slots than entries).
+    uint8_t free_slot() const {
+        uint8_t s = cursor_;
+        for (uint8_t tries = 0; tries < kReplaySlots; ++tries, s = uint8_t((s + 1) % kReplaySlots)) {
+            bool live = false;
+            for (const Entry& e : table_) live = live || (e.sender != kReplayFree && e.slot1 == s + 1);
+            if (!live) return s;
+        }
+        return cursor_;
+    }
+
+    Entry table_[N] = {};
+    uint32_t tick_ = 0, evictions_ = 0, records_ = 0;
+    uint8_t cursor_ = 0;
+};
+
+}  // namespace core
