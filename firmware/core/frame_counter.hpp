@@ -17,11 +17,13 @@
 // block it was reserving were not used yet). An erased ring starts at counter 0.
 //
 // Cost and wear: a reservation is one 8-byte record written by update (only the bytes that
-// differ: about 4, 34 ms blocking on the ATmega128), once per 256 frames and once per boot.
-// A cell is written once per kFrameCounterSlots reservations, i.e. once per 7168 frames: at
-// the test-bed's rate (testbed-3: about 6 frames a node per 4 s slot, 5400 an hour) that is
-// 0.75 writes per cell per hour, about 15 years of continuous running to the ATmega128's
-// 100 000 write cycles; the counter itself lasts 2^32 frames (about 90 years at that rate).
+// differ: 3.15 on average in FrameCounterTest.WearSpreadsOverTheRing, about 27 ms blocking on
+// the ATmega128), once per 256 frames and once per boot. A cell is written once per
+// kFrameCounterSlots reservations, i.e. once per 7168 frames. Measured rates (alley-sim, the
+// frames in radio.pcap): testbed-3 3 frames a node per 4 s slot (2700 an hour: 0.38 writes
+// per cell an hour, 30 years of continuous running to the ATmega128's 100 000 write cycles);
+// testbed-3-flooding up to 9 (8100 an hour: 1.1 writes per cell an hour, 10 years). The
+// counter space itself lasts 2^32 frames (180 years at 2700 an hour).
 //
 // next() returns kFrameCounterExhausted (0xFFFFFFFF, never a valid counter) before boot() and
 // once the counter space is used up: the node must then stop sending secured frames.

@@ -7,26 +7,29 @@
 // Persistence: persist(), at the end of each comm window, writes one record for each
 // sender whose entry changed since the last persist(), into a ring of kReplaySlots records
 // of 8 bytes at EEPROM 0x0400..0x07FF (little endian):
-//   0  sender (u16)   2  floor (u32: the lowest counter accepted)
+//   0  sender (u16)   2  restore floor (u32: the lowest counter accepted after a reboot)
 //   6  CRC-16/CCITT-FALSE of the tag byte 0x52 then bytes 0-5
 // Each record goes into the next slot that holds no other sender's live record, so the
 // newest record of every sender in the table survives the ring going round, and the wear
 // spreads over all slots; the record an entry replaces stays valid until its successor is
-// complete (a reset mid-write leaves the older floor). boot() takes, per sender, the highest
-// floor in the ring (older and evicted senders' stale records are lower or harmless).
+// complete (a reset mid-write leaves the older one). boot() takes, per sender, the highest
+// restore floor in the ring (older and evicted senders' stale records are lower or harmless).
 //
-// Restoring after a reboot: floor = stored + Margin (default kReplayRebootMargin, 16).
-// Frames accepted between the last persist() and the reboot are at most one comm window's;
-// the margin rejects the first Margin counters above the stored floor, so a replay of them
-// is refused as long as a sender sent at most Margin frames in that window (testbed-3: about
-// 6 a sender). The price: after a reboot, each sender's next (Margin - frames it sent since
-// the persist) genuine frames are dropped, at most 16 (about 2-3 comm windows in testbed-3).
+// Restoring after a reboot: the frames accepted between the last persist() and a reboot are
+// not stored, so the record says more than the floor: floor + a, a = the counters the sender
+// used in the window before (how far its floor moved since the previous persist, at most
+// kReplayMaxWindow) + kReplaySlack. A replay of those frames is refused as long as the sender sent no more than
+// a in the window the reboot cut; the price is that after a reboot each sender's first
+// (a - what it sent since the persist) genuine frames are dropped: about one comm window of
+// that sender's frames, whatever its rate (measured in testbed-3: a robot 3 frames a 4 s
+// slot, the beacon 1; with flooding, testbed-3-flooding, 6 to 9).
 //
 // Cost: a record is written by update (only the bytes that differ from the slot's old
-// record: 4 to 8 of 8), about 50 ms blocking per changed sender per persist() on the
-// ATmega128. Wear: with S senders changing every window, a slot is rewritten every
-// kReplaySlots / S windows (testbed-3, S = 3, 4 s slots: every 170 s, 21 writes per cell
-// an hour, 4700 hours of game to the ATmega128's 100 000 cycles).
+// record: 4 to 8 of 8), about 40-70 ms blocking per changed sender per persist() on the
+// ATmega128 (the test WearAndCostPerWindow prints the figure). Wear: with S senders changing
+// every window, a slot is rewritten every kReplaySlots / S windows (testbed-3, S = 3, 4 s
+// slots: every 170 s, 21 writes per cell an hour, 4700 hours of game to the ATmega128's
+// 100 000 cycles).
 //
 // More than N senders: a new sender takes the least recently accepted entry; the evicted
 // sender's frames are then guarded only by what it sends next (its older frames replay).
@@ -41,7 +44,8 @@ constexpr uint16_t kReplayAddress = 0x0400;
 constexpr uint16_t kReplayEnd = 0x0800;   // one past the ring
 constexpr uint8_t kReplayRecordSize = 8;
 constexpr uint8_t kReplaySlots = uint8_t((kReplayEnd - kReplayAddress) / kReplayRecordSize);
-constexpr uint8_t kReplayRebootMargin = 16;
+constexpr uint32_t kReplaySlack = 2;        // added to a sender's last window's counters when stored
+constexpr uint32_t kReplayMaxWindow = 32;   // at most this many of them (a sender long unheard)
 constexpr uint16_t kReplayNoSender = 0xFFFF;   // 802.15.4 broadcast: never a sender
 constexpr uint16_t kReplayFree = 0;            // no node has id 0 (core/node_config): a free entry
 
@@ -63,12 +67,12 @@ inline bool decode_replay_record(const uint8_t (&in)[kReplayRecordSize], uint16_
     return true;
 }
 
-template <class Eeprom, uint8_t N, uint8_t Margin = kReplayRebootMargin>
+template <class Eeprom, uint8_t N>
 class ReplayGuard {
     static_assert(N > 0 && N < kReplaySlots, "the ring must hold every entry's record and more");
 
 public:
-    // Loads the stored floors (+ Margin). Once per boot, before accept().
+    // Loads the stored restore floors. Once per boot, before accept().
     void boot() {
         for (Entry& e : table_) e = Entry{};
         uint8_t last = kReplaySlots - 1;
@@ -85,10 +89,7 @@ public:
         }
         // Any start is correct (live slots are skipped); after the last loaded one spreads wear.
         cursor_ = any ? uint8_t((last + 1) % kReplaySlots) : 0;
-        for (Entry& e : table_) {
-            if (e.sender == kReplayFree) continue;
-            e.floor = e.floor > 0xFFFFFFFFu - Margin ? 0xFFFFFFFFu : e.floor + Margin;
-        }
+        for (Entry& e : table_) e.base = e.floor;
     }
 
     // True when `counter` is above everything accepted from `sender`: the frame is fresh.
@@ -96,7 +97,10 @@ public:
         if (sender == kReplayNoSender || sender == kReplayFree || counter == 0xFFFFFFFFu) return false;
         Entry* e = find(sender);
         if (e && counter < e->floor) return false;
-        if (!e) e = take(sender);
+        if (!e) {
+            e = take(sender);
+            e->base = counter;
+        }
         e->floor = counter + 1;
         e->dirty = true;
         e->used = ++tick_;
@@ -109,7 +113,8 @@ public:
             if (e.sender == kReplayFree || !e.dirty) continue;
             const uint8_t slot = free_slot();
             uint8_t raw[kReplayRecordSize];
-            encode_replay_record(e.sender, e.floor, raw);
+            encode_replay_record(e.sender, restore_floor(e), raw);
+            e.base = e.floor;
             Eeprom::write(slot_address(slot), raw, kReplayRecordSize);
             e.slot1 = uint8_t(slot + 1);
             e.dirty = false;
@@ -138,12 +143,20 @@ private:
     struct Entry {
         uint16_t sender;   // kReplayFree: none
         uint32_t floor;
+        uint32_t base;     // the floor at the last persist() (or the first counter accepted)
         uint32_t used;     // tick_ of its last accept (least recently used goes first)
         uint8_t slot1;     // its live record's slot + 1, 0 none
         bool dirty;
     };
 
     static uint16_t slot_address(uint8_t i) { return uint16_t(kReplayAddress + uint16_t(i) * kReplayRecordSize); }
+
+    // What a reboot resumes at: the floor + the counters of the window before + kReplaySlack.
+    static uint32_t restore_floor(const Entry& e) {
+        const uint32_t used = e.floor - e.base;
+        const uint32_t a = (used < kReplayMaxWindow ? used : kReplayMaxWindow) + kReplaySlack;
+        return e.floor > 0xFFFFFFFFu - a ? 0xFFFFFFFFu : e.floor + a;
+    }
 
     Entry* find(uint16_t sender) {
         for (Entry& e : table_) {

@@ -12,7 +12,7 @@
 
 using hal::host::Device;
 using Guard = core::ReplayGuard<board::Host::Eeprom, 12>;
-constexpr uint32_t kM = core::kReplayRebootMargin;
+constexpr uint32_t kSlack = core::kReplaySlack;
 
 namespace {
 
@@ -53,33 +53,49 @@ TEST_F(ReplayGuardTest, OnlyFreshCountersPass) {
     EXPECT_EQ(g.senders(), 2);
 }
 
-TEST_F(ReplayGuardTest, FloorsSurviveARebootWithTheMargin) {
+TEST_F(ReplayGuardTest, FloorsSurviveARebootAheadByOneWindow) {
     const auto before = dev.eeprom;
     {
         Guard g;
         g.boot();
-        for (uint32_t c = 0; c <= 100; ++c) {
-            ASSERT_TRUE(g.accept(1, c));
-            ASSERT_TRUE(g.accept(2, c + 1000));
+        for (uint32_t w = 0; w < 2; ++w) {   // two comm windows: sender 1 sends 10 a window, sender 2 one
+            for (uint32_t c = 0; c < 10; ++c) ASSERT_TRUE(g.accept(1, w * 10 + c));
+            ASSERT_TRUE(g.accept(2, 1000 + w));
+            g.persist();
         }
-        g.persist();
-        for (uint32_t c = 101; c <= 110; ++c) ASSERT_TRUE(g.accept(1, c));   // after the persist: not stored
+        EXPECT_EQ(g.floor(1), 20u);
+        for (uint32_t c = 20; c < 28; ++c) ASSERT_TRUE(g.accept(1, c));   // after the last persist: not stored
     }
     Guard g;   // reboot
     g.boot();
-    EXPECT_EQ(g.floor(1), 101 + kM);
-    EXPECT_EQ(g.floor(2), 1101 + kM);
-    EXPECT_FALSE(g.accept(1, 50));    // an old frame
-    EXPECT_FALSE(g.accept(1, 105));   // accepted after the last persist: the margin refuses it
-    EXPECT_FALSE(g.accept(1, 100 + kM));
-    EXPECT_TRUE(g.accept(1, 101 + kM));
-    EXPECT_FALSE(g.accept(2, 1100));
-    EXPECT_TRUE(g.accept(2, 1101 + kM));
+    EXPECT_EQ(g.floor(1), 20 + 10 + kSlack);   // the floor + the window before's 10 counters + slack
+    EXPECT_EQ(g.floor(2), 1002 + 1 + kSlack);
+    EXPECT_FALSE(g.accept(1, 5));    // an old frame
+    EXPECT_FALSE(g.accept(1, 25));   // accepted after the last persist: refused again
+    EXPECT_FALSE(g.accept(1, 27));
+    EXPECT_FALSE(g.accept(1, 31));   // genuine but never seen: the price (4 frames here)
+    EXPECT_TRUE(g.accept(1, 32));
+    EXPECT_FALSE(g.accept(2, 1001));
+    EXPECT_TRUE(g.accept(2, 1005));
     for (size_t a = 0; a < dev.eeprom.size(); ++a) {
         if (a < core::kReplayAddress || a >= core::kReplayEnd) {
             ASSERT_EQ(dev.eeprom[a], before[a]) << a;
         }
     }
+}
+
+TEST_F(ReplayGuardTest, ALongUnheardSenderIsStoredAtMostAFullWindowAhead) {
+    {
+        Guard g;
+        g.boot();
+        g.accept(7, 100);
+        g.persist();
+        g.accept(7, 5000);   // out of range for a long time, its counter went on
+        g.persist();
+    }
+    Guard g;
+    g.boot();
+    EXPECT_EQ(g.floor(7), 5001 + core::kReplayMaxWindow + kSlack);
 }
 
 TEST_F(ReplayGuardTest, OnlyChangedEntriesAreWritten) {
@@ -115,8 +131,8 @@ TEST_F(ReplayGuardTest, AQuietSendersRecordOutlivesManyLapsOfTheRing) {
     }
     Guard g;
     g.boot();
-    EXPECT_EQ(g.floor(9), 42 + kM);
-    for (uint16_t s = 1; s <= 3; ++s) EXPECT_EQ(g.floor(s), 100 + 2000 * 8 + kM) << s;
+    EXPECT_EQ(g.floor(9), 42 + 1 + kSlack);   // its one frame: 1 counter in its window
+    for (uint16_t s = 1; s <= 3; ++s) EXPECT_EQ(g.floor(s), 100 + 2000 * 8 + 8 + kSlack) << s;
     EXPECT_EQ(g.senders(), 4);
 }
 
@@ -147,16 +163,16 @@ TEST_F(ReplayGuardTest, ATornRecordLeavesTheOlderFloor) {
         Guard g;
         g.boot();
         g.accept(1, 10);
-        g.persist();   // slot 0: floor 11
+        g.persist();   // slot 0: floor 11 + 1 + slack
         g.accept(1, 20);
-        g.persist();   // slot 1: floor 21
+        g.persist();   // slot 1: floor 21 + 10 + slack
         newest_slot = 1;
     }
     // A reset while slot 1 was being written: its CRC fails.
     dev.eeprom[core::kReplayAddress + newest_slot * core::kReplayRecordSize + 6] ^= 0x01;
     Guard g;
     g.boot();
-    EXPECT_EQ(g.floor(1), 11 + kM);
+    EXPECT_EQ(g.floor(1), 11 + 1 + kSlack);
 }
 
 TEST_F(ReplayGuardTest, MoreSendersThanEntriesEvictTheLeastRecent) {
@@ -177,6 +193,6 @@ TEST_F(ReplayGuardTest, MoreSendersThanEntriesEvictTheLeastRecent) {
     h.boot();
     EXPECT_EQ(h.senders(), 4);
     EXPECT_EQ(h.floor(5), 0u);   // the lowest floor (8) lost to the four at 101 and up
-    EXPECT_EQ(h.floor(1), 102 + kM);
-    EXPECT_EQ(h.floor(2), 101 + kM);   // the evicted sender's stale record
+    EXPECT_EQ(h.floor(1), 102 + 1 + kSlack);
+    EXPECT_EQ(h.floor(2), 101 + 1 + kSlack);   // the evicted sender's stale record
 }
