@@ -27,6 +27,7 @@
 #include "debug/uart_pty.hpp"
 #include "fleet/radio_world.hpp"
 #include "fleet/simulation.hpp"
+#include "provision/key_file.hpp"
 #include "report/uart_logs.hpp"
 #include "run/alley_run.hpp"
 #include "run/led_records.hpp"
@@ -353,6 +354,19 @@ void add_cli_faults(const SimOptions& o, sim::Scenario& scenario) {
     }
 }
 
+// Security off is said loudly, once; a demo key or a key file others can read, too. Never the key.
+void warn_security(const std::optional<sim::FleetKey>& key) {
+    if (!key) {
+        std::fprintf(stderr, "alley-sim: security OFF: no key file (--keys); anyone in radio range can steer the fleet\n");
+    } else if (key->demo) {
+        std::fprintf(stderr, "alley-sim: security on with the demo key of %s: a published key, for tests only\n",
+                     key->source.c_str());
+    } else if (sim::key_file_readable_by_others(key->source)) {
+        std::fprintf(stderr, "alley-sim: warning: the key file %s can be read by others (chmod 600 it)\n",
+                     key->source.c_str());
+    }
+}
+
 // The run the options ask for: a scenario, or plain nodes.
 int run(const CLI::App& cli, SimOptions& o) {
     if (o.radio_layout != "none" && o.quantum_us > sim::RadioWorld::kMaxQuantumUs) o.quantum_us = 160;   // exact cross-node delivery
@@ -374,11 +388,17 @@ int run(const CLI::App& cli, SimOptions& o) {
         cli::check_scenario_node_ids(o, uart_ids, node_ids);
         o.extra_loss_given = cli.count("--extra-loss") > 0;
         sim::check_node_files(scenario);   // a bad [[node]] file: exit 2 before any output
+        if (!o.keys_path.empty()) scenario.keys = o.keys_path;
+        const std::optional<sim::FleetKey> key =
+            scenario.keys.empty() ? std::nullopt : std::optional<sim::FleetKey>(sim::load_key_file(scenario.keys));
         prepare_out_dir(o.out_dir);
+        warn_security(key);
         return run_scenario(o, scenario, cli.count("--level") ? std::optional<core::InfoLevel>(level) : std::nullopt);
     }
     if (!o.fault_args.empty())
         throw CLI::ValidationError("--fault", "applies to scenario runs (--scenario FILE), not to plain nodes");
+    if (!o.keys_path.empty())
+        throw CLI::ValidationError("--keys", "applies to scenario runs (--scenario FILE), not to plain nodes");
     std::vector<UartInput> uart_inputs;
     std::vector<uint16_t> uart_ids;
     for (const auto& a : o.uart_args) {

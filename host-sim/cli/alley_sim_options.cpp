@@ -36,7 +36,8 @@ void add_run_options(CLI::App& cli, SimOptions& o) {
     cli.add_option("--frequency", o.frequency_args,
                    "node ID's CPU clock in Hz instead of its image's (1000000-20000000; the MicaZ: 7372800): ID=HZ");
     cli.add_option("--dump-eeprom", o.dump_eeprom_dir,
-                   "write each node's EEPROM as it boots to DIR/node-ID.eeprom.hex (Intel HEX), then run");
+                   "write each node's EEPROM as it boots to DIR/node-ID.eeprom.hex (Intel HEX, mode 0600: with --keys "
+                   "it holds the fleet key), then run");
     cli.add_option("--corrupt-eeprom", o.corrupt, "flip a byte of this node's configuration block");
     cli.add_option("--blank-eeprom", o.blank, "leave this node's EEPROM erased");
     cli.add_option("--uart", o.uart_args, "type into a node's console: ID@SECONDS:TEXT");
@@ -56,6 +57,10 @@ void add_run_options(CLI::App& cli, SimOptions& o) {
     cli.add_option("--fault", o.fault_args,
                    "scenario: add a fault, KEY=VALUE,... as a [[fault]] table has them (kind=hang,node=254,at=40; "
                    "docs/scenarios.md); repeatable");
+    cli.add_option("--keys", o.keys_path,
+                   "scenario: the fleet key file (TOML [fleet] key, key_index, level; docs/security.md): every "
+                   "alley node's EEPROM gets the key block; replaces the scenario's keys = \"FILE\"")
+        ->check(CLI::ExistingFile);
     cli.add_option("--run", o.run_index, "scenario: the model's run index (run seed = splitmix64(seed + run), as alley-model)");
     cli.add_flag("--native", o.native, "run the firmware built for the host HAL instead of under simavr: "
                                      "the robots, and with --scenario the assistance node too");

@@ -36,6 +36,7 @@ struct SimOptions {
     std::string scenario_path;
     std::vector<std::string> scenario_sets;
     std::vector<std::string> fault_args;   // --fault KEY=VALUE,... (scenario/fault.hpp)
+    std::string keys_path;                 // --keys FILE: the fleet key file (provision/key_file.hpp)
     int alley_copies = 1;
     uint32_t run_index = 0;
     // Attaching to one node (docs/debugging.md): its UART on a pty, gdb, VCD pin traces.

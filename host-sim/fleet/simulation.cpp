@@ -126,6 +126,9 @@ void dump_eeproms(Timeline& t, const std::string& dir) {
     for (size_t i = 0; i < t.size(); ++i) {
         const fs::path path = fs::path(dir) / fmt::format("node-{}.eeprom.hex", t.id(i));
         std::ofstream f(path);
+        // The whole EEPROM: the fleet key block too, so the file is the owner's only (before any byte is in it).
+        fs::permissions(path, fs::perms::owner_read | fs::perms::owner_write, fs::perm_options::replace, ec);
+        if (ec) throw SimError(fmt::format("cannot make {} readable by its owner only: {}", path.string(), ec.message()));
         f << eeprom_intel_hex(t.base(i).read_eeprom(0, uint16_t(kEepromBytes)));
         if (!f.flush()) throw SimError(fmt::format("cannot write {}", path.string()));
     }

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "game/run_seed.hpp"
+#include "provision/key_file.hpp"
 
 namespace sim {
 
@@ -63,6 +64,11 @@ std::vector<std::pair<uint16_t, std::vector<uint8_t>>> NodeEeprom::blocks() cons
         core::encode_experiment(*experiment, eb);
         out.emplace_back(core::kExperimentAddress, std::vector<uint8_t>(eb, eb + core::kExperimentSize));
     }
+    if (key) {
+        uint8_t kb[core::kKeyStoreSize];
+        core::encode_key_store(*key, kb);
+        out.emplace_back(core::kKeyStoreAddress, std::vector<uint8_t>(kb, kb + core::kKeyStoreSize));
+    }
     return out;
 }
 
@@ -71,6 +77,8 @@ std::vector<NodeEeprom> scenario_eeproms(const Scenario& sc, const ProvisionOpti
     if (g.east + g.west > core::kMaxGameRobots)
         throw ScenarioError(fmt::format("{}: {} robots: the game numbers at most {} (core::kMaxGameRobots)",
                                         sc.source, g.east + g.west, core::kMaxGameRobots));
+    std::optional<core::KeyStore> key = o.key;
+    if (!key && !sc.keys.empty()) key = load_key_file(sc.keys).store;
     std::vector<NodeEeprom> out;
     for (size_t i = 0; i < sc.robots.size(); ++i) {
         const ScenarioRobot& r = sc.robots[i];
@@ -82,12 +90,14 @@ std::vector<NodeEeprom> scenario_eeproms(const Scenario& sc, const ProvisionOpti
         n.node.group = r.group;
         n.node.level = o.level ? *o.level : r.level;
         n.experiment = experiment_of(sc, o, r, g);
+        n.key = key;
         out.push_back(n);
     }
     NodeEeprom b;
     b.id = sc.beacon_id;
     b.role = core::Role::Beacon;
     b.node = node_block(sc, core::Role::Beacon, sc.beacon_id);
+    b.key = key;
     out.push_back(b);
     return out;
 }

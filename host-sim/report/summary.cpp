@@ -84,10 +84,12 @@ std::string trace_csv(const Scenario& sc, std::vector<TraceRow>& rows, core::Inf
 std::string summary_json(const Scenario& sc, uint32_t run, const AlleyRunResult& res,
                          const std::vector<std::string>& radio_json) {
     std::string json = fmt::format(
-        "{{\n  \"scenario\": \"{}\",\n  \"seed\": {},\n  \"run\": {},\n  \"run_seed\": {},\n  \"all_escaped\": {},\n"
+        "{{\n  \"scenario\": \"{}\",\n  \"seed\": {},\n  \"run\": {},\n  \"run_seed\": {},\n  \"security\": \"{}\",\n"
+        "  \"all_escaped\": {},\n"
         "  \"slots\": {},\n  \"simulated_s\": {:.1f},\n  \"wall_s\": {:.3f},\n  \"speed\": {:.1f},\n"
         "  \"position_mismatches\": {},\n  \"robots\": [\n",
-        sc.name, sc.seed, run, game::run_seed(sc.seed, run), res.all_escaped ? "true" : "false", res.slots,
+        sc.name, sc.seed, run, game::run_seed(sc.seed, run), sc.keys.empty() ? "off" : "on",
+        res.all_escaped ? "true" : "false", res.slots,
         res.simulated_s, res.wall_s, res.wall_s > 0 ? res.simulated_s / res.wall_s : 0.0, res.position_mismatches);
     for (size_t i = 0; i < res.robots.size(); ++i)
         json += robot_json(res.robots[i], radio_json[i]) + (i + 1 < res.robots.size() ? ",\n" : "\n");

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <functional>
 #include <fstream>
 #include <map>
@@ -132,11 +133,25 @@ Value parse_toml(const std::string& text, const std::string& source) {
     }
 }
 
+// `keys = "FILE"`: the fleet key file, relative to the scenario's folder (one given with --set:
+// to the working directory). Only the path: provision/ reads the file.
+void read_keys(const Reader& r, const Table& root, Scenario& s) {
+    const Value* v = get(root, "keys");
+    if (!v) return;
+    const std::string path = r.string(root, "", "keys", "");
+    if (path.empty()) r.fail(v, "keys", "an empty path");
+    const bool in_file = v->location().file_name() == r.source_;
+    s.keys = !in_file || std::filesystem::path(path).is_absolute()
+                 ? path
+                 : (std::filesystem::path(r.source_).parent_path() / path).lexically_normal().string();
+}
+
 // The top-level keys: name, seed and the limits (the tables are read by the functions below).
 void read_top_level(const Reader& r, const Table& root, const std::string& source, Scenario& s) {
     r.only(root, "", {"name", "seed", "time_limit_s", "slot_cap", "alley", "game", "sensors", "radio", "network",
-                      "robot", "fault", "node"});
+                      "robot", "fault", "node", "keys"});
     s.name = r.string(root, "", "name", source);
+    read_keys(r, root, s);
     r.number(root, "", "seed", s.seed, 0, 9.0e15);
     r.number(root, "", "time_limit_s", s.time_limit_s, 1, 1e7);
     r.number(root, "", "slot_cap", s.slot_cap, 1, 1e6);

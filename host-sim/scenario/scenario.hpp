@@ -58,6 +58,7 @@ struct Scenario {
     std::vector<ScenarioRobot> robots;
     std::vector<Fault> faults;      // [[fault]] tables (scenario/fault.hpp), in file order
     std::vector<ScenarioNode> nodes;   // [[node]] tables (scenario/node_table.hpp), in file order
+    std::string keys;               // the fleet key file (provision/key_file.hpp), relative to the scenario's folder; empty: none
 
     int tau_or_default() const { return tau >= 0 ? tau : 3 * cells; }
     int w_or_default() const { return w >= 0 ? w : 2 * cells; }
