@@ -39,6 +39,7 @@ add_executable(alley-unit-tests
   key_store_test.cpp
   frame_counter_test.cpp
   replay_guard_test.cpp
+  key_file_test.cpp
 )
 target_link_libraries(alley-unit-tests PRIVATE alley_fw_host alley_run alley_radio alley_model GTest::gtest_main)
 target_compile_definitions(alley-unit-tests PRIVATE ALLEY_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

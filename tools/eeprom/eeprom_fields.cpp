@@ -56,6 +56,12 @@ std::string describe_experiment(const core::ExperimentConfig& e) {
     return s;
 }
 
+std::string describe_key(const Decoded& d) {
+    if (d.key_status == core::KeyStatus::Ok) return fmt::format("present (index {}, level {})", d.key_index, d.key_level);
+    if (d.key_status == core::KeyStatus::Blank) return "none";
+    return fmt::format("{} (the node runs with security off)", core::key_status_name(d.key_status).p);
+}
+
 nlohmann::json to_json(const Decoded& d) {
     nlohmann::json node = {{"address", core::kConfigAddress},
                            {"status", core::status_name(d.status).p},
@@ -66,7 +72,11 @@ nlohmann::json to_json(const Decoded& d) {
                          {"bytes", hex_bytes(d.experiment_raw, core::kExperimentSize)}};
     if (d.experiment_status == core::ExperimentStatus::Ok)
         ex["fields"] = fields_json(experiment_fields(d.experiment), "experiment.");
-    return {{"node_block", node}, {"experiment_block", ex}};
+    nlohmann::json key = {{"address", core::kKeyStoreAddress},
+                          {"status", core::key_status_name(d.key_status).p},
+                          {"present", d.key_status == core::KeyStatus::Ok}};
+    if (d.key_status == core::KeyStatus::Ok) key["fields"] = {{"key_index", d.key_index}, {"level", d.key_level}};
+    return {{"node_block", node}, {"experiment_block", ex}, {"key_block", key}};
 }
 
 std::vector<Difference> differences(const Decoded& got, const Decoded& want) {
@@ -80,6 +90,13 @@ std::vector<Difference> differences(const Decoded& got, const Decoded& want) {
                        core::experiment_status_name(want.experiment_status).p});
     else if (got.experiment_status == core::ExperimentStatus::Ok)
         compare(experiment_fields(got.experiment), experiment_fields(want.experiment), out);
+    if (got.key_status != want.key_status)
+        out.push_back({"key.status", core::key_status_name(got.key_status).p, core::key_status_name(want.key_status).p});
+    else if (got.key_status == core::KeyStatus::Ok && got.key_check != want.key_check)
+        out.push_back({"key.key", "another key", "the fleet's key"});   // never the digits
+    else if (got.key_status == core::KeyStatus::Ok)
+        compare({{"key.index", std::to_string(got.key_index)}, {"key.level", std::to_string(got.key_level)}},
+                {{"key.index", std::to_string(want.key_index)}, {"key.level", std::to_string(want.key_level)}}, out);
     return out;
 }
 

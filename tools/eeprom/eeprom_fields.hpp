@@ -1,5 +1,5 @@
 #pragma once
-// The two EEPROM blocks as named fields: what `alley-eeprom dump` prints (text or JSON) and
+// The EEPROM blocks as named fields: what `alley-eeprom dump` prints (text or JSON) and
 // what `alley-eeprom diff` and the fleet check compare, one name per field of the firmware's
 // structs (core::NodeConfig, core::ExperimentConfig).
 #include <nlohmann/json.hpp>
@@ -19,6 +19,9 @@ struct Field {
 std::vector<Field> node_fields(const core::NodeConfig& c);
 std::vector<Field> experiment_fields(const core::ExperimentConfig& e);
 std::string describe_experiment(const core::ExperimentConfig& e);   // "L=20 D=2 k=10 ..."
+// The key block's presence, never its key: "present (index 1, level 5)", "none" (erased) or
+// "bad-crc" and the like (a block that does not decode).
+std::string describe_key(const Decoded& d);
 
 // Both blocks of a read-back: status, raw bytes and (when the block is valid) its fields.
 nlohmann::json to_json(const Decoded& d);

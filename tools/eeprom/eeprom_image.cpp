@@ -104,6 +104,23 @@ Decoded decode_image(const ihex::Image& image) {
         d.experiment_raw[i] = it == image.end() ? 0xFF : it->second;
     }
     d.experiment_status = core::decode_experiment(d.experiment_raw, d.experiment);
+    uint8_t key_raw[core::kKeyStoreSize];
+    for (unsigned i = 0; i < core::kKeyStoreSize; ++i) {
+        auto it = image.find(core::kKeyStoreAddress + i);
+        key_raw[i] = it == image.end() ? 0xFF : it->second;
+    }
+    core::KeyStore ks{};
+    d.key_status = core::decode_key_store(key_raw, ks);
+    d.key_index = ks.key_index;
+    d.key_level = ks.level;
+    d.key_check = 0;
+    if (d.key_status == core::KeyStatus::Ok) {
+        uint64_t h = 0xcbf29ce484222325ULL;
+        for (uint8_t b : ks.key) h = (h ^ b) * 0x100000001b3ULL;
+        d.key_check = h;
+    }
+    std::fill(std::begin(ks.key), std::end(ks.key), uint8_t(0));   // only presence leaves this function
+    std::fill(std::begin(key_raw), std::end(key_raw), uint8_t(0));
     return d;
 }
 

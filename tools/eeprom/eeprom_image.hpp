@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/experiment_config.hpp"
+#include "core/key_store.hpp"
 #include "core/node_config.hpp"
 #include "image/intel_hex.hpp"
 
@@ -39,8 +40,8 @@ std::vector<uint8_t> to_raw(const core::NodeConfig& cfg);
 // An EEPROM image of blocks: (address, bytes) each, as provision/ lays them out.
 ihex::Image blocks_image(const std::vector<std::pair<uint16_t, std::vector<uint8_t>>>& blocks);
 
-// Both blocks read back from an EEPROM image (missing bytes read as erased 0xFF) through the
-// firmware's own readers, core::decode_config and core::decode_experiment.
+// The blocks read back from an EEPROM image (missing bytes read as erased 0xFF) through the
+// firmware's own readers, core::decode_config, core::decode_experiment and core::decode_key_store.
 struct Decoded {
     core::ConfigStatus status;
     core::NodeConfig config;  // safe defaults unless status is Ok
@@ -48,6 +49,10 @@ struct Decoded {
     core::ExperimentStatus experiment_status;
     core::ExperimentConfig experiment;  // the contract's defaults unless experiment_status is Ok
     uint8_t experiment_raw[core::kExperimentSize];
+    // The key block (0x0300): whether it holds a key, and its index and level. Never the key.
+    core::KeyStatus key_status;
+    uint8_t key_index, key_level;   // 0 unless key_status is Ok
+    uint64_t key_check;             // FNV-1a of the key, to tell two keys apart (never printed); 0 unless Ok
 };
 Decoded decode_image(const ihex::Image& image);
 Decoded decode_raw(const std::vector<uint8_t>& bytes);

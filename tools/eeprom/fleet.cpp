@@ -40,6 +40,7 @@ nlohmann::json to_json(const Fleet& f) {
     j["scenario"] = {{"name", sc.name}, {"file", sc.source}, {"seed", sc.seed}, {"run", f.options.run},
                      {"run_seed", game::run_seed(sc.seed, f.options.run)}, {"start_slot", f.options.start_slot}};
     j["roster"] = f.roster_path.empty() ? nlohmann::json(nullptr) : nlohmann::json(f.roster_path);
+    j["security"] = !f.nodes.empty() && f.nodes.front().eeprom.key ? "on" : "off";
     j["nodes"] = nlohmann::json::array();
     for (const FleetNode& n : f.nodes) {
         const bool robot = n.eeprom.role == core::Role::Robot;
@@ -65,8 +66,12 @@ nlohmann::json to_json(const Fleet& f) {
 
 namespace {
 
-void write_file(const fs::path& p, const std::string& text) {
+// `secret`: the owner's only (an EEPROM image with the fleet key), before any byte is in it.
+void write_file(const fs::path& p, const std::string& text, bool secret = false) {
     std::ofstream out(p, std::ios::binary);
+    std::error_code ec;
+    if (secret) fs::permissions(p, fs::perms::owner_read | fs::perms::owner_write, fs::perm_options::replace, ec);
+    if (ec) throw InputError(fmt::format("cannot make '{}' readable by its owner only", p.string()));
     if (!out || !out.write(text.data(), std::streamsize(text.size())) || !out.flush())
         throw InputError(fmt::format("cannot write '{}'", p.string()));
 }
@@ -87,7 +92,8 @@ void write_fleet_dir(const Fleet& f, const std::string& dir) {
     fs::remove_all(tmp, ec);
     if (!fs::create_directory(tmp, ec)) throw InputError(fmt::format("cannot create '{}': {}", tmp.string(), ec.message()));
     try {
-        for (const FleetNode& n : f.nodes) write_file(tmp / n.eeprom_file, ihex::format(blocks_image(n.eeprom.blocks())));
+        for (const FleetNode& n : f.nodes)
+            write_file(tmp / n.eeprom_file, ihex::format(blocks_image(n.eeprom.blocks())), n.eeprom.key.has_value());
         write_file(tmp / "fleet.json", to_json(f).dump(2) + "\n");
     } catch (...) {
         fs::remove_all(tmp, ec);

@@ -12,6 +12,7 @@
 #include "eeprom_fields.hpp"
 #include "eeprom_image.hpp"
 #include "fleet.hpp"
+#include "provision/key_file.hpp"
 
 namespace {
 
@@ -21,7 +22,7 @@ constexpr const char* kExitStatus =
 
 struct Options {
     eeprom::ConfigInput in;
-    std::string out_path, format = "ihex", file, other, scenario, roster, level;
+    std::string out_path, format = "ihex", file, other, scenario, roster, level, keys;
     uint64_t run = 0;
     bool json = false;
 };
@@ -57,6 +58,7 @@ sim::ProvisionOptions provision_options(const Options& o) {
         in.level = o.level;
         po.level = eeprom::parse_config(in).level;
     }
+    if (!o.keys.empty()) po.key = sim::load_key_file(o.keys).store;
     return po;
 }
 
@@ -73,6 +75,7 @@ void print_blocks(const eeprom::Decoded& d) {
     std::printf("  status: %s\n", core::experiment_status_name(d.experiment_status).p);
     if (d.experiment_status == core::ExperimentStatus::Ok)
         std::printf("  game: %s\n", eeprom::describe_experiment(d.experiment).c_str());
+    std::printf("key: %s\n", eeprom::describe_key(d).c_str());   // block 0x0300: never its bytes
 }
 
 // Which node of the scenario the image belongs to, and whether it holds exactly that node's blocks.
@@ -135,16 +138,22 @@ int do_diff(const Options& o) {
 
 int do_fleet(const Options& o) {
     const eeprom::Fleet f = eeprom::plan_fleet(o.scenario, o.roster, provision_options(o));
+    if (!f.nodes.front().eeprom.key)
+        std::fprintf(stderr, "alley-eeprom: security OFF: no key file (--keys, or the scenario's keys); anyone in radio "
+                             "range can steer the fleet\n");
+    else if (!o.keys.empty() && !sim::load_key_file(o.keys).demo && sim::key_file_readable_by_others(o.keys))
+        std::fprintf(stderr, "alley-eeprom: warning: the key file %s can be read by others (chmod 600 it)\n", o.keys.c_str());
     if (!o.out_path.empty()) eeprom::write_fleet_dir(f, o.out_path);
     if (o.json) {
         std::cout << eeprom::to_json(f).dump(2) << "\n";
     } else {
         for (const auto& n : f.nodes) {
             const auto d = eeprom::decode_image(eeprom::blocks_image(n.eeprom.blocks()));
-            std::printf("node %u%s: %s%s%s\n", unsigned(n.eeprom.id), n.roster && !n.roster->label.empty()
+            std::printf("node %u%s: %s%s%s; key: %s\n", unsigned(n.eeprom.id), n.roster && !n.roster->label.empty()
                         ? (" [" + n.roster->label + "]").c_str() : "", eeprom::describe(d.config).c_str(),
                         n.eeprom.experiment ? "; " : "",
-                        n.eeprom.experiment ? eeprom::describe_experiment(*n.eeprom.experiment).c_str() : "");
+                        n.eeprom.experiment ? eeprom::describe_experiment(*n.eeprom.experiment).c_str() : "",
+                        eeprom::describe_key(d).c_str());
         }
         if (!o.out_path.empty())
             std::fprintf(stderr, "alley-eeprom: %zu EEPROM images and fleet.json in %s\n", f.nodes.size(), o.out_path.c_str());
@@ -178,6 +187,9 @@ void add_options(CLI::App& cli, Options& o, CLI::App*& make, CLI::App*& dump, CL
         sub->add_option("--scenario", o.scenario, "scenario TOML file, as alley-sim runs it")->check(CLI::ExistingFile);
         sub->add_option("--run", o.run, "run index (the run seed is derived from the scenario's seed and it)");
         sub->add_option("--level", o.level, "every robot at this information level (as alley-sim --level)");
+        sub->add_option("--keys", o.keys, "the fleet key file (TOML [fleet] key, key_index, level): every node's key "
+                                          "block; replaces the scenario's keys")
+            ->check(CLI::ExistingFile);
     }
     fleet->get_option("--scenario")->required();
     for (CLI::App* sub : {dump, diff, fleet}) sub->add_flag("--json", o.json, "print JSON");
@@ -186,7 +198,8 @@ void add_options(CLI::App& cli, Options& o, CLI::App*& make, CLI::App*& dump, CL
 }  // namespace
 
 int main(int argc, char** argv) {
-    CLI::App cli{"alley-eeprom: the EEPROM blocks a node boots from (node block 0x0020, experiment block 0x0040)"};
+    CLI::App cli{"alley-eeprom: the EEPROM blocks a node boots from (node block 0x0020, experiment block 0x0040, "
+                 "key block 0x0300: its presence only, never the key)"};
     cli.footer(kExitStatus);
     cli.require_subcommand(1);
     Options o;

@@ -4,10 +4,12 @@ boots from, both verified; fuses only with --fuses (read back first, checked for
 
 A fleet comes from the scenario alley-sim runs: --scenario F.toml --roster fleet.csv writes
 every node of it (robots and the assistance node) with the node and experiment blocks the
-simulator boots the same node from. --emit DIR writes those images without a programmer
-(alley-sim boots them: see DIR/alley-sim.args); --verify-only reads robots back and says
-which scenario node each is; --resume redoes only what failed. Called through `./alley
-flash`, which builds first. Stdlib only.
+simulator boots the same node from, and with --keys FILE the fleet key block (no key file,
+from --keys or the scenario's keys: a loud warning, security is off). --emit DIR writes
+those images without a programmer (alley-sim boots them: see DIR/alley-sim.args);
+--verify-only reads robots back and says which scenario node each is; --resume redoes only
+what failed. Every file it writes is the owner's only (EEPROM images hold the key). Called
+through `./alley flash`, which builds first. Stdlib only.
 """
 import argparse
 import os
@@ -69,6 +71,8 @@ def parse_args(argv):
     ap.add_argument("--scenario", help="the scenario TOML (as ./alley sim runs it) the fleet plays")
     ap.add_argument("--roster", help="with --scenario: CSV id[,port,label,group,level,role], one line per node")
     ap.add_argument("--robot", help="one node: with --scenario its id there; without, a board test (node block only)")
+    ap.add_argument("--keys", metavar="FILE", help="the fleet key file (TOML [fleet] key, key_index, level; "
+                                                   "docs/security.md): every node's EEPROM gets the key block")
     ap.add_argument("--run", type=int, default=0, help="the scenario's run index (its run seed), as alley-sim --run")
     ap.add_argument("--emit", metavar="DIR", help="write each node's flash and EEPROM image into DIR; no programmer")
     ap.add_argument("--verify-only", action="store_true", help="read robots back: which scenario node, image matches?")
@@ -110,6 +114,10 @@ def parse_args(argv):
         ap.error("--port is needed (or a roster whose every line names its port; --port auto picks the only one)")
     if args.emit and (args.verify_only or args.resume or args.monitor):
         ap.error("--emit only writes images: it does not go with --verify-only, --resume or --monitor")
+    if args.keys and not args.scenario:
+        ap.error("--keys provisions a scenario's fleet: give --scenario F.toml too")
+    if args.keys and not os.path.isfile(args.keys):
+        ap.error("--keys %s: no such file" % args.keys)
     if (args.resume or args.verify_only or args.emit) and not args.scenario:
         ap.error("--resume, --verify-only and --emit work on a scenario's fleet: give --scenario")
     return args
@@ -123,6 +131,8 @@ def run(args):
         return batch.flash_single(args, node)
     workdir = os.path.join(args.work_dir, os.path.splitext(os.path.basename(args.scenario))[0])
     plan = fleet.make_plan(args, workdir)
+    if plan.get("security") != "on":
+        say("security OFF: no key file (--keys FILE, or the scenario's keys); anyone in radio range can steer the fleet")
     if args.emit:
         fleet.emit(plan, args.emit)
         for node in plan["nodes"]:
@@ -138,6 +148,7 @@ def run(args):
 
 def main(argv=None):
     args = parse_args(argv)
+    os.umask(0o077)   # EEPROM images and read-backs may hold the fleet key: every file is the owner's only
     try:
         return run(args)
     except FlashError as e:

@@ -120,7 +120,8 @@ def flash_fleet(args, plan, manifest_path, workdir):
 
 def identify(args, readback):
     p = subprocess.run([args.eeprom_tool, "dump", readback, "--scenario", args.scenario, "--run", str(args.run),
-                        "--json"] + (["--level", args.level] if args.level else []),
+                        "--json"] + (["--level", args.level] if args.level else []) +
+                       (["--keys", args.keys] if getattr(args, "keys", None) else []),
                        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     if p.returncode == 2:
         raise FlashError("reading back: " + p.stderr.strip().replace("alley-eeprom: ", ""), 2)

@@ -82,6 +82,8 @@ def make_plan(args, workdir):
         cmd += ["--roster", args.roster]
     if args.level:
         cmd += ["--level", args.level]
+    if getattr(args, "keys", None):
+        cmd += ["--keys", args.keys]
     try:
         p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     except FileNotFoundError:
