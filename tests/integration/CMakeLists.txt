@@ -200,3 +200,9 @@ set_tests_properties(alley-sim.nodes PROPERTIES LABELS integration TIMEOUT 300)
 add_test(NAME docs.foreign-firmware COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/foreign_firmware_doc_test.sh
          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/foreign-firmware-doc)
 set_tests_properties(docs.foreign-firmware PROPERTIES LABELS integration TIMEOUT 300)
+
+# The fleet key never reaches an output file, the console or a dump tool; EEPROM dumps hold it, 0600.
+add_test(NAME keys.never-printed
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/key_secrecy_test.py $<TARGET_FILE:alley-sim>
+                 $<TARGET_FILE:alley-eeprom> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/key-secrecy)
+set_tests_properties(keys.never-printed PROPERTIES LABELS integration TIMEOUT 300)
