@@ -106,7 +106,7 @@ int identify(const Options& o, const eeprom::Decoded& d, nlohmann::json& j) {
             what += fmt::format("\n  {} is {}, the scenario's is {}", df.name, df.got, df.want);
             j["scenario_node"]["differences"].push_back({{"field", df.name}, {"got", df.got}, {"want", df.want}});
         }
-        what += diffs.empty() ? ": both blocks match" : "";
+        what += !diffs.empty() ? "" : match->eeprom.key ? ": both blocks and the key block match" : ": both blocks match";
         rc = diffs.empty() ? 0 : 1;
     }
     if (!o.json) std::printf("%s\n", what.c_str());
