@@ -24,7 +24,8 @@
 // that sender's frames, whatever its rate (measured in testbed-3: a robot 3 frames a 4 s
 // slot, the beacon 1; with flooding, testbed-3-flooding, 6 to 9).
 //
-// Cost: a record is written by update (only the bytes that differ from the slot's old
+// Cost: persist() blocks; begin_persist() + pump() write the same records a byte per pump()
+// without waiting (as core/journal.hpp's writer). A record is written by update (only the bytes that differ from the slot's old
 // record: 4 to 8 of 8), about 40-70 ms blocking per changed sender per persist() on the
 // ATmega128 (the test WearAndCostPerWindow prints the figure). Wear: with S senders changing
 // every window, a slot is rewritten every kReplaySlots / S windows (testbed-3, S = 3, 4 s
@@ -75,6 +76,7 @@ public:
     // Loads the stored restore floors. Once per boot, before accept().
     void boot() {
         for (Entry& e : table_) e = Entry{};
+        job_ = 0;
         uint8_t last = kReplaySlots - 1;
         bool any = false;
         uint8_t raw[kReplayRecordSize];
@@ -109,19 +111,43 @@ public:
 
     // Writes the changed entries (blocking: Eeprom::write). At the end of each comm window.
     void persist() {
-        for (Entry& e : table_) {
-            if (e.sender == kReplayFree || !e.dirty) continue;
-            const uint8_t slot = free_slot();
-            uint8_t raw[kReplayRecordSize];
-            encode_replay_record(e.sender, restore_floor(e), raw);
-            e.base = e.floor;
-            Eeprom::write(slot_address(slot), raw, kReplayRecordSize);
-            e.slot1 = uint8_t(slot + 1);
-            e.dirty = false;
-            cursor_ = uint8_t((slot + 1) % kReplaySlots);
-            ++records_;
+        finish_job();
+        for (uint8_t i = 0; i < N; ++i) {
+            if (table_[i].sender == kReplayFree || !table_[i].dirty) continue;
+            start_job(i);
+            finish_job();
         }
     }
+
+    // The same without blocking: begin_persist() at the end of the window, then pump() from the
+    // poll loop until it returns false. pump() writes at most one byte, and only when the EEPROM
+    // is free (Eeprom::busy(), so it shares the EEPROM with other such writers), skipping the
+    // bytes the slot already holds. persist() finishes a record pump() left half-written.
+    void begin_persist() {
+        for (Entry& e : table_) e.queued = e.sender != kReplayFree && e.dirty;
+    }
+    bool pump() {
+        if (!job_) {
+            uint8_t i = 0;
+            while (i < N && !table_[i].queued) ++i;
+            if (i == N) return false;
+            start_job(i);
+        }
+        if (Eeprom::busy()) return true;
+        while (job_byte_ < kReplayRecordSize) {
+            const uint16_t a = uint16_t(slot_address(job_slot_) + job_byte_);
+            uint8_t now = 0;
+            Eeprom::read(a, &now, 1);
+            const uint8_t b = job_buf_[job_byte_++];
+            if (now != b) {
+                Eeprom::write_byte(a, b);
+                break;
+            }
+        }
+        if (job_byte_ == kReplayRecordSize) end_job();
+        return true;
+    }
+    bool persisting() const { return job_ != 0; }
 
     // The lowest counter accepted from `sender` (0 for one not in the table).
     uint32_t floor(uint16_t sender) const {
@@ -146,8 +172,34 @@ private:
         uint32_t base;     // the floor at the last persist() (or the first counter accepted)
         uint32_t used;     // tick_ of its last accept (least recently used goes first)
         uint8_t slot1;     // its live record's slot + 1, 0 none
-        bool dirty;
+        bool dirty;        // accepted since its record was last started
+        bool queued;       // begin_persist() wants its record written
     };
+
+    // The record of entry i into the next free slot; its live record moves there at end_job().
+    void start_job(uint8_t i) {
+        Entry& e = table_[i];
+        job_slot_ = free_slot();
+        encode_replay_record(e.sender, restore_floor(e), job_buf_);
+        job_sender_ = e.sender;
+        job_ = uint8_t(i + 1);
+        job_byte_ = 0;
+        e.base = e.floor;
+        e.dirty = e.queued = false;
+        cursor_ = uint8_t((job_slot_ + 1) % kReplaySlots);
+    }
+    void finish_job() {
+        if (!job_) return;
+        Eeprom::write(uint16_t(slot_address(job_slot_) + job_byte_), job_buf_ + job_byte_,
+                      uint16_t(kReplayRecordSize - job_byte_));
+        end_job();
+    }
+    void end_job() {
+        Entry& e = table_[job_ - 1];
+        if (e.sender == job_sender_) e.slot1 = uint8_t(job_slot_ + 1);   // not evicted meanwhile
+        job_ = 0;
+        ++records_;
+    }
 
     static uint16_t slot_address(uint8_t i) { return uint16_t(kReplayAddress + uint16_t(i) * kReplayRecordSize); }
 
@@ -212,6 +264,9 @@ private:
     Entry table_[N] = {};
     uint32_t tick_ = 0, evictions_ = 0, records_ = 0;
     uint8_t cursor_ = 0;
+    uint8_t job_ = 0, job_slot_ = 0, job_byte_ = 0;   // the record being written: entry + 1 (0 none), slot, next byte
+    uint16_t job_sender_ = 0;
+    uint8_t job_buf_[kReplayRecordSize] = {};
 };
 
 }  // namespace core

@@ -196,3 +196,67 @@ TEST_F(ReplayGuardTest, MoreSendersThanEntriesEvictTheLeastRecent) {
     EXPECT_EQ(h.floor(1), 102 + 1 + kSlack);
     EXPECT_EQ(h.floor(2), 101 + 1 + kSlack);   // the evicted sender's stale record
 }
+
+namespace {
+
+// Pumps every 9 ms (the robot's poll pace) until done; returns the pumps.
+template <class G>
+int drain(Device& d, G& g) {
+    int pumps = 0;
+    while (g.pump()) {
+        ++pumps;
+        d.advance_to(d.now() + Device::kTicksPerSecond * 9 / 1000);
+    }
+    return pumps;
+}
+
+}  // namespace
+
+TEST_F(ReplayGuardTest, PumpWritesWhatPersistWritesWithoutWaiting) {
+    Device other;   // the same windows persisted the blocking way
+    std::fill(other.eeprom.begin(), other.eeprom.end(), 0xFF);
+    for (int blocking = 0; blocking < 2; ++blocking) {
+        Device& d = blocking ? other : dev;
+        Device::Scope s(d);
+        Guard g;
+        g.boot();
+        int pumps = 0;
+        for (uint32_t w = 0; w < 50; ++w) {
+            for (uint16_t snd = 1; snd <= 3; ++snd) g.accept(snd, w * 4 + snd);
+            if (blocking) {
+                g.persist();
+            } else {
+                g.begin_persist();
+                pumps += drain(d, g);   // a write_byte while busy would throw here
+            }
+        }
+        if (!blocking) {
+            EXPECT_GT(pumps, 150);   // a byte a pump, 9 ms apart: never a wait
+        }
+    }
+    EXPECT_TRUE(std::equal(dev.eeprom.begin() + core::kReplayAddress, dev.eeprom.begin() + core::kReplayEnd,
+                           other.eeprom.begin() + core::kReplayAddress));
+    Guard g;
+    g.boot();
+    EXPECT_EQ(g.floor(3), 49 * 4 + 3 + 1 + 4 + kSlack);
+}
+
+TEST_F(ReplayGuardTest, AcceptsDuringAPumpAndPersistFinishesAHalfWrittenRecord) {
+    Guard g;
+    g.boot();
+    g.accept(1, 10);
+    g.accept(2, 20);
+    g.begin_persist();
+    ASSERT_TRUE(g.pump());   // the first byte of sender 1's record
+    EXPECT_TRUE(g.persisting());
+    EXPECT_TRUE(g.accept(1, 11));   // accepted meanwhile: written by the next persist
+    EXPECT_FALSE(g.accept(2, 20));
+    dev.advance_to(dev.now() + Device::kEepromByteTicks);
+    g.persist();   // finishes sender 1's record, then writes both entries that changed
+    EXPECT_FALSE(g.persisting());
+    EXPECT_FALSE(g.pump());
+    Guard h;
+    h.boot();
+    EXPECT_EQ(h.floor(1), 12 + 1 + kSlack);
+    EXPECT_EQ(h.floor(2), 21 + 1 + kSlack);
+}
