@@ -94,7 +94,7 @@ public:
     // Reserves the next block early when less than half of this one is left, so that a
     // quiet moment (the end of a comm window) takes the write rather than a transmission.
     void top_up() {
-        if (booted_ && next_ != kFrameCounterExhausted && limit_ - next_ < kFrameCounterBlock / 2) reserve();
+        if (booted_ && limit_ != kFrameCounterExhausted && limit_ - next_ < kFrameCounterBlock / 2) reserve();
     }
 
     uint32_t peek() const { return next_; }     // what next() returns next (no reservation)
@@ -102,7 +102,9 @@ public:
     uint32_t reservations() const { return reservations_; }   // records written since boot()
 
 private:
-    static uint16_t slot_address(uint8_t i) { return uint16_t(kFrameCounterAddress + uint16_t(i) * kFrameCounterRecordSize); }
+    static uint16_t slot_address(uint8_t i) {
+        return uint16_t(kFrameCounterAddress + uint16_t(i) * kFrameCounterRecordSize);
+    }
 
     void reserve() {
         const uint32_t want = next_ > kFrameCounterExhausted - kFrameCounterBlock ? kFrameCounterExhausted

@@ -24,13 +24,13 @@
 // that sender's frames, whatever its rate (measured in testbed-3: a robot 3 frames a 4 s
 // slot, the beacon 1; with flooding, testbed-3-flooding, 6 to 9).
 //
-// Cost: persist() blocks; begin_persist() + pump() write the same records a byte per pump()
-// without waiting (as core/journal.hpp's writer). A record is written by update (only the bytes that differ from the slot's old
-// record: 4 to 8 of 8), about 40-70 ms blocking per changed sender per persist() on the
-// ATmega128 (the test WearAndCostPerWindow prints the figure). Wear: with S senders changing
-// every window, a slot is rewritten every kReplaySlots / S windows (testbed-3, S = 3, 4 s
-// slots: every 170 s, 21 writes per cell an hour, 4700 hours of game to the ATmega128's
-// 100 000 cycles).
+// Cost: a record is written by update (only the bytes that differ from the slot's old record:
+// 5 of 8 on average in ReplayGuardTest.WearAndCostPerWindow, which prints the figure), about
+// 42 ms per changed sender on the ATmega128. persist() blocks for that; begin_persist() and
+// then pump() write the same bytes one per pump() without waiting (as core/journal.hpp's
+// writer). Wear: with S senders changing every window, a slot is rewritten every
+// kReplaySlots / S windows (testbed-3, S = 3, 4 s slots: every 170 s, 21 writes per cell an
+// hour, 4700 hours of game to the ATmega128's 100 000 cycles).
 //
 // More than N senders: a new sender takes the least recently accepted entry; the evicted
 // sender's frames are then guarded only by what it sends next (its older frames replay).

@@ -22,8 +22,8 @@ int first_non_ascii_line(const std::string& t) {
     int line = 1;
     for (char c : t) {
         if (c == '\n') ++line;
-        if (static_cast<unsigned char>(c) >= 0x80 || (c != '\n' && c != '\r' && c != '\t' && static_cast<unsigned char>(c) < 0x20))
-            return line;
+        const auto b = static_cast<unsigned char>(c);
+        if (b >= 0x80 || (b < 0x20 && c != '\n' && c != '\r' && c != '\t')) return line;
     }
     return 0;
 }
@@ -46,7 +46,8 @@ void read_key(const Reader& r, const Table& fleet, uint8_t (&out)[core::kKeyLeng
     bool zero = true;
     for (uint8_t i = 0; i < core::kKeyLength; ++i) {
         const int hi = hex_digit(s[2 * i]), lo = hex_digit(s[2 * i + 1]);
-        if (hi < 0 || lo < 0) r.fail(v, "fleet.key", fmt::format("character {} is not a hex digit", hi < 0 ? 2 * i + 1 : 2 * i + 2));
+        if (hi < 0 || lo < 0)
+            r.fail(v, "fleet.key", fmt::format("character {} is not a hex digit", hi < 0 ? 2 * i + 1 : 2 * i + 2));
         out[i] = uint8_t(hi << 4 | lo);
         zero = zero && out[i] == 0;
     }

@@ -143,6 +143,9 @@ TEST_F(FrameCounterTest, ExhaustionStopsTheCounter) {
     EXPECT_EQ(*seen.rbegin(), 0xFFFFFFFEu);
     EXPECT_EQ(c.next(), core::kFrameCounterExhausted);
     EXPECT_EQ(c.next(), core::kFrameCounterExhausted);
+    const uint32_t reservations = c.reservations();
+    c.top_up();   // nothing left to reserve: no write
+    EXPECT_EQ(c.reservations(), reservations);
     Counter d;   // and stays so after a reboot
     EXPECT_EQ(d.boot(), core::kFrameCounterExhausted);
     EXPECT_EQ(d.next(), core::kFrameCounterExhausted);
