@@ -26,6 +26,7 @@ foreach(case RosterErrors.test_every_roster_error_is_refused_before_anything_is_
              FleetBatch.test_fleet_flashed_table_manifest_and_each_robot_reads_back_as_its_node
              FleetBatch.test_resume_redoes_only_the_failed_robot
              FleetBatch.test_verify_only_says_which_robot_and_catches_a_swap
+             FleetKeys.test_the_key_block_is_flashed_verified_and_never_printed
              EmitAndBoot.test_testbed_emitted_images_play_the_simulated_run
              EmitAndBoot.test_1v1_emitted_images_play_the_simulated_run
              EmitAndBoot.test_3v3_emitted_images_play_the_simulated_run

@@ -183,6 +183,39 @@ class FleetBatch(FleetBase):
         self.assertIn("experiment.run_seed is", out)   # flashed for run 0, checked against run 1
 
 
+class FleetKeys(FleetBase):
+    DEMO = os.path.join(ROOT, "scenarios", "keys", "demo.toml")
+
+    def test_the_key_block_is_flashed_verified_and_never_printed(self):
+        prog = self.programmers(1)[0]
+        rc, out, err = self.flash("--scenario", SCENARIO, "--robot", "3", "--port", prog.address)
+        self.assertEqual(rc, 0, out + err)
+        self.assertIn("alley flash: security OFF: no key file", err)
+        rc, out, err = self.flash("--scenario", SCENARIO, "--robot", "3", "--port", prog.address, "--keys", self.DEMO)
+        self.assertEqual(rc, 0, out + err)
+        self.assertNotIn("security OFF", err)
+        for text in (out, err):
+            self.assertNotIn("c0c1c2c3", text.lower())
+        rc, text = self.read_back(prog, "keyed.hex")
+        self.assertIn("key: present (index 1, level 5)", text)
+        self.assertNotIn("c0 c1 c2", text.lower())
+        rc, out, err = self.flash("--scenario", SCENARIO, "--verify-only", "--port", prog.address, "--keys", self.DEMO)
+        self.assertEqual(rc, 0, out + err)
+        self.assertIn("EEPROM matches", out)
+        rc, out, err = self.flash("--scenario", SCENARIO, "--verify-only", "--port", prog.address)
+        self.assertEqual(rc, 1, out + err)
+        self.assertIn("key.status is ok, the scenario's is blank", out)
+        other = write(os.path.join(self.tmp, "other.toml"), '[fleet]\nkey = "%s"\n' % ("5a" * 16))
+        rc, out, err = self.flash("--scenario", SCENARIO, "--verify-only", "--port", prog.address, "--keys", other)
+        self.assertEqual(rc, 1, out + err)
+        self.assertIn("key.key is another key", out)
+        self.assertNotIn("5a5a5a", (out + err).lower())
+        for root, _, names in os.walk(os.path.join(self.tmp, "work")):
+            for n in names:
+                mode = os.stat(os.path.join(root, n)).st_mode & 0o777
+                self.assertEqual(mode & 0o077, 0, "%s is mode %o" % (os.path.join(root, n), mode))
+
+
 def fleet_nodes(emitted):
     with open(os.path.join(emitted, "fleet.json")) as f:
         return json.load(f)["nodes"]
