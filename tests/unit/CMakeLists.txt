@@ -25,6 +25,7 @@ add_executable(alley-unit-tests
   game_decision_test.cpp
   game_runs_test.cpp
   net_frame_test.cpp
+  net_security_test.cpp
   net_messages_test.cpp
   net_flood_test.cpp
   boot_record_test.cpp
