@@ -67,6 +67,7 @@ public:
         banner();
         const uint32_t now = Clock::now();   // before the radio's power-up waits: timers keep whole seconds
         radio_.set_boot_count(core::count_boot<typename Board::Eeprom>());
+        radio_.set_robot(image_role_ == core::Role::Robot);
         radio_.boot(cfg_);
         if (image_role_ == core::Role::Robot) robot_.boot(cfg_, cfg_status_ == core::ConfigStatus::Ok);
 

@@ -20,11 +20,20 @@
 //   states_sent() / states_heard() state messages originated / heard, for the escape report
 //   shutdown()                     radio off for good (an escaped robot)
 // Frames go out one at a time: originated messages first, then due forwards.
+// With a key in EEPROM (app/link_security.hpp) every frame is secured by the radio (CCM*),
+// forwards and repeats included, each with a new frame counter; unsecured, replayed, wrongly
+// keyed frames and MIC failures are dropped and counted. Acceptance rules, with or without
+// security (docs/security.md): a robot takes slot messages without the stand-in flag only
+// from the assistance node (the first origin it heard send one this boot), with the flag only
+// from a robot of the game (an origin whose state messages it heard); a state message's game
+// id is bound to the first origin heard with it (and must be a game id at all).
 #include <stdint.h>
 
 #include "core/boot_record.hpp"
+#include "core/experiment_config.hpp"
 #include "core/log.hpp"
 #include "core/node_config.hpp"
+#include "app/link_security.hpp"
 #include "drivers/cc2420.hpp"
 #include "hal/flash_string.hpp"
 #include "net/flood.hpp"
@@ -46,7 +55,8 @@ template <class Board>
 class RadioLink {
 public:
     using Clock = typename Board::Clock;
-    using Radio = cc2420::Radio<Board, 4, 40>;
+    // 54: the longest secured frame (header 9, auxiliary header 6, message 23, MIC 16).
+    using Radio = cc2420::Radio<Board, 4, 54>;
     // 12 origins in the duplicate table: with more flooding nodes the oldest is
     // evicted (a late copy from it can be taken as new once more). 25 origins cost
     // 156 B of RAM and moved the firmware's timing enough to break a slot-by-slot
@@ -75,6 +85,7 @@ public:
 
     RadioLink() : flood_(0, kHopLimit, kJitterMin, kJitterSpan, kDedupLifetime) {
         flood_.set_repeats(kRepeats, kAckWait, kAckSpan, kNeighbourLifetime);
+        for (uint16_t& o : state_origin_) o = kNoOrigin;
     }
 
     // Microseconds <-> clock ticks without 32-bit overflow for a whole slot.
@@ -97,6 +108,7 @@ public:
         rc.ieee_addr[7] = 0xA1;   // a locally made-up EUI-64: the alley's nodes have no OUI
         const cc2420::InitResult r = radio_.init(rc);
         ok_ = r == cc2420::InitResult::Ok;
+        if (ok_) sec_.boot(radio_, log_);
         if (ok_) flood_.seed((uint32_t(radio_.random_seed()) << 16) ^ 0x9E3779B9u ^ self_);
         log_ << HAL_FLASH_STR("radio ");
         switch (r) {
@@ -112,6 +124,12 @@ public:
         log_.end();
     }
     bool ok() const { return ok_; }
+    bool secured() const { return sec_.on(); }
+    // A robot applies the acceptance rules for slot messages (the assistance node does not:
+    // it rejoins any running clock after a reset).
+    void set_robot(bool robot) { robot_ = robot; }
+    // A state message the robot application found to be from no robot of its game.
+    void reject_state() { ++bad_origin_; }
 
     void search() {
         if (ok_) radio_.on();
@@ -144,6 +162,8 @@ public:
         beacon_due_ = false;
         orig_len_ = 0;
         radio_.off();
+        sec_.persist();
+        report_security();
     }
 
     void probe(uint32_t now) {
@@ -163,11 +183,12 @@ public:
     SlotHeard on_radio_event(uint32_t now) {
         SlotHeard out{false, 0, 0, now, 0, false};
         if (!ok_) return out;
-        radio_.service();
+        if (sec_.on()) radio_.service(sec_.rx_hook());
+        else radio_.service();
         typename Radio::Frame f;
         while (radio_.read(f)) {
             net::DataFrame d;
-            const net::FrameError e = net::decode_frame(f.data, f.len, false, d);
+            const net::FrameError e = sec_.on() ? sec_.accept(f, d) : net::decode_frame(f.data, f.len, false, d);
             frame_stats_.add(e);
             if (e != net::FrameError::Ok || d.pan_id != pan_) continue;
             net::NetHeader h;
@@ -179,7 +200,8 @@ public:
                  << uint8_t(kHopLimit + 1 - h.hops_left) << HAL_FLASH_STR(" rssi=") << int32_t(f.rssi_dbm);
             log_.end();
             net::StateMsg sm;   // queued for the robot application (pop_state)
-            if (h.type == net::kMsgState && net::decode_state(body, blen, sm) == net::MsgError::Ok) {
+            if (h.type == net::kMsgState && net::decode_state(body, blen, sm) == net::MsgError::Ok &&
+                state_origin_ok(sm.id, h.origin)) {
                 ++states_heard_;
                 if (state_count_ < kStateQueue) {
                     rx_queue_[uint8_t((state_head_ + state_count_) % kStateQueue)] = sm;
@@ -187,7 +209,8 @@ public:
                 }
             }
             net::SlotMsg m;
-            if (h.type == net::kMsgSlot && net::decode_slot(body, blen, m) == net::MsgError::Ok) {
+            if (h.type == net::kMsgSlot && net::decode_slot(body, blen, m) == net::MsgError::Ok &&
+                slot_origin_ok(h.origin, (m.flags & net::kSlotStandIn) != 0)) {
                 // The message left the sender (SFD) about an airtime before its FIFOP.
                 out.heard = true;
                 out.slot = m.slot;
@@ -204,7 +227,7 @@ public:
         if (!ok_) return;
         if (beacon_due_ && int32_t(now - beacon_at_) >= 0) originate_slot(now);
         if (radio_.tx_pending()) {
-            const cc2420::TxResult r = radio_.poll(now, [this] { stamp_slot_time(); });
+            const cc2420::TxResult r = radio_.poll(now, [this] { return before_tx(); });
             if (r == cc2420::TxResult::Pending) return;
         }
         pump(now);
@@ -243,6 +266,7 @@ public:
              << HAL_FLASH_STR(" hop=") << fc.hop_limit << HAL_FLASH_STR(" exp=") << fc.expired
              << HAL_FLASH_STR(" qfull=") << fc.queue_full << HAL_FLASH_STR(" bad=") << fc.malformed;
         log_.end();
+        log_security();
     }
 
     const Radio& radio() const { return radio_; }
@@ -305,7 +329,10 @@ private:
     // loaded slot message. The 32-bit divisions and the RAM write take a few
     // hundred microseconds on the AVR, so the value is computed for a strobe
     // time a little ahead, and the strobe waits for it (a sub-ms wait).
-    static constexpr uint32_t kStampLead = kSecond / 2500;   // 400 us
+    // Secured, the stamp goes into the clear frame before the radio encrypts it (a nonce and
+    // a 16-byte block write, the CCM* run: about 0.3 ms more), hence a longer lead.
+    static constexpr uint32_t kStampLead = kSecond / 2500;          // 400 us
+    static constexpr uint32_t kSecuredStampLead = kSecond / 1000;   // 1 ms
     void stamp_slot_time() {
         if (!tx_slot_) return;
         const uint32_t strobe_at = Clock::now() + kStampLead;
@@ -313,6 +340,71 @@ private:
         const uint8_t b[4] = {uint8_t(us), uint8_t(us >> 8), uint8_t(us >> 16), uint8_t(us >> 24)};
         radio_.patch_tx(kElapsedOffset, b, 4);
         while (int32_t(Clock::now() - strobe_at) < 0) Board::Power::spin();
+    }
+
+    // Before each STXONCCA. Secured: encrypt the loaded frame once; a slot message is stamped
+    // first, and on a CSMA retry its clear text is loaded again, stamped anew and encrypted
+    // under the same counter (the first ciphertext never went on air).
+    bool before_tx() {
+        if (!sec_.on()) {
+            stamp_slot_time();
+            return true;
+        }
+        if (tx_encrypted_ && !tx_slot_) return true;
+        const uint32_t strobe_at = Clock::now() + kSecuredStampLead;
+        const uint8_t at = kSecuredHead + net::kNetHeaderSize + 2;   // SlotMsg.elapsed_us
+        if (tx_slot_) net::le::put32(tx_plain_ + at, tx_base_us_ + ticks_to_us(strobe_at - tx_base_tick_));
+        if (tx_encrypted_) radio_.patch_tx(kSecuredHead, tx_plain_ + kSecuredHead, uint8_t(tx_plain_len_ - kSecuredHead));
+        else if (tx_slot_) radio_.patch_tx(at, tx_plain_ + at, 4);
+        uint8_t nonce[net::kNonceSize];
+        net::make_nonce(self_, tx_counter_, sec_.level(), nonce);
+        if (!radio_.encrypt_tx(nonce, sec_.clear_len(tx_plain_len_))) return false;
+        tx_encrypted_ = true;
+        if (!tx_slot_) return true;
+        if (int32_t(Clock::now() - strobe_at) > 0) ++stamp_late_;   // the stamp is a little early
+        while (int32_t(Clock::now() - strobe_at) < 0) Board::Power::spin();
+        return true;
+    }
+
+    // The acceptance rules (the header comment). A robot's only: the assistance node takes
+    // what it hears as before.
+    bool slot_origin_ok(uint16_t origin, bool standin) {
+        if (!robot_) return true;
+        bool ok;
+        if (!standin) {
+            if (assist_id_ == kNoOrigin) assist_id_ = origin;
+            ok = origin == assist_id_;
+        } else {
+            ok = false;
+            for (uint8_t i = 0; i < core::kMaxGameRobots; ++i) ok = ok || state_origin_[i] == origin;
+        }
+        if (!ok) ++bad_origin_;
+        return ok;
+    }
+    bool state_origin_ok(uint16_t id, uint16_t origin) {
+        const bool ok = id < core::kMaxGameRobots && (state_origin_[id] == kNoOrigin || state_origin_[id] == origin);
+        if (ok) state_origin_[id] = origin;
+        else ++bad_origin_;
+        return ok;
+    }
+
+    // The security counters, at the end of a window when any changed (a run's last such line
+    // is the node's total: host-sim/report reads it into summary.json).
+    void report_security() {
+        const uint16_t sum = uint16_t(frame_stats_.rejected() + bad_origin_ + stamp_late_ + sec_.exhausted());
+        if (sum == sec_reported_) return;
+        sec_reported_ = sum;
+        log_security();
+    }
+    void log_security() {
+        using E = net::FrameError;
+        log_ << HAL_FLASH_STR("sec ") << (sec_.on() ? HAL_FLASH_STR("on") : HAL_FLASH_STR("off"))
+             << HAL_FLASH_STR(" mic_fail=") << frame_stats_[E::MicFail] << HAL_FLASH_STR(" replay=")
+             << frame_stats_[E::Replay] << HAL_FLASH_STR(" unsecured=") << frame_stats_[E::Unsecured]
+             << HAL_FLASH_STR(" bad_key=") << uint16_t(frame_stats_[E::BadKey] + frame_stats_[E::BadLevel])
+             << HAL_FLASH_STR(" bad_sec=") << frame_stats_[E::Security] << HAL_FLASH_STR(" bad_origin=") << bad_origin_
+             << HAL_FLASH_STR(" exhausted=") << sec_.exhausted() << HAL_FLASH_STR(" late=") << stamp_late_;
+        log_.end();
     }
 
     // Starts the next frame if the radio is free: an originated message, else a due forward.
@@ -340,10 +432,20 @@ private:
         if (tx_slot_) {
             // A repeat of our own slot message: from when it was originated (its time field then).
             const bool own = forward && uint16_t(msg[2] | (msg[3] << 8)) == self_;
-            tx_base_us_ = forward ? m.elapsed_us + (own ? 0 : air_us(uint8_t(net::kHeaderSize + n))) : 0;
+            const uint8_t heard_len = uint8_t(sec_.on() ? kSecuredHead + n + sec_.mic() : net::kHeaderSize + n);
+            tx_base_us_ = forward ? m.elapsed_us + (own ? 0 : air_us(heard_len)) : 0;
             tx_base_tick_ = forward ? heard : comm_start_;
         }
         net::DataFrame d{mac_seq_++, pan_, net::kBroadcast, self_, msg, n};
+        if (sec_.on()) {
+            net::AuxHeader a;
+            if (!sec_.aux(a)) return;   // no counters left: nothing is sent (counted)
+            tx_counter_ = a.counter;
+            tx_encrypted_ = false;
+            tx_plain_len_ = net::encode_secured_frame(d, a, tx_plain_, sizeof tx_plain_);
+            if (tx_plain_len_ && radio_.prepare(tx_plain_, tx_plain_len_)) radio_.transmit(now);
+            return;
+        }
         uint8_t frame[net::kHeaderSize + Flood::kMaxMessage];
         const uint8_t len = net::encode_frame(d, frame, sizeof frame, false);
         if (len && radio_.prepare(frame, len)) radio_.transmit(now);
@@ -351,6 +453,15 @@ private:
 
     core::Log<typename Board::LogUart> log_;
     Radio radio_;
+    LinkSecurity<Board> sec_;
+    static constexpr uint16_t kNoOrigin = 0xFFFF;
+    uint16_t assist_id_ = kNoOrigin;
+    uint16_t state_origin_[core::kMaxGameRobots];   // game id -> origin (kNoOrigin: none yet)
+    uint8_t tx_plain_[kSecuredHead + Flood::kMaxMessage] = {};   // the frame being sent, in the clear
+    uint8_t tx_plain_len_ = 0;
+    uint32_t tx_counter_ = 0;
+    bool tx_encrypted_ = false, robot_ = false;
+    uint16_t bad_origin_ = 0, stamp_late_ = 0, sec_reported_ = 0;
     Flood flood_;
     net::FrameStats frame_stats_;
     bool ok_ = false;

@@ -13,6 +13,11 @@
 //   read(RxFrame&) -> bool       take the oldest received frame
 //   channel_clear() -> bool      CCA now
 //   service()                    on kEventRadio (FIFOP): drain the RX FIFO into the queue
+// In-line security (cc2420_security.hpp), for a node with a key:
+//   enable_security(key, mic)    KEY0 and the MIC length; prepare() then leaves room for the MIC
+//   encrypt_tx(nonce, clear)     the loaded frame encrypted in place (from poll's before_tx)
+//   service(hook)                `hook` reads each frame's clear head and gives its nonce: the
+//                                frame is decrypted and checked in the FIFO before it is read
 // The firmware is tickless: CSMA backoffs are not spun but returned as a
 // wake-up time (wake_at()) the caller turns into a timer; only waits shorter
 // than a millisecond (SFD after the strobe, oscillator start) poll the clock.
@@ -20,6 +25,7 @@
 
 #include "drivers/cc2420_bus.hpp"
 #include "drivers/cc2420_definitions.hpp"
+#include "drivers/cc2420_security.hpp"
 #include "hal/events.hpp"
 
 namespace cc2420 {
@@ -41,12 +47,21 @@ struct Counters {
     uint16_t rx_frames = 0, rx_crc_bad = 0, rx_overflow = 0, rx_queue_full = 0, rx_too_long = 0, rx_bad_length = 0;
 };
 
+enum : uint8_t { kRxSecNone = 0, kRxSecChecked = 1, kRxSecTimeout = 2 };
+
+// service()'s default: no frame is decrypted.
+struct NoRxSecurity {
+    static constexpr uint8_t kHead = 0;
+    bool operator()(const uint8_t*, uint8_t, uint8_t (&)[13], uint8_t&) const { return false; }
+};
+
 template <uint8_t kMaxPsdu>
 struct RxFrame {
     uint8_t len;               // header + payload (the footer is taken off)
     int8_t rssi_dbm;
     uint8_t lqi;               // correlation value, 7 bits
     bool crc_ok;
+    uint8_t sec;               // kRxSecNone, or the in-line check ran (kRxSecChecked) or hung
     uint8_t data[kMaxPsdu];
 };
 
@@ -153,12 +168,17 @@ public:
     // Loads header + payload; the chip appends the FCS (AUTOCRC), so the
     // length byte counts two more. Two steps, as the public stacks do.
     bool prepare(const uint8_t* psdu, uint8_t len) {
-        if (len + 2 > 127 || state_ != State::Listening || tx_ != Tx::Idle) return false;
+        const uint8_t mic = secured_ ? sec_.mic_len() : 0;
+        if (len + mic + 2 > 127 || state_ != State::Listening || tx_ != Tx::Idle) return false;
         Io::strobe(SFLUSHTX);
-        const uint8_t phy_len = uint8_t(len + 2);
+        const uint8_t phy_len = uint8_t(len + mic + 2);
         Io::write_fifo(&phy_len, 1);
         Io::write_fifo(psdu, len);
-        tx_len_ = len;
+        if (mic) {   // room for the MIC the engine writes in place
+            const uint8_t zero[16] = {};
+            Io::write_fifo(zero, mic);
+        }
+        tx_len_ = uint8_t(len + mic);
         return true;
     }
 
@@ -183,20 +203,32 @@ public:
     bool tx_pending() const { return tx_ != Tx::Idle; }
     uint32_t wake_at() const { return wake_; }
 
+    // Security on: KEY0 loaded, frames get `mic_len` bytes of MIC (4, 8 or 16).
+    void enable_security(const uint8_t (&key)[16], uint8_t mic_len) {
+        sec_.load_key(key, mic_len);
+        secured_ = true;
+    }
+    bool secured() const { return secured_; }
+    bool encrypt_tx(const uint8_t (&nonce)[13], uint8_t clear) {
+        return secured_ && tx_len_ && sec_.encrypt_tx(nonce, clear);
+    }
+    uint16_t sec_timeouts() const { return sec_.busy_timeouts(); }
+
     struct NoPatch {
-        void operator()() const {}
+        bool operator()() const { return true; }
     };
     TxResult poll(uint32_t now) { return poll(now, NoPatch()); }
 
     // As poll(now); `before_tx()` runs just before each STXONCCA strobe, so a
-    // caller can stamp time fields into the loaded frame with patch_tx().
+    // caller can stamp time fields into the loaded frame with patch_tx() (and
+    // encrypt it); false from it: the frame is not sent (Failed).
     template <class BeforeTx>
     TxResult poll(uint32_t now, BeforeTx&& before_tx) {
         if (tx_ == Tx::Idle || int32_t(now - wake_) < 0) return tx_ == Tx::Idle ? TxResult::Failed : TxResult::Pending;
         if (tx_ == Tx::Backoff) {
             // STXONCCA transmits only if CCA (valid after 8 symbols of RX) says clear.
             if (!wait_status(RSSI_VALID, kTurnaroundUs + kRssiValidUs + 64)) return finish(TxResult::Failed);
-            before_tx();
+            if (!before_tx()) return recover_tx();
             Io::strobe(STXONCCA);
             if (!(Io::status() & TX_ACTIVE)) {
                 ++counters_.cca_busy;
@@ -233,7 +265,12 @@ public:
     int8_t rssi_dbm() { return int8_t(int8_t(uint8_t(Io::read_reg(RSSI))) + kRssiOffset); }
 
     // Drains complete frames from the RX FIFO into the queue (call on kEventRadio).
-    void service() {
+    void service() { service(NoRxSecurity()); }
+    // As service(); `hook(head, body_len, nonce, clear)` sees the first Hook::kHead bytes of
+    // each frame (when it has that many) and returns true to have it decrypted and its MIC
+    // checked in the FIFO first (`clear`: the bytes after the length byte not encrypted).
+    template <class Hook>
+    void service(const Hook& hook) {
         if (state_ == State::Off) return;
         uint8_t guard = 0;
         for (; guard < kDrainPerCall && Board::RadioFifop::read(); ++guard) {
@@ -257,7 +294,7 @@ public:
                 continue;
             }
             Frame& f = queue_[uint8_t((head_ + count_) % kQueue)];
-            Io::read_fifo(f.data, body);
+            read_body(f, body, hook);
             uint8_t footer[2];
             Io::read_fifo(footer, 2);
             f.len = body;
@@ -337,6 +374,20 @@ private:
         return bits;
     }
 
+    template <class Hook>
+    void read_body(Frame& f, uint8_t body, const Hook& hook) {
+        f.sec = kRxSecNone;
+        uint8_t got = 0;
+        if (Hook::kHead && body >= Hook::kHead) {
+            Io::read_fifo(f.data, Hook::kHead);
+            got = Hook::kHead;
+            uint8_t nonce[13], clear = 0;
+            if (hook(f.data, body, nonce, clear))
+                f.sec = sec_.decrypt_rx(nonce, clear) ? kRxSecChecked : kRxSecTimeout;
+        }
+        if (body > got) Io::read_fifo(f.data + got, uint8_t(body - got));
+    }
+
     void flush_rx() {
         Io::read_fifo_byte();
         Io::strobe(SFLUSHRX);
@@ -385,6 +436,8 @@ private:
     uint16_t manfid_ = 0;
     uint8_t version_ = 0;
     uint8_t channel_ = 0;
+    InlineSecurity<Io, Clock, typename Board::Power> sec_;
+    bool secured_ = false;
 };
 
 }  // namespace cc2420

@@ -7,7 +7,11 @@ namespace app {
 
 template <class Board>
 inline void RobotBehavior<Board>::on_state(const net::StateMsg& m) {
-    if (!configured_ || m.id >= n_ || m.id == self_) return;
+    if (!configured_ || m.id == self_) return;
+    if (m.id >= n_ || m.id >= kMaxRobots) {   // no robot of this game: never an index into peers_
+        radio_.reject_state();
+        return;
+    }
     Peer& p = peers_[m.id];
     p.heard = true;
     p.x = m.x;
