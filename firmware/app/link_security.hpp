@@ -58,16 +58,20 @@ public:
         core::KeyStore ks;
         const core::KeyStatus st = core::read_key_store<Eeprom>(ks);
         on_ = st == core::KeyStatus::Ok && net::level_supported(ks.level);
+        const bool keyed = on_ && radio.enable_security(ks.key, net::mic_size(ks.level));
+        volatile uint8_t* v = ks.key;
+        for (uint8_t i = 0; i < sizeof ks.key; ++i) v[i] = 0;
+        if (on_ && !keyed) {
+            on_ = false;
+            log << HAL_FLASH_STR("security: OFF (error: the radio did not take the key)");
+            log.end();
+            return;
+        }
         if (on_) {
             level_ = ks.level;
             key_index_ = ks.key_index;
-            radio.enable_security(ks.key, net::mic_size(level_));
             counter_.boot();
             replay_.boot();
-        }
-        volatile uint8_t* v = ks.key;
-        for (uint8_t i = 0; i < sizeof ks.key; ++i) v[i] = 0;
-        if (on_) {
             log << HAL_FLASH_STR("security: on level ") << level_ << HAL_FLASH_STR(" key ") << key_index_;
         } else if (st == core::KeyStatus::Blank) {
             log << HAL_FLASH_STR("security: OFF (no key in EEPROM)");

@@ -120,6 +120,7 @@ public:
             log_ << HAL_FLASH_STR("hb ") << heartbeats_;
             log_.end();
             timers_.arm_at(kHeartbeatTimer, timers_.deadline(kHeartbeatTimer) + kSecond);
+            radio_.report_security();   // a line only when a drop counter changed (at most one a second)
         } else if (id == kSlotTimer) {
             if (keeper_.state() == core::ClockState::Listen) {
                 fresh_clock();

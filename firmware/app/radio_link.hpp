@@ -388,14 +388,17 @@ private:
         return ok;
     }
 
-    // The security counters, at the end of a window when any changed (a run's last such line
-    // is the node's total: host-sim/report reads it into summary.json).
+public:
+    // The security counters, when any changed since the last line (at the end of a window and
+    // at the heartbeat): a run's last such line is the node's total (host-sim reads it).
     void report_security() {
         const uint16_t sum = uint16_t(frame_stats_.rejected() + bad_origin_ + stamp_late_ + sec_.exhausted());
         if (sum == sec_reported_) return;
         sec_reported_ = sum;
         log_security();
     }
+
+private:
     void log_security() {
         using E = net::FrameError;
         log_ << HAL_FLASH_STR("sec ") << (sec_.on() ? HAL_FLASH_STR("on") : HAL_FLASH_STR("off"))

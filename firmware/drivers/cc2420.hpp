@@ -204,9 +204,14 @@ public:
     uint32_t wake_at() const { return wake_; }
 
     // Security on: KEY0 loaded, frames get `mic_len` bytes of MIC (4, 8 or 16).
-    void enable_security(const uint8_t (&key)[16], uint8_t mic_len) {
-        sec_.load_key(key, mic_len);
-        secured_ = true;
+    // RAM is written only while the oscillator runs (it keeps its contents when it stops).
+    // False: KEY0 did not read back as written (security stays off).
+    bool enable_security(const uint8_t (&key)[16], uint8_t mic_len) {
+        const bool was_on = Io::status() & XOSC16M_STABLE;
+        if (!was_on && !start_oscillator()) return false;
+        secured_ = sec_.load_key(key, mic_len);
+        if (!was_on) Io::strobe(SXOSCOFF);
+        return secured_;
     }
     bool secured() const { return secured_; }
     bool encrypt_tx(const uint8_t (&nonce)[13], uint8_t clear) {

@@ -38,9 +38,9 @@ constexpr uint32_t kBusyTimeoutUs = 2000;
 
 inline uint16_t secctrl0_for(uint8_t mic_len) {
     const uint16_t m = mic_len >= 2 ? uint16_t((mic_len - 2) / 2) : 0;
-    return uint16_t((kResetSecctrl0 & ~SECCTRL0_RXFIFO_PROTECTION & ~0x00FFu) | kCbcHead | (m << kSecMShift));
+    return uint16_t((kResetSecctrl0 & ~SECCTRL0_RXFIFO_PROTECTION & ~0x00FFu) | kCbcHead | (m << kSecMShift) | kModeCcm);
 }
-inline uint16_t secctrl0_off() { return uint16_t(kResetSecctrl0 & ~SECCTRL0_RXFIFO_PROTECTION & ~0x0003u); }
+inline uint16_t secctrl0_off(uint8_t mic_len) { return uint16_t(secctrl0_for(mic_len) & ~0x0003u); }
 
 }  // namespace sec
 
@@ -48,15 +48,20 @@ template <class Io, class Clock, class Power>
 class InlineSecurity {
 public:
     // Loads the key (standard order) into KEY0 and remembers the MIC length. The caller
-    // wipes its copy; the chip's RAM keeps it while the radio is powered down.
-    void load_key(const uint8_t (&key)[16], uint8_t mic_len) {
+    // wipes its copy; the chip's RAM keeps it while the oscillator is off.
+    // True when KEY0 reads back as written.
+    bool load_key(const uint8_t (&key)[16], uint8_t mic_len) {
         uint8_t r[16];
         for (uint8_t i = 0; i < 16; ++i) r[i] = key[15 - i];
         Io::write_ram(sec::kRamKey0, r, 16);
+        Io::read_ram(sec::kRamKey0, r, 16);
+        bool same = true;
+        for (uint8_t i = 0; i < 16; ++i) same = same && r[i] == key[15 - i];
         volatile uint8_t* v = r;
         for (uint8_t i = 0; i < 16; ++i) v[i] = 0;
         mic_ = mic_len;
-        Io::write_reg(SECCTRL0, sec::secctrl0_off());
+        Io::write_reg(SECCTRL0, sec::secctrl0_off(mic_));
+        return same;
     }
     uint8_t mic_len() const { return mic_; }
 
@@ -89,7 +94,7 @@ private:
         Io::write_reg(SECCTRL0, sec::secctrl0_for(mic_));
         Io::strobe(strobe);
         const bool ok = wait_idle();
-        Io::write_reg(SECCTRL0, sec::secctrl0_off());
+        Io::write_reg(SECCTRL0, sec::secctrl0_off(mic_));
         if (!ok) ++timeouts_;
         return ok;
     }

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstdio>
 
 #include "game/group.hpp"
 #include "game/run_seed.hpp"
@@ -57,13 +58,46 @@ std::string robot_json(const RobotOutcome& r, const std::string& radio_json) {
     return fmt::format(
         "    {{\"id\": {}, \"group\": \"{}\", \"order\": {}, \"vehicle\": {}, \"level\": \"{}\", \"runner\": \"{}\", \"escaped\": {}, "
         "\"escape_slot\": {}, \"elapsed\": {}, \"collisions\": {}, \"states_sent\": {}, \"states_heard\": {}, "
-        "\"cpu_awake\": {:.4f}, \"radio_on\": {:.4f}, \"stack_unused_bytes\": {}, \"max_offset_mm\": {:.1f}, \"radio\": {}{}}}",
+        "\"cpu_awake\": {:.4f}, \"radio_on\": {:.4f}, \"stack_unused_bytes\": {}, \"max_offset_mm\": {:.1f}, \"radio\": {}{}, "
+        "\"security\": {}}}",
         r.id, r.group, r.order, r.game_index, r.level, r.runner, r.escaped ? "true" : "false", r.escape_slot,
         r.elapsed, r.collisions, r.sent, r.heard, r.cpu_awake, r.radio_on, r.stack_unused, r.max_offset_mm, radio_json,
-        recovery_json(r));
+        recovery_json(r), security_json(r.security));
+}
+
+// "on" when every node reported security on, "off" when none did, else "mixed".
+const char* fleet_security(const AlleyRunResult& res) {
+    size_t on = res.beacon_security.on ? 1 : 0, n = 1;
+    for (const auto& r : res.robots) on += r.security.on ? 1 : 0, ++n;
+    return on == 0 ? "off" : on == n ? "on" : "mixed";
 }
 
 }  // namespace
+
+bool parse_security_line(const std::string& t, SecurityCounts& s) {
+    if (t.rfind("security: ", 0) == 0) {
+        s.reported = true;
+        s.on = t.rfind("security: on", 0) == 0;
+        return true;
+    }
+    char state[4] = {};
+    SecurityCounts c;
+    if (std::sscanf(t.c_str(), "sec %3s mic_fail=%u replay=%u unsecured=%u bad_key=%u bad_sec=%u bad_origin=%u exhausted=%u late=%u",
+                    state, &c.mic_fail, &c.replay, &c.unsecured, &c.bad_key, &c.bad_sec, &c.bad_origin, &c.exhausted,
+                    &c.late) != 9)
+        return false;
+    c.reported = s.reported;
+    c.on = s.on;
+    s = c;
+    return true;
+}
+
+std::string security_json(const SecurityCounts& s) {
+    return fmt::format("{{\"on\": {}, \"mic_fail\": {}, \"replay\": {}, \"unsecured\": {}, \"bad_key\": {}, "
+                       "\"bad_sec\": {}, \"bad_origin\": {}, \"counter_exhausted\": {}, \"stamp_late\": {}}}",
+                       s.on ? "true" : "false", s.mic_fail, s.replay, s.unsecured, s.bad_key, s.bad_sec, s.bad_origin,
+                       s.exhausted, s.late);
+}
 
 std::string trace_csv(const Scenario& sc, std::vector<TraceRow>& rows, core::InfoLevel level, uint32_t run) {
     int n_east = 0, n_west = 0;
@@ -86,13 +120,14 @@ std::string summary_json(const Scenario& sc, uint32_t run, const AlleyRunResult&
     std::string json = fmt::format(
         "{{\n  \"scenario\": \"{}\",\n  \"seed\": {},\n  \"run\": {},\n  \"run_seed\": {},\n  \"all_escaped\": {},\n"
         "  \"slots\": {},\n  \"simulated_s\": {:.1f},\n  \"wall_s\": {:.3f},\n  \"speed\": {:.1f},\n"
-        "  \"position_mismatches\": {},\n  \"robots\": [\n",
+        "  \"position_mismatches\": {},\n  \"security\": \"{}\",\n  \"robots\": [\n",
         sc.name, sc.seed, run, game::run_seed(sc.seed, run), res.all_escaped ? "true" : "false", res.slots,
-        res.simulated_s, res.wall_s, res.wall_s > 0 ? res.simulated_s / res.wall_s : 0.0, res.position_mismatches);
+        res.simulated_s, res.wall_s, res.wall_s > 0 ? res.simulated_s / res.wall_s : 0.0, res.position_mismatches,
+        fleet_security(res));
     for (size_t i = 0; i < res.robots.size(); ++i)
         json += robot_json(res.robots[i], radio_json[i]) + (i + 1 < res.robots.size() ? ",\n" : "\n");
-    json += fmt::format("  ],\n  \"assistance\": {{\"id\": {}, \"resets\": {}}},\n  \"leds\": {},\n  \"faults\": [",
-                        sc.beacon_id, resets_json(res.beacon_resets), res.leds);
+    json += fmt::format("  ],\n  \"assistance\": {{\"id\": {}, \"resets\": {}, \"security\": {}}},\n  \"leds\": {},\n  \"faults\": [",
+                        sc.beacon_id, resets_json(res.beacon_resets), security_json(res.beacon_security), res.leds);
     for (size_t i = 0; i < res.faults.size(); ++i) {   // kind, node (loss: from, to; null: every node), at, for
         const Fault& f = res.faults[i];
         const auto id = [](int v) { return v < 0 ? std::string("null") : std::to_string(v); };

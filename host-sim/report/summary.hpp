@@ -20,6 +20,17 @@ struct BootRecord {
     std::string cause;
 };
 
+// A node's security state and counters: its boot line ("security: on level 5 key 1" or
+// "security: OFF (...)") and its last "sec on|off mic_fail=.. replay=.." line (the firmware
+// prints one at the end of a window in which a counter changed: the last is the total).
+struct SecurityCounts {
+    bool reported = false, on = false;
+    unsigned mic_fail = 0, replay = 0, unsecured = 0, bad_key = 0, bad_sec = 0, bad_origin = 0, exhausted = 0, late = 0;
+};
+// Reads either line into `s` (other lines: false, `s` untouched).
+bool parse_security_line(const std::string& text, SecurityCounts& s);
+std::string security_json(const SecurityCounts& s);
+
 struct RobotOutcome {
     uint16_t id = 0;
     char group = 'E';
@@ -38,6 +49,7 @@ struct RobotOutcome {
     std::vector<BootRecord> resets;   // every boot, in order: the first is the power-on
     int slots_lost = 0;        // game slots skipped or repeated in its slot records before its escape
     int last_record_slot = 0;  // the slot of its last slot record (for slots_lost)
+    SecurityCounts security;
 };
 
 struct AlleyRunResult {
@@ -48,6 +60,7 @@ struct AlleyRunResult {
     double cpu_s = 0;              // the process's CPU time for the run (less sensitive to other jobs than wall_s)
     int position_mismatches = 0;   // world cell vs the robot's own x at slot boundaries
     std::vector<BootRecord> beacon_resets;   // the assistance node's boots, the first the power-on
+    SecurityCounts beacon_security;
     std::string trace_csv;
     std::vector<Fault> faults;     // the faults that began during the run (summary.json "faults")
     std::string leds = "{}";       // the MicaZ LED counts of the nodes whose LEDs changed, by id (JSON object)

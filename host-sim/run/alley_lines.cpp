@@ -55,6 +55,7 @@ void count_slots_lost(RobotOutcome& r, int slot) {
 
 void on_beacon_line(Alley& a, const LogLine& l, const AlleyRunOptions& o) {
     on_banner(l, a.res.beacon_resets);
+    if (parse_security_line(l.text, a.res.beacon_security)) return;
     unsigned bs = 0;
     if (std::sscanf(l.text.c_str(), "slot %u", &bs) != 1 || l.text.find(' ', 5) != std::string::npos) return;
     if (int(bs) >= o.start_slot && a.positions)
@@ -68,6 +69,7 @@ void on_robot_line(Alley& a, const LogLine& l, size_t local, bool& stop) {
     const size_t boots = r.resets.size();
     on_banner(l, r.resets);
     if (r.resets.size() > boots && boots > 0) a.rebooted[local] = true;
+    if (parse_security_line(l.text, r.security)) return;
     int s, x, d, act, te;
     char what[8] = {};
     if (std::sscanf(l.text.c_str(), "slot %d x=%d d=%d a=%d res=%7s te=%d", &s, &x, &d, &act, what, &te) == 6) {

@@ -200,3 +200,11 @@ set_tests_properties(alley-sim.nodes PROPERTIES LABELS integration TIMEOUT 300)
 add_test(NAME docs.foreign-firmware COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/foreign_firmware_doc_test.sh
          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/foreign-firmware-doc)
 set_tests_properties(docs.foreign-firmware PROPERTIES LABELS integration TIMEOUT 300)
+
+# Security on (every node keyed, level 5) against off, under simavr: the same slot-by-slot
+# trace, every frame on air secured, no frame dropped (tests/integration/secured_run_test.py).
+foreach(sc testbed-3 3v3)
+  add_test(NAME secured.${sc} COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/secured_run_test.py $<TARGET_FILE:alley-sim>
+           ${CMAKE_SOURCE_DIR}/scenarios/${sc}.toml ${CMAKE_CURRENT_BINARY_DIR}/secured-${sc})
+  set_tests_properties(secured.${sc} PROPERTIES LABELS "integration;security" TIMEOUT 600)
+endforeach()
