@@ -69,3 +69,7 @@ python3 "$(dirname "$0")/radio_bench.py" "$build"
 
 # Robots at scale (issue 7): native against simavr at 3, 20 and 100 robots; sweep throughput.
 python3 "$(dirname "$0")/robots_bench.py" "$build"
+
+# Security (issue 17): air time and CPU per frame with keys (levels 5 and 1) against none;
+# its flash is the "security" row of the size table above.
+python3 "$(dirname "$0")/security_bench.py" "$build" || echo "security bench: failed"

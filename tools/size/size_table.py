@@ -24,6 +24,13 @@ import sys
 
 # (component, source path regex (relative to the repository), C++ name regex)
 COMPONENTS = [
+    # Security (docs/security.md, "Cost"): what only secured frames use; the code inlined into
+    # the radio link's receive and send paths stays in those rows.
+    ("security: CCM*, counters", r"firmware/(net/security|drivers/cc2420_security|app/link_security|"
+     r"core/(key_store|frame_counter|replay_guard))",
+     r"(^|\s)(net::(encode|decode)_secured|net::make_nonce|cc2420::InlineSecurity|app::LinkSecurity|app::SecuredRxHook|"
+     r"core::(FrameCounter|ReplayGuard|decode_key_store|encode_key_store|key_store|key_status))|"
+     r"^app::RadioLink<[^>]*>::(before_tx|log_security|report_security|slot_origin_ok|state_origin_ok)"),
     ("game", r"firmware/game/", r"(^|\s)game::"),
     ("net: frames, flooding, messages", r"firmware/net/", r"(^|\s)net::"),
     ("CC2420 driver", r"firmware/drivers/cc2420", r"(^|\s)cc2420::"),

@@ -1,0 +1,84 @@
+#!/usr/bin/env python3
+"""What security costs on the test-bed (docs/security.md, "Cost"): testbed-3 under simavr
+without keys, then with every node keyed at level 5 (ENC-MIC-32) and at level 1 (MIC-32).
+Per run: slots, frames on air, air time per slot (each frame's PPDU: 4 preamble + SFD + length
+byte + MPDU at 32 us a byte, from radio.pcap), and the CPU's awake time per frame against the
+unsecured run, in cycles at 7.3728 MHz (summary.json cpu_awake, all robots). The keys go into
+the EEPROM images the unsecured run dumps (key store block 0x0300, core/key_store.hpp).
+Usage: security_bench.py BUILD_DIR"""
+import json
+import os
+import struct
+import subprocess
+import sys
+import tempfile
+
+F_CPU = 7372800
+KEY = bytes(range(0xC0, 0xD0))
+
+
+def crc16_ccitt(data):
+    crc = 0xFFFF
+    for b in data:
+        crc ^= b << 8
+        for _ in range(8):
+            crc = ((crc << 1) ^ 0x1021) & 0xFFFF if crc & 0x8000 else (crc << 1) & 0xFFFF
+    return crc
+
+
+def keyed_eeprom(hex_path, level):
+    mem = bytearray(b"\xff" * 4096)
+    for line in open(hex_path):
+        if line.startswith(":"):
+            raw = bytes.fromhex(line.strip()[1:])
+            if raw[3] == 0:
+                addr = (raw[1] << 8) | raw[2]
+                mem[addr:addr + raw[0]] = raw[4:4 + raw[0]]
+    body = bytes([0x5E, 1, 1, level]) + KEY + bytes(2)
+    mem[0x300:0x318] = body + struct.pack("<H", crc16_ccitt(body))
+    return bytes(mem)
+
+
+def run(sim, scenario, out, extra):
+    subprocess.run([sim, "--scenario", scenario, "-q", "-o", out] + extra, check=True, capture_output=True)
+    s = json.load(open(os.path.join(out, "summary.json")))
+    data = open(os.path.join(out, "radio.pcap"), "rb").read()
+    off, frames, air_us = 24, 0, 0
+    while off + 16 <= len(data):
+        n = struct.unpack_from("<I", data, off + 8)[0]
+        frames += 1
+        air_us += (6 + n) * 32
+        off += 16 + n
+    awake = sum(r["cpu_awake"] for r in s["robots"]) * s["simulated_s"]
+    return s, frames, air_us, awake
+
+
+def main():
+    build = sys.argv[1]
+    sim = os.path.join(build, "host-sim", "alley-sim")
+    scenario = os.path.join(os.path.dirname(__file__), "..", "scenarios", "testbed-3.toml")
+    print("== security cost on testbed-3 under simavr (tools/security_bench.py)")
+    with tempfile.TemporaryDirectory() as tmp:
+        dump = os.path.join(tmp, "eeprom")
+        base = run(sim, scenario, os.path.join(tmp, "plain"), ["--dump-eeprom", dump])
+        rows = [("off", base)]
+        for level in (5, 1):
+            extra = []
+            for name in sorted(os.listdir(dump)):
+                node = name.split("-")[1].split(".")[0]
+                path = os.path.join(tmp, f"n{node}-l{level}.bin")
+                open(path, "wb").write(keyed_eeprom(os.path.join(dump, name), level))
+                extra += ["--eeprom", f"{node}={path}"]
+            rows.append((f"level {level}", run(sim, scenario, os.path.join(tmp, f"l{level}"), extra)))
+    print(f"{'security':<9} {'slots':>5} {'frames':>6} {'B/frame':>7} {'air ms/slot':>11} {'robot CPU awake s':>17} {'extra cycles/frame':>18}")
+    _, f0, _, a0 = base
+    for name, (s, frames, air_us, awake) in rows:
+        extra = "-" if name == "off" else f"{(awake - a0) * F_CPU / frames:.0f}"
+        print(f"{name:<9} {s['slots']:>5} {frames:>6} {air_us / 32 / frames - 6:>7.1f} {air_us / 1000 / s['slots']:>11.2f} "
+              f"{awake:>17.3f} {extra:>18}")
+    print("(extra cycles/frame: the robots' awake time above the unsecured run's, over the frames on air;"
+          " each frame is encrypted once and checked by every robot that hears it)")
+
+
+if __name__ == "__main__":
+    main()
