@@ -208,3 +208,7 @@ foreach(sc testbed-3 3v3)
            ${CMAKE_SOURCE_DIR}/scenarios/${sc}.toml ${CMAKE_CURRENT_BINARY_DIR}/secured-${sc})
   set_tests_properties(secured.${sc} PROPERTIES LABELS "integration;security" TIMEOUT 600)
 endforeach()
+# Level 1 (MIC-32, the message in the clear) on the test-bed.
+add_test(NAME secured.testbed-3.level1 COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/secured_run_test.py
+         $<TARGET_FILE:alley-sim> ${CMAKE_SOURCE_DIR}/scenarios/testbed-3.toml ${CMAKE_CURRENT_BINARY_DIR}/secured-l1 1)
+set_tests_properties(secured.testbed-3.level1 PROPERTIES LABELS "integration;security" TIMEOUT 600)

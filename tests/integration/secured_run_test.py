@@ -6,7 +6,7 @@ auxiliary header at level 5, key id mode 1) and no node may count a dropped fram
 
 The keys go into each node's EEPROM image (the key store block at 0x0300, the layout of
 firmware/core/key_store.hpp) taken from the unsecured run's --dump-eeprom, so this test needs
-no key-file option. Usage: secured_run_test.py ALLEY_SIM SCENARIO WORK_DIR
+no key-file option. Usage: secured_run_test.py ALLEY_SIM SCENARIO WORK_DIR [LEVEL (5)]
 """
 import json
 import os
@@ -71,7 +71,9 @@ def trace_rows(out):
 
 
 def main():
+    global LEVEL
     sim, scenario, work = sys.argv[1:4]
+    LEVEL = int(sys.argv[4]) if len(sys.argv) > 4 else LEVEL
     os.makedirs(work, exist_ok=True)
     dump = os.path.join(work, "eeprom")
     plain = run(sim, scenario, os.path.join(work, "plain"), ["--dump-eeprom", dump])
@@ -108,8 +110,11 @@ def main():
     # (in the clear it starts with the flooding header's version, 2).
     no_mic = [f for f in frames if f[-6:-2] == bytes(4)]
     clear = [f for f in frames if f[15] == 2 and f[16] in (1, 2, 3)]
+    if LEVEL < 4:   # MIC only: the message stays in the clear
+        clear = [f for f in frames if f not in clear]
     if no_mic or len(clear) > len(frames) // 20:
-        fails.append(f"{len(no_mic)} frames without a MIC, {len(clear)} that look unencrypted, of {len(frames)}")
+        fails.append(f"{len(no_mic)} frames without a MIC, {len(clear)} encrypted or not as level {LEVEL} says, "
+                     f"of {len(frames)}")
     plain_frames = pcap_frames(os.path.join(work, "plain", "radio.pcap"))
     if any(f[0] & 0x08 for f in plain_frames):
         fails.append("the unsecured run sent secured frames")
