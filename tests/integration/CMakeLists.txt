@@ -212,3 +212,8 @@ endforeach()
 add_test(NAME secured.testbed-3.level1 COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/secured_run_test.py
          $<TARGET_FILE:alley-sim> ${CMAKE_SOURCE_DIR}/scenarios/testbed-3.toml ${CMAKE_CURRENT_BINARY_DIR}/secured-l1 1)
 set_tests_properties(secured.testbed-3.level1 PROPERTIES LABELS "integration;security" TIMEOUT 600)
+# The fleet key never reaches an output file, the console or a dump tool; EEPROM dumps hold it, 0600.
+add_test(NAME keys.never-printed
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/key_secrecy_test.py $<TARGET_FILE:alley-sim>
+                 $<TARGET_FILE:alley-eeprom> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/key-secrecy)
+set_tests_properties(keys.never-printed PROPERTIES LABELS integration TIMEOUT 300)
