@@ -271,6 +271,7 @@ public:
 
     const Radio& radio() const { return radio_; }
     const Flood& flood() const { return flood_; }
+    const net::FrameStats& frame_stats() const { return frame_stats_; }   // decode and drop reasons
 
     // Robot state messages (app/robot/messages.hpp). False while the radio is off or the
     // previous originated message has not gone out yet (the caller retries).

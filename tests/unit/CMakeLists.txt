@@ -36,6 +36,7 @@ add_executable(alley-unit-tests
   cc2420_security_test.cpp
   radio_link_test.cpp
   link_rules_test.cpp
+  link_secured_test.cpp
   space_time_test.cpp
   log_test.cpp
   alley_lines_test.cpp
