@@ -25,8 +25,8 @@
 // keyed frames and MIC failures are dropped and counted. Acceptance rules, with or without
 // security (docs/security.md): a robot takes slot messages without the stand-in flag only
 // from the assistance node (the first origin it heard send one this boot), with the flag only
-// from a robot of the game (an origin whose state messages it heard); a state message's game
-// id is bound to the first origin heard with it (and must be a game id at all).
+// from a robot of the game (an origin whose state messages it heard; any while it heard none);
+// a state message's game id is bound to the first origin heard with it (and must be one).
 #include <stdint.h>
 
 #include "core/boot_record.hpp"
@@ -375,9 +375,14 @@ private:
         if (!standin) {
             if (assist_id_ == kNoOrigin) assist_id_ = origin;
             ok = origin == assist_id_;
-        } else {
+        } else {   // a robot of the game; any origin while it knows none (no state heard yet)
+            bool any = false;
             ok = false;
-            for (uint8_t i = 0; i < core::kMaxGameRobots; ++i) ok = ok || state_origin_[i] == origin;
+            for (uint8_t i = 0; i < core::kMaxGameRobots; ++i) {
+                any = any || state_origin_[i] != kNoOrigin;
+                ok = ok || state_origin_[i] == origin;
+            }
+            ok = ok || !any;
         }
         if (!ok) ++bad_origin_;
         return ok;

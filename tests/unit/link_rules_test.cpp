@@ -59,10 +59,11 @@ TEST(LinkRules, SlotMessagesOnlyFromTheAssistanceNode) {
     EXPECT_TRUE(r.slot(254, false).heard);    // the first: the assistance node
     EXPECT_FALSE(r.slot(77, false).heard);    // another origin claiming to be it
     EXPECT_TRUE(r.slot(254, false).heard);
-    EXPECT_FALSE(r.slot(9, true).heard);      // a stand-in from no robot heard
+    EXPECT_TRUE(r.slot(9, true).heard);       // a stand-in while no robot of the game is known
     EXPECT_TRUE(r.state(9, 1));               // robot 9 is game robot 1
-    EXPECT_TRUE(r.slot(9, true).heard);       // now its stand-in clock is taken
-    EXPECT_FALSE(r.slot(254, true).heard);    // a flagged message from an origin that sent no state
+    EXPECT_TRUE(r.slot(9, true).heard);
+    EXPECT_FALSE(r.slot(10, true).heard);     // now a flagged message only from a robot heard
+    EXPECT_FALSE(r.slot(254, true).heard);
 }
 
 TEST(LinkRules, AStateIdIsBoundToItsFirstOrigin) {
