@@ -3,8 +3,8 @@
 // the sender's frame counter, the receivers' replay guard and the counters of what was
 // dropped. RadioLink (app/radio_link.hpp) asks it for each frame's auxiliary header and
 // nonce, hands the radio its RX hook, and passes every secured frame through accept().
-//   boot(radio, log)   key store -> radio KEY0; "security: on level L key K" or
-//                      "security: OFF (...)" (never the key)
+//   boot(radio, log)   key store -> radio KEY0; "security: on level L key K" (never the key)
+//   announce_off(log)  without a valid key: "security: OFF (...)", once (the first heartbeat)
 //   on()               a valid key: frames are secured, unsecured ones dropped
 //   aux(a)             the next frame's auxiliary header (false: counters exhausted)
 //   rx_hook()          for Radio::service(): the nonce of each secured frame at the FIFO head
@@ -73,10 +73,22 @@ public:
             counter_.boot();
             replay_.boot();
             log << HAL_FLASH_STR("security: on level ") << level_ << HAL_FLASH_STR(" key ") << key_index_;
-        } else if (st == core::KeyStatus::Blank) {
+            log.end();
+            return;
+        }
+        status_ = st;
+        off_pending_ = true;
+    }
+    // Security off: the boot's verdict, said at the first heartbeat rather than during the boot,
+    // whose timing an unkeyed fleet keeps exactly (the first slot message comes in during it).
+    template <class Log>
+    void announce_off(Log& log) {
+        if (!off_pending_) return;
+        off_pending_ = false;
+        if (status_ == core::KeyStatus::Blank) {
             log << HAL_FLASH_STR("security: OFF (no key in EEPROM)");
         } else {
-            log << HAL_FLASH_STR("security: OFF (key store ") << core::key_status_name(st) << HAL_FLASH_STR(")");
+            log << HAL_FLASH_STR("security: OFF (key store ") << core::key_status_name(status_) << HAL_FLASH_STR(")");
         }
         log.end();
     }
@@ -121,7 +133,8 @@ public:
 private:
     core::FrameCounter<Eeprom> counter_;
     core::ReplayGuard<Eeprom, kSenders> replay_;
-    bool on_ = false;
+    bool on_ = false, off_pending_ = false;
+    core::KeyStatus status_ = core::KeyStatus::Blank;
     uint8_t level_ = 0, key_index_ = 0;
     uint16_t exhausted_ = 0;
 };

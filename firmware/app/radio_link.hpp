@@ -398,6 +398,7 @@ public:
     // The security counters, when any changed since the last line (at the end of a window and
     // at the heartbeat): a run's last such line is the node's total (host-sim reads it).
     void report_security() {
+        sec_.announce_off(log_);
         const uint16_t sum = uint16_t(frame_stats_.rejected() + bad_origin_ + stamp_late_ + sec_.exhausted());
         if (sum == sec_reported_) return;
         sec_reported_ = sum;
