@@ -84,13 +84,34 @@ TEST(AlleyLines, SummarySaysIt) {
     EXPECT_NE(json.find("\"resets\": [{\"at_s\": 0.002, \"cause\": \"power-on\"}], \"slots_lost\": 1"), std::string::npos)
         << json;
     EXPECT_NE(json.find("\"assistance\": {\"id\": 254, \"resets\": [{\"at_s\": 0.003, \"cause\": \"power-on\"}, "
-                        "{\"at_s\": 41.900, \"cause\": \"watchdog\"}]}"),
+                        "{\"at_s\": 41.900, \"cause\": \"watchdog\"}], \"security\": {\"on\": false, "),
               std::string::npos)
         << json;
     const std::string txt = sim::format_table(l.sc, l.a.res);
     EXPECT_NE(txt.find("assistance node 254 reset: watchdog at 41.9 s"), std::string::npos) << txt;
     EXPECT_NE(txt.find("robot 1 lost 1 game slot(s) to re-sync"), std::string::npos) << txt;
     EXPECT_EQ(txt.find("robot 1 reset:"), std::string::npos) << txt;   // only its power-on
+}
+
+// A node's security lines: the boot verdict and its last counters line go into summary.json.
+TEST(AlleyLines, SecurityLinesGiveTheNodesCounters) {
+    sim::SecurityCounts c;
+    EXPECT_FALSE(sim::parse_security_line("slot 3", c));
+    EXPECT_TRUE(sim::parse_security_line("security: on level 5 key 1", c));
+    EXPECT_TRUE(c.on);
+    EXPECT_TRUE(sim::parse_security_line(
+        "sec on mic_fail=3 replay=1 unsecured=2 bad_key=5 bad_sec=6 bad_origin=4 exhausted=0 late=7", c));
+    EXPECT_TRUE(c.on);   // kept from the boot line
+    EXPECT_EQ(c.mic_fail, 3u);
+    EXPECT_EQ(c.replay, 1u);
+    EXPECT_EQ(c.unsecured, 2u);
+    EXPECT_EQ(c.bad_key, 5u);
+    EXPECT_EQ(c.bad_sec, 6u);
+    EXPECT_EQ(c.bad_origin, 4u);
+    EXPECT_EQ(c.late, 7u);
+    EXPECT_NE(sim::security_json(c).find("\"on\": true, \"mic_fail\": 3, \"replay\": 1"), std::string::npos);
+    EXPECT_TRUE(sim::parse_security_line("security: OFF (no key in EEPROM)", c));
+    EXPECT_FALSE(c.on);
 }
 
 }  // namespace
