@@ -67,6 +67,7 @@ public:
         banner();
         const uint32_t now = Clock::now();   // before the radio's power-up waits: timers keep whole seconds
         radio_.set_boot_count(core::count_boot<typename Board::Eeprom>());
+        radio_.set_robot(image_role_ == core::Role::Robot);
         radio_.boot(cfg_);
         if (image_role_ == core::Role::Robot) robot_.boot(cfg_, cfg_status_ == core::ConfigStatus::Ok);
 
@@ -119,6 +120,7 @@ public:
             log_ << HAL_FLASH_STR("hb ") << heartbeats_;
             log_.end();
             timers_.arm_at(kHeartbeatTimer, timers_.deadline(kHeartbeatTimer) + kSecond);
+            radio_.report_security();   // a line only when a drop counter changed (at most one a second)
         } else if (id == kSlotTimer) {
             if (keeper_.state() == core::ClockState::Listen) {
                 fresh_clock();

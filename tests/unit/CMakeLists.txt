@@ -25,6 +25,7 @@ add_executable(alley-unit-tests
   game_decision_test.cpp
   game_runs_test.cpp
   net_frame_test.cpp
+  net_security_test.cpp
   net_messages_test.cpp
   net_flood_test.cpp
   boot_record_test.cpp
@@ -34,6 +35,8 @@ add_executable(alley-unit-tests
   cc2420_features_test.cpp
   cc2420_security_test.cpp
   radio_link_test.cpp
+  link_rules_test.cpp
+  link_secured_test.cpp
   space_time_test.cpp
   log_test.cpp
   alley_lines_test.cpp
