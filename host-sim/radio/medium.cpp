@@ -59,6 +59,16 @@ int Medium::attach(Cc2420Model* radio, Position pos) {
     return id;
 }
 
+int Medium::attach_antenna(Position pos, uint8_t channel) {
+    nodes_.push_back(Node{nullptr, pos, {}});
+    nodes_.back().antenna_channel = channel;
+    return int(nodes_.size() - 1);
+}
+
+uint8_t Medium::channel_of(size_t node) const {
+    return nodes_[node].radio ? nodes_[node].radio->channel() : nodes_[node].antenna_channel;
+}
+
 bool Medium::open_pcap(const std::string& path, std::string& error) {
     auto pc = std::make_unique<Pcap>();
     pc->handle = pcap_open_dead(DLT_IEEE802_15_4_WITHFCS, 256);   // LINKTYPE 195
@@ -82,9 +92,6 @@ double Medium::rx_power_dbm(int from, int to, double tx_dbm) const {
 }
 
 uint64_t Medium::transmit(int node, uint64_t air_start, std::vector<uint8_t> mpdu, double tx_dbm, uint8_t channel) {
-    constexpr uint64_t kCaptureLagNs = 1000000000;   // far more than a quantum: every earlier frame is announced
-    if (air_start > kCaptureLagNs) collect(air_start - kCaptureLagNs);
-    const uint64_t id = next_id_++;
     Frame f;
     f.src = node;
     f.channel = channel;
@@ -92,14 +99,41 @@ uint64_t Medium::transmit(int node, uint64_t air_start, std::vector<uint8_t> mpd
     f.end = air_start + (cc2420::kSyncHeaderBytes + 1 + mpdu.size()) * kByteNs;
     f.tx_dbm = tx_dbm;
     f.bytes = std::move(mpdu);
+    return announce(std::move(f));
+}
+
+uint64_t Medium::emit_energy(int node, uint64_t start, uint64_t end, double tx_dbm, uint8_t channel) {
+    Frame f;
+    f.src = node;
+    f.channel = channel;
+    f.start = start;
+    f.end = std::max(start, end);
+    f.tx_dbm = tx_dbm;
+    f.truncated = true;   // nobody locks on it
+    return announce(std::move(f));
+}
+
+uint64_t Medium::announce(Frame f) {
+    constexpr uint64_t kCaptureLagNs = 1000000000;   // far more than a quantum: every earlier frame is announced
+    if (f.start > kCaptureLagNs) collect(f.start - kCaptureLagNs);
+    const uint64_t id = next_id_++;
+    const int node = f.src;
     ++nodes_[size_t(node)].counters.frames_sent;
     f.told.assign(nodes_.size(), false);
     if (!windows_.empty()) decide_window_losses(id, f);
     for (size_t i = 0; i < nodes_.size(); ++i)
-        if (int(i) != node && nodes_[i].radio->channel() == channel) post(id, f, int(i), 0);
+        if (int(i) != node && nodes_[i].radio && nodes_[i].radio->channel() == f.channel) post(id, f, int(i), 0);
     frames_.emplace(id, std::move(f));
     ++version_;
     return id;
+}
+
+bool Medium::frame_view(uint64_t frame, FrameView& out) const {
+    auto it = frames_.find(frame);
+    if (it == frames_.end()) return false;
+    const Frame& f = it->second;
+    out = FrameView{f.src, f.channel, f.start, f.end, f.tx_dbm, f.truncated, &f.bytes};
+    return true;
 }
 
 void Medium::post(uint64_t id, Frame& f, int node, uint64_t after) {
@@ -128,7 +162,7 @@ void Medium::truncate(uint64_t frame, uint64_t now) {
 }
 
 double Medium::energy_dbm(int node, uint64_t t, uint64_t* steady_until) const {
-    const uint8_t ch = nodes_[size_t(node)].radio->channel();
+    const uint8_t ch = channel_of(size_t(node));
     double total = mw(p_.noise_dbm);
     // (The radio asks this at pin updates; with many nodes the frames of the last second are many.)
     auto it = on_air_from(t);

@@ -71,6 +71,11 @@ public:
     ~Medium();
 
     int attach(Cc2420Model* radio, Position pos);
+    // A radio that is not a CC2420 model (an attacker, host-sim/attack/): it hears nothing
+    // through the medium's events (it reads frames with frame_view) and sends with transmit()
+    // and emit_energy(). Tuned to `channel` for good.
+    int attach_antenna(Position pos, uint8_t channel);
+    bool is_antenna(int node) const { return nodes_[size_t(node)].radio == nullptr; }
     void set_position(int node, Position pos) { nodes_[size_t(node)].pos = pos; }
     Position position(int node) const { return nodes_[size_t(node)].pos; }
     // Probability that `to` misses frames from `from` (on top of extra_loss).
@@ -88,6 +93,22 @@ public:
     void forget(int node) { nodes_[size_t(node)].first_frame = next_id_; }
     // The transmitter stopped early (SRFOFF): the frame ends now, unreceivable.
     void truncate(uint64_t frame, uint64_t now_ns);
+    // Energy without a frame (a jammer's carrier or noise) from `node` over [start_ns, end_ns):
+    // it moves CCA and interferes like a frame but no receiver can lock on it, and it is not
+    // captured. end_ns - start_ns must be at most a frame's air time (4.3 ms): longer energy
+    // is sent as several. Returns its frame id.
+    uint64_t emit_energy(int node, uint64_t start_ns, uint64_t end_ns, double tx_dbm, uint8_t channel);
+    // A frame announced to the medium, as a receiver near it could know it (for an attacker's
+    // radio): false once the medium forgot it (20 ms after its end).
+    struct FrameView {
+        int src;
+        uint8_t channel;
+        uint64_t start_ns, end_ns;
+        double tx_dbm;
+        bool truncated;
+        const std::vector<uint8_t>* bytes;   // the MPDU with its FCS (empty: energy only)
+    };
+    bool frame_view(uint64_t frame, FrameView& out) const;
 
     // Energy at `node` at time t (dBm), from every other frame on air on its channel plus noise.
     // With `steady_until`: the energy keeps this value for every t' in [t, *steady_until) while
@@ -135,11 +156,14 @@ private:
         std::vector<bool> lost;   // per node: a loss window drops it (empty: none)
     };
     struct Node {
-        Cc2420Model* radio;
+        Cc2420Model* radio;   // nullptr: an antenna (attach_antenna)
         Position pos;
         MediumCounters counters;
         uint64_t first_frame = 0;   // frames before this one were dropped with its events (forget)
+        uint8_t antenna_channel = 0;
     };
+    uint8_t channel_of(size_t node) const;   // a model's channel, or an antenna's
+    uint64_t announce(Frame f);   // a new frame on air: posted to the receivers tuned to it
     void post(uint64_t id, Frame& f, int node, uint64_t after_ns);
     double draw(uint64_t frame, int node, uint64_t salt) const;
     double interference_mw(uint64_t frame, int node) const;

@@ -101,8 +101,13 @@ std::string summary_json(const Scenario& sc, uint32_t run, const AlleyRunResult&
                                           : fmt::format("\"node\": {}, ", f.node);
         json += fmt::format("\"at\": {}, \"for\": {}}}", f.at, f.duration < 0 ? "null" : fmt::format("{}", f.duration));
     }
-    json += res.faults.empty() ? "]\n}\n" : "\n  ]\n}\n";
-    return json;
+    json += res.faults.empty() ? "]" : "\n  ]";
+    if (!res.attackers.empty()) {   // what each attacker did (frames forged, replayed, modified, jammed)
+        json += ",\n  \"attacker\": [";
+        for (size_t i = 0; i < res.attackers.size(); ++i) json += (i ? ",\n    " : "\n    ") + res.attackers[i];
+        json += "\n  ]";
+    }
+    return json + "\n}\n";
 }
 
 std::string format_table(const Scenario& sc, const AlleyRunResult& r) {

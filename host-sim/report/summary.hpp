@@ -50,6 +50,7 @@ struct AlleyRunResult {
     std::vector<BootRecord> beacon_resets;   // the assistance node's boots, the first the power-on
     std::string trace_csv;
     std::vector<Fault> faults;     // the faults that began during the run (summary.json "faults")
+    std::vector<std::string> attackers;   // summary.json "attacker": one JSON object per [[attacker]] (none: no key)
     std::string leds = "{}";       // the MicaZ LED counts of the nodes whose LEDs changed, by id (JSON object)
 };
 

@@ -17,6 +17,10 @@
 
 namespace sim {
 
+namespace attack {
+class Attacker;
+}
+
 struct Alley {
     const Scenario* sc = nullptr;
     size_t first = 0;           // index of its first robot in the simulation; the beacon follows the robots
@@ -26,6 +30,7 @@ struct Alley {
     std::unique_ptr<world::WorldBinding> binding;
     std::unique_ptr<PositionRecorder> positions;   // positions.svg: the bodies in mm against time
     std::unique_ptr<FaultSchedule> faults;
+    std::vector<const attack::Attacker*> attackers;   // its [[attacker]] tables' radios (owned by the run)
     std::vector<int> world_index;
     std::vector<TraceRow> rows;
     std::vector<int> last_x;

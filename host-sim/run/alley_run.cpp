@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -11,6 +12,7 @@
 #include <map>
 #include <memory>
 
+#include "attack/attacker.hpp"
 #include "fleet/radio_world.hpp"
 #include "fleet/simulation.hpp"
 #include "report/uart_logs.hpp"
@@ -188,6 +190,22 @@ std::unique_ptr<FaultSchedule> fault_schedule(const Alley& a, Simulation& simula
     return std::make_unique<FaultSchedule>(a.sc->faults, t);
 }
 
+// The alleys' attackers, each a radio of its own in the medium, on its alley's channel; placed
+// by its table or a metre east of its alley's assistance node.
+std::vector<std::unique_ptr<attack::Attacker>> attackers(std::vector<Alley>& alleys, RadioWorld& radio) {
+    std::vector<std::unique_ptr<attack::Attacker>> out;
+    for (auto& a : alleys)
+        for (const ScenarioAttacker& spec : a.sc->attackers) {
+            Position p = radio.medium().position(int(a.first + a.n_robots));
+            p.x += 1.0;
+            if (spec.has_position) p = Position{spec.x_m, spec.y_m};
+            out.push_back(std::make_unique<attack::Attacker>(spec, radio.medium(), p, a.sc->channel, a.sc->pan_id,
+                                                             a.sc->beacon_id));
+            a.attackers.push_back(out.back().get());
+        }
+    return out;
+}
+
 void write_files(const Alley& a, const AlleyRunOptions& o, const RadioWorld& radio) {
     if (a.out.empty()) return;
     const Scenario& sc = *a.sc;
@@ -246,8 +264,10 @@ std::vector<AlleyRunResult> run_alleys(const std::vector<Scenario>& scenarios, c
         for (size_t i = 0; i < a.n_robots; ++i) a.binding->attach(a.world_index[i], simulation.base(a.first + i));
     }
     for (auto& a : alleys) a.faults = fault_schedule(a, simulation, radio, setups);
+    const auto attack = attackers(alleys, radio);
     RadioOnCounter radio_on(setups.size());
     simulation.on_quantum = [&](double now_s, double dt) {
+        for (auto& at : attack) at->on_quantum(uint64_t(std::llround(now_s * 1e9)));
         for (auto& a : alleys) {
             a.faults->on_quantum(now_s);
             a.binding->tick(dt);
@@ -273,6 +293,7 @@ std::vector<AlleyRunResult> run_alleys(const std::vector<Scenario>& scenarios, c
     for (auto& a : alleys) {
         collect(a, simulation, radio_on, clock, o);
         a.res.faults = a.faults->applied(clock.simulated_s);
+        for (const attack::Attacker* at : a.attackers) a.res.attackers.push_back(at->json());
         write_files(a, o, radio);
         results.push_back(std::move(a.res));
     }

@@ -135,7 +135,7 @@ Value parse_toml(const std::string& text, const std::string& source) {
 // The top-level keys: name, seed and the limits (the tables are read by the functions below).
 void read_top_level(const Reader& r, const Table& root, const std::string& source, Scenario& s) {
     r.only(root, "", {"name", "seed", "time_limit_s", "slot_cap", "alley", "game", "sensors", "radio", "network",
-                      "robot", "fault", "node"});
+                      "robot", "fault", "node", "attacker"});
     s.name = r.string(root, "", "name", source);
     r.number(root, "", "seed", s.seed, 0, 9.0e15);
     r.number(root, "", "time_limit_s", s.time_limit_s, 1, 1e7);
@@ -347,6 +347,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source, cons
     if (int(s.robots.size()) > 2 * s.cells) r.fail(nullptr, "robot", "more robots than the alley can ever hold");
     read_faults(r, root, s);
     scenario_toml::read_node_tables(r, root, s);
+    scenario_toml::read_attacker_tables(r, root, s);
     return s;
 }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/node_config.hpp"
+#include "scenario/attacker_table.hpp"
 #include "scenario/fault.hpp"
 #include "scenario/node_table.hpp"
 
@@ -58,6 +59,7 @@ struct Scenario {
     std::vector<ScenarioRobot> robots;
     std::vector<Fault> faults;      // [[fault]] tables (scenario/fault.hpp), in file order
     std::vector<ScenarioNode> nodes;   // [[node]] tables (scenario/node_table.hpp), in file order
+    std::vector<ScenarioAttacker> attackers;   // [[attacker]] tables (scenario/attacker_table.hpp), in file order
 
     int tau_or_default() const { return tau >= 0 ? tau : 3 * cells; }
     int w_or_default() const { return w >= 0 ? w : 2 * cells; }

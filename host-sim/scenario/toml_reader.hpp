@@ -90,5 +90,7 @@ public:
 
 // The [[node]] tables (node_table.cpp), after the robots and the network are read.
 void read_node_tables(const Reader& r, const Table& root, Scenario& s);
+// The [[attacker]] tables (attacker_table.cpp), after the [[node]] tables.
+void read_attacker_tables(const Reader& r, const Table& root, Scenario& s);
 
 }  // namespace sim::scenario_toml
