@@ -73,7 +73,7 @@ void Attacker::on_frame(const Medium::FrameView& f) {
         case AttackKind::Modify: {
             std::vector<uint8_t> copy = modified_copy(a_, *f.bytes);
             if (copy.empty()) return;
-            jam_frame(f, std::max<size_t>(read, size_t(a_.offset) + 1));
+            if (a_.jam) jam_frame(f, std::max<size_t>(read, size_t(a_.offset) + 1));
             queue_.emplace(f.end_ns + kTurnaroundNs, Send{std::move(copy), 0, 2});
             ++actions_;
             break;

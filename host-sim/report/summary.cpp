@@ -63,6 +63,22 @@ std::string robot_json(const RobotOutcome& r, const std::string& radio_json) {
         recovery_json(r));
 }
 
+// What each attacker did (frames forged, replayed, modified, jammed) and what the robots' slot
+// clocks went through (the attack's effect on the game's clock).
+std::string attacker_json(const AlleyRunResult& res) {
+    std::string json = ",\n  \"attacker\": [";
+    for (size_t i = 0; i < res.attackers.size(); ++i) json += (i ? ",\n    " : "\n    ") + res.attackers[i];
+    json += "\n  ],\n  \"attack_effect\": [";
+    for (size_t i = 0; i < res.robots.size(); ++i) {
+        const RobotOutcome& r = res.robots[i];
+        json += fmt::format("{}\n    {{\"id\": {}, \"clock_syncs\": {}, \"clock_lost\": {}, \"clock_takeovers\": {}, "
+                            "\"slots_lost\": {}, \"escaped\": {}, \"elapsed\": {}}}",
+                            i ? "," : "", r.id, r.clock_syncs, r.clock_lost, r.clock_takeovers, r.slots_lost,
+                            r.escaped ? "true" : "false", r.elapsed);
+    }
+    return json + "\n  ]";
+}
+
 }  // namespace
 
 std::string trace_csv(const Scenario& sc, std::vector<TraceRow>& rows, core::InfoLevel level, uint32_t run) {
@@ -102,11 +118,7 @@ std::string summary_json(const Scenario& sc, uint32_t run, const AlleyRunResult&
         json += fmt::format("\"at\": {}, \"for\": {}}}", f.at, f.duration < 0 ? "null" : fmt::format("{}", f.duration));
     }
     json += res.faults.empty() ? "]" : "\n  ]";
-    if (!res.attackers.empty()) {   // what each attacker did (frames forged, replayed, modified, jammed)
-        json += ",\n  \"attacker\": [";
-        for (size_t i = 0; i < res.attackers.size(); ++i) json += (i ? ",\n    " : "\n    ") + res.attackers[i];
-        json += "\n  ]";
-    }
+    if (!res.attackers.empty()) json += attacker_json(res);
     return json + "\n}\n";
 }
 

@@ -38,6 +38,9 @@ struct RobotOutcome {
     std::vector<BootRecord> resets;   // every boot, in order: the first is the power-on
     int slots_lost = 0;        // game slots skipped or repeated in its slot records before its escape
     int last_record_slot = 0;  // the slot of its last slot record (for slots_lost)
+    // Its slot clock as its log tells it (summary.json's "attacker" section only): slots it synced
+    // on a slot message ("sync slot N"), lost the clock ("sync lost"), took the clock over.
+    int clock_syncs = 0, clock_lost = 0, clock_takeovers = 0;
 };
 
 struct AlleyRunResult {

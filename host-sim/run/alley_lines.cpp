@@ -68,6 +68,9 @@ void on_robot_line(Alley& a, const LogLine& l, size_t local, bool& stop) {
     const size_t boots = r.resets.size();
     on_banner(l, r.resets);
     if (r.resets.size() > boots && boots > 0) a.rebooted[local] = true;
+    if (l.text.rfind("sync slot ", 0) == 0) ++r.clock_syncs;
+    if (l.text.rfind("sync lost ", 0) == 0) ++r.clock_lost;
+    if (l.text.rfind("clock take-over ", 0) == 0) ++r.clock_takeovers;
     int s, x, d, act, te;
     char what[8] = {};
     if (std::sscanf(l.text.c_str(), "slot %d x=%d d=%d a=%d res=%7s te=%d", &s, &x, &d, &act, what, &te) == 6) {

@@ -109,7 +109,7 @@ ScenarioAttacker read_attacker(const Reader& r, const Value& table, size_t i) {
         keys.insert(keys.end(), {"from", "type", "delay"});
     } else if (kind == "modify") {
         a.kind = AttackKind::Modify;
-        keys.insert(keys.end(), {"from", "type", "offset", "xor", "value"});
+        keys.insert(keys.end(), {"from", "type", "offset", "xor", "value", "jam"});
     } else {
         a.kind = AttackKind::Jam;
         keys.insert(keys.end(), {"mode", "from", "type"});
@@ -126,6 +126,7 @@ ScenarioAttacker read_attacker(const Reader& r, const Value& table, size_t i) {
         r.number(t, where, "offset", a.offset, 0, 124);
         r.number(t, where, "xor", a.xor_mask, 1, 255);
         r.number(t, where, "value", a.value, 0, 255);
+        r.boolean(t, where, "jam", a.jam);
         if ((a.xor_mask < 0) == (a.value < 0)) r.fail(&table, where + ".xor", "give one of xor and value");
     }
     if (a.kind == AttackKind::Jam) {

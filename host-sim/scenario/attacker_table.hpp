@@ -35,6 +35,7 @@ struct ScenarioAttacker {
                                           // state: id, group, vehicle, x, t_e, decision, slot)
     double delay = 0.001;                 // replay: seconds after the heard frame's end
     int offset = -1, xor_mask = -1, value = -1;   // modify: the MPDU byte changed (xor, or set to value)
+    bool jam = true;                      // modify: jam the original (false: only send the copy after it)
     std::string mode = "constant";        // jam: "constant" or "reactive"
     std::string origin_at;                // "FILE:LINE: attacker[i]" (messages)
 

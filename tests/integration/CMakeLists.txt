@@ -200,3 +200,15 @@ set_tests_properties(alley-sim.nodes PROPERTIES LABELS integration TIMEOUT 300)
 add_test(NAME docs.foreign-firmware COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/foreign_firmware_doc_test.sh
          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/foreign-firmware-doc)
 set_tests_properties(docs.foreign-firmware PROPERTIES LABELS integration TIMEOUT 300)
+
+# An attacker in the simulator ([[attacker]], scenarios/attack-*.toml): with security off each
+# attack acts and its effect shows; jammed fleets finish; bad tables exit 2. With security on
+# (--keys) forging, replay and modification leave the trace as it is (skipped until alley-sim
+# has --keys).
+foreach(case forge replay-fast replay-late replay-reboot modify jam-constant jam-reactive jam-3v3 jam-forever bad-tables
+        secure-forge secure-replay secure-replay-reboot secure-modify)
+  add_test(NAME attack.${case}
+           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/attack_test.py --sim $<TARGET_FILE:alley-sim>
+                   --scenarios ${CMAKE_SOURCE_DIR}/scenarios --work ${CMAKE_CURRENT_BINARY_DIR}/attack ${case})
+  set_tests_properties(attack.${case} PROPERTIES LABELS integration TIMEOUT 600 SKIP_RETURN_CODE 77)
+endforeach()

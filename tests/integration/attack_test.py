@@ -1,0 +1,290 @@
+#!/usr/bin/env python3
+"""An attacker in the simulator ([[attacker]], scenarios/attack-*.toml) against the fleet on
+simavr: with security off each attack acts (summary.json "attacker" counts its frames) and its
+effect shows (the trace, the robots' slot clocks or the outcome differ from the run without it);
+the jammed fleets finish (testbed-3 and 3v3); bad [[attacker]] tables exit 2 naming file, line
+and key. With security on (--keys), forging, replay and modification change nothing: the same
+slot-by-slot trace as without the attacker (skipped, exit 77, while alley-sim has no --keys).
+
+usage: attack_test.py --sim ALLEY_SIM --scenarios DIR --work DIR CASE
+"""
+import argparse
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+SKIP = 77
+NOT_FINISHED = 3   # alley-sim: a robot had not escaped at the end
+
+
+def fail(msg):
+    print(f"FAIL: {msg}", file=sys.stderr)
+    sys.exit(1)
+
+
+class Ctx:
+    def __init__(self, args):
+        self.sim, self.scen, self.work = args.sim, Path(args.scenarios), Path(args.work) / args.case
+        shutil.rmtree(self.work, ignore_errors=True)
+        self.work.mkdir(parents=True)
+
+    def run(self, name, scenario, extra=(), expect=(0,)):
+        out = self.work / name
+        cmd = [self.sim, "--scenario", str(scenario), "-q", "--out", str(out), *extra]
+        p = subprocess.run(cmd, capture_output=True, text=True)
+        if p.returncode not in expect:
+            fail(f"{' '.join(cmd)} exited {p.returncode}, expected {expect}: {p.stderr[-800:]}")
+        return out, json.loads((out / "summary.json").read_text())
+
+    def scenario(self, name):
+        return self.scen / f"{name}.toml"
+
+
+def attacker(summary, i=0):
+    if "attacker" not in summary:
+        fail("summary.json has no 'attacker' section")
+    return summary["attacker"][i]
+
+
+def effect(summary):
+    return [(r["clock_syncs"], r["clock_lost"], r["clock_takeovers"], r["slots_lost"], r["elapsed"])
+            for r in summary["attack_effect"]]
+
+
+def outcome(summary):
+    return (summary["slots"], [(r["escape_slot"], r["elapsed"], r["collisions"]) for r in summary["robots"]])
+
+
+def report(name, base_summary, summary):
+    print(f"{name}: attacker {json.dumps(summary['attacker'])}")
+    print(f"  outcome without: {outcome(base_summary)}  with: {outcome(summary)}")
+    print(f"  robots' clocks (syncs, lost, take-overs, slots lost, elapsed): {effect(summary)}")
+
+
+def baseline(ctx, base="testbed-3"):
+    out, s = ctx.run("baseline", ctx.scenario(base))
+    if "attacker" in s or "attack_effect" in s:
+        fail("a run without [[attacker]] has an attacker section")
+    return out, s
+
+
+def differs(base_out, out):
+    return (base_out / "trace.csv").read_text() != (out / "trace.csv").read_text()
+
+
+def case_forge(ctx):
+    b_out, b = baseline(ctx)
+    out, s = ctx.run("attack", ctx.scenario("attack-forge-slot"))
+    report("forge", b, s)
+    if attacker(s)["forged"] != 1:
+        fail(f"not one forged frame: {attacker(s)}")
+    # The forged slot message silences the assistance node: robots lose its clock, one takes over.
+    if not any(r["clock_lost"] > 0 for r in s["attack_effect"]) or not any(r["clock_takeovers"] for r in s["attack_effect"]):
+        fail(f"no robot lost the assistance node's clock: {effect(s)}")
+    if not differs(b_out, out) or outcome(b) == outcome(s):
+        fail("the forged slot message changed nothing")
+
+
+def case_replay_fast(ctx):
+    b_out, b = baseline(ctx)
+    out, s = ctx.run("attack", ctx.scenario("attack-replay-fast"))
+    report("replay 2 ms", b, s)
+    if attacker(s)["replayed"] < 100:
+        fail(f"few frames replayed: {attacker(s)}")
+    if not differs(b_out, out):
+        fail("replaying every frame 2 ms later changed nothing")
+
+
+def case_replay_late(ctx):
+    # Replays of the assistance node's frames a minute later: the flood's duplicate filter takes
+    # them for stale (their sequence numbers are far behind): the game is the same.
+    b_out, b = baseline(ctx)
+    out, s = ctx.run("attack", ctx.scenario("attack-replay"))
+    report("replay 60 s", b, s)
+    if attacker(s)["replayed"] < 20:
+        fail(f"few frames replayed: {attacker(s)}")
+    if differs(b_out, out):
+        fail("replays a minute old changed the game (the duplicate filter should drop them)")
+
+
+def reboot_only(ctx):
+    """attack-replay-reboot without its attacker: the same reboot."""
+    sc = ctx.scenario("attack-replay-reboot").read_text()
+    plain = ctx.work / "reboot-only.toml"
+    plain.write_text(sc[: sc.index("[[attacker]]")])
+    return plain
+
+
+def case_replay_reboot(ctx):
+    # The same reboot without the attacker, then with replays 18 s old arriving just after it.
+    b_out, b = ctx.run("baseline", reboot_only(ctx))
+    out, s = ctx.run("attack", ctx.scenario("attack-replay-reboot"))
+    report("replay after a reboot", b, s)
+    if attacker(s)["replayed"] < 20:
+        fail(f"few frames replayed: {attacker(s)}")
+    if not differs(b_out, out) or s["position_mismatches"] == 0:
+        fail("the rebooted robot was not misled by the replayed slot message")
+
+
+def case_modify(ctx):
+    b_out, b = baseline(ctx)
+    out, s = ctx.run("attack", ctx.scenario("attack-modify"))
+    report("modify", b, s)
+    a = attacker(s)
+    if a["modified"] < 20 or a["jammed_frames"] != a["modified"]:
+        fail(f"slot messages not jammed and replaced: {a}")
+    if not differs(b_out, out) or sum(r["clock_lost"] for r in s["attack_effect"]) < 3:
+        fail(f"the modified slot messages changed nothing: {effect(s)}")
+
+
+def finished(s, what):
+    # The run ends (no deadlock) and every robot escaped; the slot clocks say what they lived through.
+    if not s["all_escaped"]:
+        fail(f"{what}: not every robot escaped: {outcome(s)}")
+
+
+def case_jam_constant(ctx):
+    b_out, b = baseline(ctx)
+    out, s = ctx.run("attack", ctx.scenario("attack-jam-constant"))
+    report("constant jam", b, s)
+    a = attacker(s)
+    if abs(a["jam_air_s"] - 60.0) > 0.01:
+        fail(f"the jam was not on air for its 60 s: {a}")
+    finished(s, "constant jam")
+    if not differs(b_out, out) or not all(r["clock_lost"] for r in s["attack_effect"]):
+        fail(f"the jam changed nothing: {effect(s)}")
+
+
+def case_jam_reactive(ctx):
+    b_out, b = baseline(ctx)
+    out, s = ctx.run("attack", ctx.scenario("attack-jam-reactive"))
+    report("reactive jam", b, s)
+    a = attacker(s)
+    if a["jammed_frames"] < 20 or a["matched"] != a["jammed_frames"]:
+        fail(f"the assistance node's frames were not jammed: {a}")
+    finished(s, "reactive jam")
+    if not differs(b_out, out) or not any(r["clock_takeovers"] for r in s["attack_effect"]):
+        fail(f"no robot took the clock over while the assistance node was jammed: {effect(s)}")
+
+
+def case_jam_3v3(ctx):
+    b_out, b = baseline(ctx, "3v3")
+    out, s = ctx.run("attack", ctx.scenario("attack-jam-3v3"))
+    report("3v3 jams", b, s)
+    if attacker(s, 0)["jam_bursts"] < 1000 or attacker(s, 1)["jammed_frames"] < 20:
+        fail(f"the jammers did not act: {s['attacker']}")
+    finished(s, "3v3 jams")
+    if not differs(b_out, out):
+        fail("the jams changed nothing")
+
+
+def case_jam_forever(ctx):
+    # A reactive jam of the assistance node for the whole run: the run still ends at its limit
+    # (exit 3), and the summary says why: no robot ever heard the slot clock.
+    sc = ctx.scenario("attack-jam-reactive").read_text().replace("at = 20\nfor = 100\n", "")
+    path = ctx.work / "jam-forever.toml"
+    path.write_text(sc.replace("time_limit_s = 900", "time_limit_s = 120"))
+    _, s = ctx.run("attack", path, expect=(NOT_FINISHED,))
+    print(f"jam forever: {effect(s)} {attacker(s)}")
+    if s["all_escaped"] or any(r["clock_syncs"] for r in s["attack_effect"]):
+        fail(f"robots heard the jammed slot clock: {effect(s)}")
+
+
+BAD_TABLES = [
+    ('kind = "sniff"', 'attacker[0].kind', "is not one of"),
+    ('kind = "forge"\nmessage = "hello"', 'attacker[0].message', "is not one of"),
+    ('kind = "replay"\nfrom = 99', 'attacker[0].from', "no node has id 99"),
+    ('kind = "modify"\nxor = 1', 'attacker[0].offset', "missing"),
+    ('kind = "modify"\noffset = 16', 'attacker[0].xor', "give one of xor and value"),
+    ('kind = "jam"\nmode = "constant"\nfrom = 254', 'attacker[0].from', "belongs to mode"),
+    ('kind = "jam"\npower_dbm = 40', 'attacker[0].power_dbm', "out of range"),
+    ('kind = "forge"\ndelay = 1', 'attacker[0].delay', "unknown key"),
+    ('kind = "jam"\nposition = [1]', 'attacker[0].position', "must be [x, y]"),
+]
+
+
+def case_bad_tables(ctx):
+    base = ctx.scenario("testbed-3").read_text()
+    for i, (table, key, what) in enumerate(BAD_TABLES):
+        path = ctx.work / f"bad-{i}.toml"
+        path.write_text(base + "\n[[attacker]]\n" + table + "\n")
+        line = base.count("\n") + 3   # the line of the table's first key
+        p = subprocess.run([ctx.sim, "--scenario", str(path), "-q", "-d", "1"], capture_output=True, text=True)
+        if p.returncode != 2:
+            fail(f"{table!r}: exit {p.returncode}, expected 2")
+        if str(path) not in p.stderr or key not in p.stderr or what not in p.stderr:
+            fail(f"{table!r}: message lacks file, key or reason: {p.stderr.strip()}")
+        if f"{path}:{line}" not in p.stderr and f"{path}:{line - 1}" not in p.stderr and table.count("\n") == 0:
+            fail(f"{table!r}: message lacks the line: {p.stderr.strip()}")
+    print(f"{len(BAD_TABLES)} bad tables: exit 2 with file, line and key")
+
+
+def secured(ctx):
+    """The key file, or None when alley-sim cannot run a secured fleet yet."""
+    keys = ctx.scen / "keys" / "demo.toml"
+    help_text = subprocess.run([ctx.sim, "--help"], capture_output=True, text=True).stdout
+    if "--keys" not in help_text or not keys.exists():
+        return None
+    return keys
+
+
+def case_secure(ctx, name, scenario, counter, minimum, base=None):
+    keys = secured(ctx)
+    if keys is None:
+        print("alley-sim has no --keys (or no scenarios/keys/demo.toml): skipped")
+        sys.exit(SKIP)
+    b_out, b = ctx.run("baseline", base or ctx.scenario("testbed-3"), ["--keys", str(keys)])
+    pcap = (b_out / "radio.pcap").read_bytes()
+    out, s = ctx.run("attack", scenario, ["--keys", str(keys)])
+    report(f"secured, {name}", b, s)
+    if attacker(s)[counter] < minimum:
+        fail(f"the attacker did not act: {attacker(s)}")
+    if len(pcap) < 100:
+        fail("the secured baseline captured nothing")
+    if differs(b_out, out):
+        fail(f"with security on, {name} changed the slot-by-slot trace")
+
+
+def case_secure_modify(ctx):
+    # Only the integrity check: copies with one byte changed sent right after each original
+    # (no jam: a jam destroys frames whatever security does).
+    sc = ctx.scenario("attack-modify").read_text().replace('type = "slot"\n', "") + "jam = false\n"
+    path = ctx.work / "modify-nojam.toml"
+    path.write_text(sc)
+    case_secure(ctx, "modification", path, "modified", 20)
+
+
+CASES = {
+    "forge": case_forge,
+    "replay-fast": case_replay_fast,
+    "replay-late": case_replay_late,
+    "replay-reboot": case_replay_reboot,
+    "modify": case_modify,
+    "jam-constant": case_jam_constant,
+    "jam-reactive": case_jam_reactive,
+    "jam-3v3": case_jam_3v3,
+    "jam-forever": case_jam_forever,
+    "bad-tables": case_bad_tables,
+    "secure-forge": lambda c: case_secure(c, "forging", c.scenario("attack-forge-slot"), "forged", 1),
+    "secure-replay": lambda c: case_secure(c, "replay", c.scenario("attack-replay-fast"), "replayed", 100),
+    "secure-replay-reboot": lambda c: case_secure(c, "replay after a reboot", c.scenario("attack-replay-reboot"),
+                                                  "replayed", 20, reboot_only(c)),
+    "secure-modify": case_secure_modify,
+}
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--sim", required=True)
+    ap.add_argument("--scenarios", required=True)
+    ap.add_argument("--work", required=True)
+    ap.add_argument("case", choices=sorted(CASES))
+    args = ap.parse_args()
+    CASES[args.case](Ctx(args))
+    print("ok")
+
+
+if __name__ == "__main__":
+    main()
