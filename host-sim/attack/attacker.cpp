@@ -74,7 +74,7 @@ void Attacker::on_frame(const Medium::FrameView& f) {
             std::vector<uint8_t> copy = modified_copy(a_, *f.bytes);
             if (copy.empty()) return;
             if (a_.jam) jam_frame(f, std::max<size_t>(read, size_t(a_.offset) + 1));
-            queue_.emplace(f.end_ns + kTurnaroundNs, Send{std::move(copy), 0, 2});
+            queue_.emplace(f.end_ns + (a_.delay >= 0 ? ns(a_.delay) : kTurnaroundNs), Send{std::move(copy), 0, 2});
             ++actions_;
             break;
         }
@@ -126,6 +126,7 @@ void Attacker::send_due(uint64_t now) {
             c_.jam_air_s += double(s.until - at) * 1e-9;
             continue;
         }
+        if (a_.bad_fcs) s.bytes.back() ^= 0x5A;   // the control run's twin: every radio drops it at the CRC
         medium_.transmit(node_, at, std::move(s.bytes), a_.power_dbm, channel_);
         if (s.what == 0) ++c_.forged;
         else if (s.what == 1) ++c_.replayed;

@@ -62,6 +62,7 @@ void read_common(const Reader& r, const Table& t, const std::string& where, Scen
     r.number(t, where, "at", a.at, 0, kMaxTime);
     r.number(t, where, "for", a.duration, 1e-6, kMaxTime);
     r.number(t, where, "count", a.count, 1, 1e9);
+    r.boolean(t, where, "bad_fcs", a.bad_fcs);
 }
 
 void read_filter(const Reader& r, const Table& t, const std::string& where, ScenarioAttacker& a) {
@@ -96,7 +97,8 @@ ScenarioAttacker read_attacker(const Reader& r, const Value& table, size_t i) {
     if (!get(t, "kind")) r.fail(&table, where + ".kind", "missing (one of \"forge\", \"replay\", \"modify\", \"jam\")");
     ScenarioAttacker a;
     const std::string kind = choice(r, t, where, "kind", "", {"forge", "replay", "modify", "jam"});
-    const std::initializer_list<const char*> common = {"kind", "position", "power_dbm", "channel", "at", "for", "count"};
+    const std::initializer_list<const char*> common = {"kind", "position", "power_dbm", "channel", "at", "for", "count",
+                                                       "bad_fcs"};
     std::vector<const char*> keys(common);
     if (kind == "forge") {
         a.kind = AttackKind::Forge;
@@ -109,7 +111,7 @@ ScenarioAttacker read_attacker(const Reader& r, const Value& table, size_t i) {
         keys.insert(keys.end(), {"from", "type", "delay"});
     } else if (kind == "modify") {
         a.kind = AttackKind::Modify;
-        keys.insert(keys.end(), {"from", "type", "offset", "xor", "value", "jam"});
+        keys.insert(keys.end(), {"from", "type", "offset", "xor", "value", "jam", "delay"});
     } else {
         a.kind = AttackKind::Jam;
         keys.insert(keys.end(), {"mode", "from", "type"});
@@ -120,7 +122,8 @@ ScenarioAttacker read_attacker(const Reader& r, const Value& table, size_t i) {
     read_common(r, t, where, a);
     if (a.kind == AttackKind::Forge) read_forge(r, t, where, a);
     if (a.kind != AttackKind::Forge) read_filter(r, t, where, a);
-    if (a.kind == AttackKind::Replay) r.number(t, where, "delay", a.delay, 0, kMaxTime);
+    if (a.kind == AttackKind::Replay || a.kind == AttackKind::Modify) r.number(t, where, "delay", a.delay, 0, kMaxTime);
+    if (a.kind == AttackKind::Replay && a.delay < 0) a.delay = 0.001;
     if (a.kind == AttackKind::Modify) {
         if (!get(t, "offset")) r.fail(&table, where + ".offset", "missing (the MPDU byte to change, 0 = the first FCF byte)");
         r.number(t, where, "offset", a.offset, 0, 124);

@@ -33,9 +33,11 @@ struct ScenarioAttacker {
     double every = 0;
     std::map<std::string, double> body;   // body fields given (slot: slot, elapsed_us, comm_ms, move_ms, flags;
                                           // state: id, group, vehicle, x, t_e, decision, slot)
-    double delay = 0.001;                 // replay: seconds after the heard frame's end
+    double delay = -1;                    // replay: seconds after the heard frame's end (default 0.001); modify: the
+                                          // copy's (default: the 192 us turnaround)
     int offset = -1, xor_mask = -1, value = -1;   // modify: the MPDU byte changed (xor, or set to value)
     bool jam = true;                      // modify: jam the original (false: only send the copy after it)
+    bool bad_fcs = false;                 // its frames' FCS broken: the same air time, nothing a radio accepts
     std::string mode = "constant";        // jam: "constant" or "reactive"
     std::string origin_at;                // "FILE:LINE: attacker[i]" (messages)
 

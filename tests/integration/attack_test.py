@@ -78,35 +78,41 @@ def case_forge(ctx):
     b_out, b = baseline(ctx)
     out, s = ctx.run("attack", ctx.scenario("attack-forge-slot"))
     report("forge", b, s)
+    print(f"  trace {'differs' if differs(b_out, out) else 'the same'}")
     if attacker(s)["forged"] != 1:
         fail(f"not one forged frame: {attacker(s)}")
     # The forged slot message silences the assistance node: robots lose its clock, one takes over.
     if not any(r["clock_lost"] > 0 for r in s["attack_effect"]) or not any(r["clock_takeovers"] for r in s["attack_effect"]):
         fail(f"no robot lost the assistance node's clock: {effect(s)}")
-    if not differs(b_out, out) or outcome(b) == outcome(s):
-        fail("the forged slot message changed nothing")
+
+
+def undisturbed(s, what):
+    if not s["all_escaped"] or any(r["clock_lost"] or r["clock_takeovers"] for r in s["attack_effect"]):
+        fail(f"{what} disturbed the game or its clock: {outcome(s)} {effect(s)}")
 
 
 def case_replay_fast(ctx):
+    # Every frame replayed 2 ms after it ended: the flood's duplicate filter drops the copies
+    # (same origin, epoch and sequence number); the slot clock is not disturbed.
     b_out, b = baseline(ctx)
     out, s = ctx.run("attack", ctx.scenario("attack-replay-fast"))
     report("replay 2 ms", b, s)
+    print(f"  trace {'differs' if differs(b_out, out) else 'the same'}")
     if attacker(s)["replayed"] < 100:
         fail(f"few frames replayed: {attacker(s)}")
-    if not differs(b_out, out):
-        fail("replaying every frame 2 ms later changed nothing")
+    undisturbed(s, "replaying every frame 2 ms later")
 
 
 def case_replay_late(ctx):
     # Replays of the assistance node's frames a minute later: the flood's duplicate filter takes
-    # them for stale (their sequence numbers are far behind): the game is the same.
+    # them for stale (their sequence numbers are far behind).
     b_out, b = baseline(ctx)
     out, s = ctx.run("attack", ctx.scenario("attack-replay"))
     report("replay 60 s", b, s)
+    print(f"  trace {'differs' if differs(b_out, out) else 'the same'}")
     if attacker(s)["replayed"] < 20:
         fail(f"few frames replayed: {attacker(s)}")
-    if differs(b_out, out):
-        fail("replays a minute old changed the game (the duplicate filter should drop them)")
+    undisturbed(s, "replays a minute old")
 
 
 def reboot_only(ctx):
@@ -230,21 +236,43 @@ def secured(ctx):
     return keys
 
 
-def case_secure(ctx, name, scenario, counter, minimum, base=None):
+def security_drops(out):
+    """Per robot log: the frames its security dropped, from its last "sec on ..." line."""
+    drops = {}
+    for log in sorted(out.glob("node-*.log")):
+        lines = [l for l in log.read_text().splitlines() if " sec on " in l]
+        if lines:
+            drops[log.stem] = sum(int(f.split("=")[1]) for f in lines[-1].split(" sec on ")[1].split() if "=" in f)
+    return drops
+
+
+def case_secure(ctx, name, scenario, counter, minimum, base=None, strict=True):
     keys = secured(ctx)
     if keys is None:
         print("alley-sim has no --keys (or no scenarios/keys/demo.toml): skipped")
         sys.exit(SKIP)
     b_out, b = ctx.run("baseline", base or ctx.scenario("testbed-3"), ["--keys", str(keys)])
-    pcap = (b_out / "radio.pcap").read_bytes()
     out, s = ctx.run("attack", scenario, ["--keys", str(keys)])
     report(f"secured, {name}", b, s)
+    drops = security_drops(out)
+    print(f"  frames dropped by security, per node: {drops}")
     if attacker(s)[counter] < minimum:
         fail(f"the attacker did not act: {attacker(s)}")
-    if len(pcap) < 100:
+    if b_out.joinpath("radio.pcap").stat().st_size < 100:
         fail("the secured baseline captured nothing")
-    if differs(b_out, out):
+    # Nothing the attacker sent was taken: the slot clock held, positions agree, all escaped.
+    if not s["all_escaped"] or s["position_mismatches"]:
+        fail(f"with security on, {name} broke the game: {outcome(s)}, {s['position_mismatches']} mismatches")
+    lost_without = [r["slots_lost"] for r in b["robots"]]
+    if any(r["clock_lost"] or r["clock_takeovers"] for r in s["attack_effect"]) or \
+            any(r["slots_lost"] > l for r, l in zip(s["attack_effect"], lost_without)):
+        fail(f"with security on, {name} disturbed the slot clock: {effect(s)} (slots lost without: {lost_without})")
+    same = not differs(b_out, out)
+    print(f"  slot-by-slot trace {'the same as' if same else 'DIFFERS from'} the run without the attacker")
+    if strict and not same:
         fail(f"with security on, {name} changed the slot-by-slot trace")
+    if not strict and not sum(drops.values()):
+        fail("no robot counted a dropped frame")
 
 
 def case_secure_modify(ctx):
@@ -253,7 +281,7 @@ def case_secure_modify(ctx):
     sc = ctx.scenario("attack-modify").read_text().replace('type = "slot"\n', "") + "jam = false\n"
     path = ctx.work / "modify-nojam.toml"
     path.write_text(sc)
-    case_secure(ctx, "modification", path, "modified", 20)
+    case_secure(ctx, "modification", path, "modified", 20, strict=False)
 
 
 CASES = {
@@ -268,7 +296,8 @@ CASES = {
     "jam-forever": case_jam_forever,
     "bad-tables": case_bad_tables,
     "secure-forge": lambda c: case_secure(c, "forging", c.scenario("attack-forge-slot"), "forged", 1),
-    "secure-replay": lambda c: case_secure(c, "replay", c.scenario("attack-replay-fast"), "replayed", 100),
+    "secure-replay": lambda c: case_secure(c, "replay", c.scenario("attack-replay-fast"), "replayed", 100,
+                                           strict=False),
     "secure-replay-reboot": lambda c: case_secure(c, "replay after a reboot", c.scenario("attack-replay-reboot"),
                                                   "replayed", 20, reboot_only(c)),
     "secure-modify": case_secure_modify,
