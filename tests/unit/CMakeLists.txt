@@ -31,6 +31,7 @@ add_executable(alley-unit-tests
   boot_record_test.cpp
   cc2420_driver_test.cpp
   cc2420_model_test.cpp
+  attacker_test.cpp
   cc2420_ack_test.cpp
   cc2420_features_test.cpp
   cc2420_security_test.cpp
@@ -43,6 +44,6 @@ add_executable(alley-unit-tests
   replay_guard_test.cpp
 )
 find_package(OpenSSL REQUIRED)   # the security engine test checks against OpenSSL's own CCM and CTR
-target_link_libraries(alley-unit-tests PRIVATE alley_fw_host alley_run alley_radio alley_model GTest::gtest_main OpenSSL::Crypto)
+target_link_libraries(alley-unit-tests PRIVATE alley_fw_host alley_run alley_attack alley_radio alley_model GTest::gtest_main OpenSSL::Crypto)
 target_compile_definitions(alley-unit-tests PRIVATE ALLEY_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(alley-unit-tests DISCOVERY_TIMEOUT 30)
