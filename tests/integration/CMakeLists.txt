@@ -212,3 +212,10 @@ foreach(case forge replay-fast replay-late replay-reboot modify jam-constant jam
                    --scenarios ${CMAKE_SOURCE_DIR}/scenarios --work ${CMAKE_CURRENT_BINARY_DIR}/attack ${case})
   set_tests_properties(attack.${case} PROPERTIES LABELS integration TIMEOUT 600 SKIP_RETURN_CODE 77)
 endforeach()
+# The same attacks on native nodes (the firmware built for the host).
+foreach(case forge replay-late replay-reboot modify jam-constant jam-reactive)
+  add_test(NAME attack.${case}.native
+           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/attack_test.py --sim $<TARGET_FILE:alley-sim>
+                   --scenarios ${CMAKE_SOURCE_DIR}/scenarios --work ${CMAKE_CURRENT_BINARY_DIR}/attack --native ${case})
+  set_tests_properties(attack.${case}.native PROPERTIES LABELS integration TIMEOUT 600)
+endforeach()

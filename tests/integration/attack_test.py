@@ -6,7 +6,7 @@ the jammed fleets finish (testbed-3 and 3v3); bad [[attacker]] tables exit 2 nam
 and key. With security on (--keys), forging, replay and modification change nothing: the same
 slot-by-slot trace as without the attacker (skipped, exit 77, while alley-sim has no --keys).
 
-usage: attack_test.py --sim ALLEY_SIM --scenarios DIR --work DIR CASE
+usage: attack_test.py --sim ALLEY_SIM --scenarios DIR --work DIR [--native] CASE
 """
 import argparse
 import json
@@ -26,13 +26,15 @@ def fail(msg):
 
 class Ctx:
     def __init__(self, args):
-        self.sim, self.scen, self.work = args.sim, Path(args.scenarios), Path(args.work) / args.case
+        self.sim, self.scen = args.sim, Path(args.scenarios)
+        self.work = Path(args.work) / (args.case + (".native" if args.native else ""))
+        self.native = ["--native"] if args.native else []
         shutil.rmtree(self.work, ignore_errors=True)
         self.work.mkdir(parents=True)
 
     def run(self, name, scenario, extra=(), expect=(0,)):
         out = self.work / name
-        cmd = [self.sim, "--scenario", str(scenario), "-q", "--out", str(out), *extra]
+        cmd = [self.sim, "--scenario", str(scenario), "-q", "--out", str(out), *self.native, *extra]
         p = subprocess.run(cmd, capture_output=True, text=True)
         if p.returncode not in expect:
             fail(f"{' '.join(cmd)} exited {p.returncode}, expected {expect}: {p.stderr[-800:]}")
@@ -309,6 +311,7 @@ def main():
     ap.add_argument("--sim", required=True)
     ap.add_argument("--scenarios", required=True)
     ap.add_argument("--work", required=True)
+    ap.add_argument("--native", action="store_true", help="every node the firmware built for the host")
     ap.add_argument("case", choices=sorted(CASES))
     args = ap.parse_args()
     CASES[args.case](Ctx(args))
