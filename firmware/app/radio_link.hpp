@@ -25,8 +25,8 @@
 // keyed frames and MIC failures are dropped and counted. Acceptance rules, with or without
 // security (docs/security.md): a robot takes slot messages without the stand-in flag only
 // from the assistance node (the first origin it heard send one this boot), with the flag only
-// from a robot of the game (an origin whose state messages it heard); a state message's game
-// id is bound to the first origin heard with it (and must be a game id at all).
+// from a robot of the game (an origin whose state messages it heard; any while it heard none);
+// a state message's game id is bound to the first origin heard with it (and must be one).
 #include <stdint.h>
 
 #include "core/boot_record.hpp"
@@ -271,6 +271,7 @@ public:
 
     const Radio& radio() const { return radio_; }
     const Flood& flood() const { return flood_; }
+    const net::FrameStats& frame_stats() const { return frame_stats_; }   // decode and drop reasons
 
     // Robot state messages (app/robot/messages.hpp). False while the radio is off or the
     // previous originated message has not gone out yet (the caller retries).
@@ -374,9 +375,14 @@ private:
         if (!standin) {
             if (assist_id_ == kNoOrigin) assist_id_ = origin;
             ok = origin == assist_id_;
-        } else {
+        } else {   // a robot of the game; any origin while it knows none (no state heard yet)
+            bool any = false;
             ok = false;
-            for (uint8_t i = 0; i < core::kMaxGameRobots; ++i) ok = ok || state_origin_[i] == origin;
+            for (uint8_t i = 0; i < core::kMaxGameRobots; ++i) {
+                any = any || state_origin_[i] != kNoOrigin;
+                ok = ok || state_origin_[i] == origin;
+            }
+            ok = ok || !any;
         }
         if (!ok) ++bad_origin_;
         return ok;
@@ -388,14 +394,18 @@ private:
         return ok;
     }
 
-    // The security counters, at the end of a window when any changed (a run's last such line
-    // is the node's total: host-sim/report reads it into summary.json).
+public:
+    // The security counters, when any changed since the last line (at the end of a window and
+    // at the heartbeat): a run's last such line is the node's total (host-sim reads it).
     void report_security() {
+        sec_.announce_off(log_);
         const uint16_t sum = uint16_t(frame_stats_.rejected() + bad_origin_ + stamp_late_ + sec_.exhausted());
         if (sum == sec_reported_) return;
         sec_reported_ = sum;
         log_security();
     }
+
+private:
     void log_security() {
         using E = net::FrameError;
         log_ << HAL_FLASH_STR("sec ") << (sec_.on() ? HAL_FLASH_STR("on") : HAL_FLASH_STR("off"))

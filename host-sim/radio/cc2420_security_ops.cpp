@@ -136,8 +136,10 @@ void Cc2420Model::sec_inline_tx() {
     const sec::Setup st = setup_from(regs_, ram_, true);
     std::vector<uint8_t> f = tx_frame_bytes();
     const sec::Layout l = sec::layout(st, f);
-    if (l.fits && tx_count_ < l.body_end) return;   // an underflow: the frame is cut anyway
-    if (sec::protect(st, f)) {
+    if (l.fits && tx_count_ < l.body_end) {   // an underflow: cut on air, but not in plaintext
+        sec::encrypt_loaded(st, f, tx_count_);
+        std::copy(f.begin(), f.begin() + long(tx_count_), ram_ + RAM_TXFIFO);
+    } else if (sec::protect(st, f)) {
         std::copy(f.begin(), f.begin() + long(l.fcs_begin), ram_ + RAM_TXFIFO);
         tx_count_ = uint8_t(std::max<size_t>(tx_count_, l.fcs_begin));   // the MIC is in the FIFO now
     }
@@ -156,9 +158,12 @@ void Cc2420Model::sec_done() {
         break;
     case SecOp::RxDec:
         // Only the unread bytes of the same frame take the result; a flushed frame takes none.
-        if (sec_rx_gen_ == rx_head_gen_ && !rx_frames_.empty())
+        if (sec_rx_gen_ == rx_head_gen_ && !rx_frames_.empty()) {
+            const size_t at = size_t(rx_ram_pos_) + 128 * 2 - rxfifo_.size() - rx_head_read_;   // the frame in RAM
+            for (size_t i = 0; i < sec_result_.size(); ++i) ram_[rx_ram_at(at + i)] = sec_result_[i];
             for (size_t i = rx_head_read_; i < sec_result_.size() && i - rx_head_read_ < rxfifo_.size(); ++i)
                 rxfifo_[i - rx_head_read_] = sec_result_[i];
+        }
         break;
     case SecOp::None:
     case SecOp::TxWait: break;

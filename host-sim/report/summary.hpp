@@ -20,6 +20,17 @@ struct BootRecord {
     std::string cause;
 };
 
+// A node's security state and counters: its boot line ("security: on level 5 key 1" or
+// "security: OFF (...)") and its last "sec on|off mic_fail=.. replay=.." line (the firmware
+// prints one at the end of a window in which a counter changed: the last is the total).
+struct SecurityCounts {
+    bool reported = false, on = false;
+    unsigned mic_fail = 0, replay = 0, unsecured = 0, bad_key = 0, bad_sec = 0, bad_origin = 0, exhausted = 0, late = 0;
+};
+// Reads either line into `s` (other lines: false, `s` untouched).
+bool parse_security_line(const std::string& text, SecurityCounts& s);
+std::string security_json(const SecurityCounts& s);
+
 struct RobotOutcome {
     uint16_t id = 0;
     char group = 'E';
@@ -41,6 +52,7 @@ struct RobotOutcome {
     // Its slot clock as its log tells it (summary.json's "attacker" section only): slots it synced
     // on a slot message ("sync slot N"), lost the clock ("sync lost"), took the clock over.
     int clock_syncs = 0, clock_lost = 0, clock_takeovers = 0;
+    SecurityCounts security;
 };
 
 struct AlleyRunResult {
@@ -51,6 +63,7 @@ struct AlleyRunResult {
     double cpu_s = 0;              // the process's CPU time for the run (less sensitive to other jobs than wall_s)
     int position_mismatches = 0;   // world cell vs the robot's own x at slot boundaries
     std::vector<BootRecord> beacon_resets;   // the assistance node's boots, the first the power-on
+    SecurityCounts beacon_security;
     std::string trace_csv;
     std::vector<Fault> faults;     // the faults that began during the run (summary.json "faults")
     std::vector<std::string> attackers;   // summary.json "attacker": one JSON object per [[attacker]] (none: no key)

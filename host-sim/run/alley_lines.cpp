@@ -55,6 +55,7 @@ void count_slots_lost(RobotOutcome& r, int slot) {
 
 void on_beacon_line(Alley& a, const LogLine& l, const AlleyRunOptions& o) {
     on_banner(l, a.res.beacon_resets);
+    if (parse_security_line(l.text, a.res.beacon_security)) return;
     unsigned bs = 0;
     if (std::sscanf(l.text.c_str(), "slot %u", &bs) != 1 || l.text.find(' ', 5) != std::string::npos) return;
     if (int(bs) >= o.start_slot && a.positions)
@@ -71,6 +72,7 @@ void on_robot_line(Alley& a, const LogLine& l, size_t local, bool& stop) {
     if (l.text.rfind("sync slot ", 0) == 0) ++r.clock_syncs;
     if (l.text.rfind("sync lost ", 0) == 0) ++r.clock_lost;
     if (l.text.rfind("clock take-over ", 0) == 0) ++r.clock_takeovers;
+    if (parse_security_line(l.text, r.security)) return;
     int s, x, d, act, te;
     char what[8] = {};
     if (std::sscanf(l.text.c_str(), "slot %d x=%d d=%d a=%d res=%7s te=%d", &s, &x, &d, &act, what, &te) == 6) {

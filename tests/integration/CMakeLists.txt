@@ -219,3 +219,19 @@ foreach(case forge replay-late replay-reboot modify jam-constant jam-reactive)
                    --scenarios ${CMAKE_SOURCE_DIR}/scenarios --work ${CMAKE_CURRENT_BINARY_DIR}/attack --native ${case})
   set_tests_properties(attack.${case}.native PROPERTIES LABELS integration TIMEOUT 600)
 endforeach()
+# Security on (every node keyed, level 5) against off, under simavr: the same slot-by-slot
+# trace, every frame on air secured, no frame dropped (tests/integration/secured_run_test.py).
+foreach(sc testbed-3 3v3)
+  add_test(NAME secured.${sc} COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/secured_run_test.py $<TARGET_FILE:alley-sim>
+           ${CMAKE_SOURCE_DIR}/scenarios/${sc}.toml ${CMAKE_CURRENT_BINARY_DIR}/secured-${sc})
+  set_tests_properties(secured.${sc} PROPERTIES LABELS "integration;security" TIMEOUT 600)
+endforeach()
+# Level 1 (MIC-32, the message in the clear) on the test-bed.
+add_test(NAME secured.testbed-3.level1 COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/secured_run_test.py
+         $<TARGET_FILE:alley-sim> ${CMAKE_SOURCE_DIR}/scenarios/testbed-3.toml ${CMAKE_CURRENT_BINARY_DIR}/secured-l1 1)
+set_tests_properties(secured.testbed-3.level1 PROPERTIES LABELS "integration;security" TIMEOUT 600)
+# The fleet key never reaches an output file, the console or a dump tool; EEPROM dumps hold it, 0600.
+add_test(NAME keys.never-printed
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/key_secrecy_test.py $<TARGET_FILE:alley-sim>
+                 $<TARGET_FILE:alley-eeprom> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/key-secrecy)
+set_tests_properties(keys.never-printed PROPERTIES LABELS integration TIMEOUT 300)

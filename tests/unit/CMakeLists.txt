@@ -36,12 +36,15 @@ add_executable(alley-unit-tests
   cc2420_features_test.cpp
   cc2420_security_test.cpp
   radio_link_test.cpp
+  link_rules_test.cpp
+  link_secured_test.cpp
   space_time_test.cpp
   log_test.cpp
   alley_lines_test.cpp
   key_store_test.cpp
   frame_counter_test.cpp
   replay_guard_test.cpp
+  key_file_test.cpp
 )
 find_package(OpenSSL REQUIRED)   # the security engine test checks against OpenSSL's own CCM and CTR
 target_link_libraries(alley-unit-tests PRIVATE alley_fw_host alley_run alley_attack alley_radio alley_model GTest::gtest_main OpenSSL::Crypto)
