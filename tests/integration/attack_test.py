@@ -283,7 +283,7 @@ def case_secure_modify(ctx):
     sc = ctx.scenario("attack-modify").read_text().replace('type = "slot"\n', "") + "jam = false\n"
     path = ctx.work / "modify-nojam.toml"
     path.write_text(sc)
-    case_secure(ctx, "modification", path, "modified", 20, strict=False)
+    case_secure(ctx, "modification", path, "modified", 20)
 
 
 CASES = {
@@ -298,8 +298,7 @@ CASES = {
     "jam-forever": case_jam_forever,
     "bad-tables": case_bad_tables,
     "secure-forge": lambda c: case_secure(c, "forging", c.scenario("attack-forge-slot"), "forged", 1),
-    "secure-replay": lambda c: case_secure(c, "replay", c.scenario("attack-replay-fast"), "replayed", 100,
-                                           strict=False),
+    "secure-replay": lambda c: case_secure(c, "replay", c.scenario("attack-replay-fast"), "replayed", 100),
     "secure-replay-reboot": lambda c: case_secure(c, "replay after a reboot", c.scenario("attack-replay-reboot"),
                                                   "replayed", 20, reboot_only(c)),
     "secure-modify": case_secure_modify,
