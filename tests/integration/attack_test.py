@@ -248,7 +248,7 @@ def security_drops(out):
     return drops
 
 
-def case_secure(ctx, name, scenario, counter, minimum, base=None, strict=True):
+def case_secure(ctx, name, scenario, counter, minimum, base=None):
     keys = secured(ctx)
     if keys is None:
         print("alley-sim has no --keys (or no scenarios/keys/demo.toml): skipped")
@@ -271,10 +271,10 @@ def case_secure(ctx, name, scenario, counter, minimum, base=None, strict=True):
         fail(f"with security on, {name} disturbed the slot clock: {effect(s)} (slots lost without: {lost_without})")
     same = not differs(b_out, out)
     print(f"  slot-by-slot trace {'the same as' if same else 'DIFFERS from'} the run without the attacker")
-    if strict and not same:
+    if not same:
         fail(f"with security on, {name} changed the slot-by-slot trace")
-    if not strict and not sum(drops.values()):
-        fail("no robot counted a dropped frame")
+    if not sum(drops.values()):
+        fail("no node counted a dropped frame")
 
 
 def case_secure_modify(ctx):
