@@ -72,6 +72,22 @@ const char* fleet_security(const AlleyRunResult& res) {
     return on == 0 ? "off" : on == n ? "on" : "mixed";
 }
 
+// What each attacker did (frames forged, replayed, modified, jammed) and what the robots' slot
+// clocks went through (the attack's effect on the game's clock).
+std::string attacker_json(const AlleyRunResult& res) {
+    std::string json = ",\n  \"attacker\": [";
+    for (size_t i = 0; i < res.attackers.size(); ++i) json += (i ? ",\n    " : "\n    ") + res.attackers[i];
+    json += "\n  ],\n  \"attack_effect\": [";
+    for (size_t i = 0; i < res.robots.size(); ++i) {
+        const RobotOutcome& r = res.robots[i];
+        json += fmt::format("{}\n    {{\"id\": {}, \"clock_syncs\": {}, \"clock_lost\": {}, \"clock_takeovers\": {}, "
+                            "\"slots_lost\": {}, \"escaped\": {}, \"elapsed\": {}}}",
+                            i ? "," : "", r.id, r.clock_syncs, r.clock_lost, r.clock_takeovers, r.slots_lost,
+                            r.escaped ? "true" : "false", r.elapsed);
+    }
+    return json + "\n  ]";
+}
+
 }  // namespace
 
 bool parse_security_line(const std::string& t, SecurityCounts& s) {
@@ -137,8 +153,9 @@ std::string summary_json(const Scenario& sc, uint32_t run, const AlleyRunResult&
                                           : fmt::format("\"node\": {}, ", f.node);
         json += fmt::format("\"at\": {}, \"for\": {}}}", f.at, f.duration < 0 ? "null" : fmt::format("{}", f.duration));
     }
-    json += res.faults.empty() ? "]\n}\n" : "\n  ]\n}\n";
-    return json;
+    json += res.faults.empty() ? "]" : "\n  ]";
+    if (!res.attackers.empty()) json += attacker_json(res);
+    return json + "\n}\n";
 }
 
 std::string format_table(const Scenario& sc, const AlleyRunResult& r) {

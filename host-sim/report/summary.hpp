@@ -49,6 +49,9 @@ struct RobotOutcome {
     std::vector<BootRecord> resets;   // every boot, in order: the first is the power-on
     int slots_lost = 0;        // game slots skipped or repeated in its slot records before its escape
     int last_record_slot = 0;  // the slot of its last slot record (for slots_lost)
+    // Its slot clock as its log tells it (summary.json's "attacker" section only): slots it synced
+    // on a slot message ("sync slot N"), lost the clock ("sync lost"), took the clock over.
+    int clock_syncs = 0, clock_lost = 0, clock_takeovers = 0;
     SecurityCounts security;
 };
 
@@ -63,6 +66,7 @@ struct AlleyRunResult {
     SecurityCounts beacon_security;
     std::string trace_csv;
     std::vector<Fault> faults;     // the faults that began during the run (summary.json "faults")
+    std::vector<std::string> attackers;   // summary.json "attacker": one JSON object per [[attacker]] (none: no key)
     std::string leds = "{}";       // the MicaZ LED counts of the nodes whose LEDs changed, by id (JSON object)
 };
 

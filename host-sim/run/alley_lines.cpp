@@ -69,6 +69,9 @@ void on_robot_line(Alley& a, const LogLine& l, size_t local, bool& stop) {
     const size_t boots = r.resets.size();
     on_banner(l, r.resets);
     if (r.resets.size() > boots && boots > 0) a.rebooted[local] = true;
+    if (l.text.rfind("sync slot ", 0) == 0) ++r.clock_syncs;
+    if (l.text.rfind("sync lost ", 0) == 0) ++r.clock_lost;
+    if (l.text.rfind("clock take-over ", 0) == 0) ++r.clock_takeovers;
     if (parse_security_line(l.text, r.security)) return;
     int s, x, d, act, te;
     char what[8] = {};
