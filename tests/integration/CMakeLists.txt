@@ -200,3 +200,8 @@ set_tests_properties(alley-sim.nodes PROPERTIES LABELS integration TIMEOUT 300)
 add_test(NAME docs.foreign-firmware COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/foreign_firmware_doc_test.sh
          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/foreign-firmware-doc)
 set_tests_properties(docs.foreign-firmware PROPERTIES LABELS integration TIMEOUT 300)
+
+# tshark decrypts secured frames with the profile `alley wireshark-keys` writes (docs/security.md).
+add_test(NAME security.tshark-decrypt COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tshark_decrypt_test.sh
+         $<TARGET_FILE:alley-sim> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/tshark-decrypt-test)
+set_tests_properties(security.tshark-decrypt PROPERTIES LABELS "integration;security" SKIP_RETURN_CODE 77 TIMEOUT 300)
