@@ -250,14 +250,19 @@ Attachments attach(const SimOptions& o, sim::Simulation& simulation, const std::
         std::fprintf(stderr, "alley-sim: node %u UART0 on %s\n", id, at.ptys.back()->path().c_str());
     }
     if (!o.gdb_arg.empty()) {
-        const auto colon = o.gdb_arg.find(':');
-        if (colon == std::string::npos) throw sim::SimError("--gdb expects ID:PORT, got '" + o.gdb_arg + "'");
-        const uint16_t id = uint16_t(std::stoul(o.gdb_arg.substr(0, colon)));
-        const int gport = std::stoi(o.gdb_arg.substr(colon + 1));
-        const size_t i = index_of(setups, id, "--gdb");
-        sim::open_gdb_server(simulation.node(i), gport);
-        std::fprintf(stderr, "alley-sim: node %u halted, waiting for gdb: avr-gdb -ex 'target remote :%d' %s\n", id,
-                     gport, setups[i].elf.c_str());
+        cli::GdbTarget g;
+        if (const std::string e = cli::parse_gdb_target(o.gdb_arg, g); !e.empty()) throw sim::SimError(e);
+        const size_t i = index_of(setups, g.id, "--gdb");
+        const int port = sim::open_gdb_server(simulation.node(i), g.address, g.port);
+        if (g.address.compare(0, 4, "127.") != 0)   // 127.0.0.0/8 is loopback
+            std::fprintf(stderr,
+                         "alley-sim: WARNING: node %u's gdb server listens on %s:%d, not loopback: whoever "
+                         "reaches this address can read and rewrite the node's memory\n",
+                         g.id, g.address.c_str(), port);
+        const std::string target =
+            g.address == "127.0.0.1" ? fmt::format(":{}", port) : fmt::format("{}:{}", g.address, port);
+        std::fprintf(stderr, "alley-sim: node %u halted, waiting for gdb: avr-gdb -ex 'target remote %s' %s\n", g.id,
+                     target.c_str(), setups[i].elf.c_str());
     }
     if (!o.vcd_path.empty())
         at.vcd = std::make_unique<sim::PinTrace>(simulation.node(index_of(setups, o.vcd_node, "--vcd-node")), o.vcd_path,

@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <arpa/inet.h>
+
+#include <algorithm>
 #include <cctype>
 #include <cstdlib>
 #include <map>
@@ -67,7 +70,16 @@ void add_run_options(CLI::App& cli, SimOptions& o) {
 void add_attach_and_radio_options(CLI::App& cli, SimOptions& o) {
     cli.add_option("--pty", o.pty_args, "node ID's UART0 on a pseudo-terminal: ID or ID=LINK (LINK: a symlink to it)");
     cli.add_flag("--realtime", o.realtime, "pace simulated time to the wall clock (for a monitor on --pty)");
-    cli.add_option("--gdb", o.gdb_arg, "open simavr's gdb server for node ID on PORT (ID:PORT); the node waits for gdb");
+    cli.add_option("--gdb", o.gdb_arg,
+                   "open simavr's gdb server for node ID on 127.0.0.1:PORT (ID:PORT; PORT 0: a free one), or on "
+                   "another IPv4 address (ID:ADDR:PORT; 0.0.0.0: every interface, reported on stderr); the node "
+                   "waits for gdb")
+        ->check(CLI::Validator(
+            [](std::string& v) {
+                GdbTarget t;
+                return parse_gdb_target(v, t);
+            },
+            "ID:[ADDR:]PORT"));
     cli.add_option("--vcd", o.vcd_path, "write a VCD trace of --vcd-pins of --vcd-node to this file (GTKWave)");
     cli.add_option("--vcd-node", o.vcd_node, "node id traced by --vcd")->capture_default_str();
     cli.add_option("--vcd-pins", o.vcd_pins, "pins (PB4) or ports (PORTB) traced by --vcd")->delimiter(',');
@@ -83,6 +95,14 @@ void add_attach_and_radio_options(CLI::App& cli, SimOptions& o) {
         ->check(finite_number(1.0, 6.0));   // the scenario files' radio.path_loss_exponent range
     cli.add_option("--ref-loss-db", o.medium_params.ref_loss_db, "radio: path loss at 1 m in dB")
         ->check(finite_number(0.0, 120.0));
+}
+
+// A whole decimal number in [lo, hi] from all of `s`, or -1.
+long whole_number(const std::string& s, long lo, long hi) {
+    const auto digit = [](char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; };
+    if (s.empty() || s.size() > 6 || !std::all_of(s.begin(), s.end(), digit)) return -1;
+    const long n = std::strtol(s.c_str(), nullptr, 10);
+    return n >= lo && n <= hi ? n : -1;
 }
 
 // "ID=FILE" into map[ID] = FILE (`example`: the value the message shows).
@@ -135,6 +155,26 @@ void add_sim_options(CLI::App& cli, SimOptions& o, const std::string& firmware_d
     o.beacon_elf = firmware_dir + "/alley-beacon.elf";
     add_run_options(cli, o);
     add_attach_and_radio_options(cli, o);
+}
+
+std::string parse_gdb_target(const std::string& arg, GdbTarget& out) {
+    const auto first = arg.find(':'), last = arg.rfind(':');
+    const std::string hint = fmt::format("expected ID:PORT or ID:ADDR:PORT (2:1234, 2:0.0.0.0:1234), got '{}'", arg);
+    if (first == std::string::npos) return hint;
+    const long id = whole_number(arg.substr(0, first), 1, 65534);
+    const long port = whole_number(arg.substr(last + 1), 0, 65535);
+    if (id < 0) return hint + ": the node id is 1-65534";
+    if (port < 0) return hint + ": the port is 0-65535";
+    out.id = uint16_t(id);
+    out.port = int(port);
+    out.address = "127.0.0.1";
+    if (first != last) {
+        out.address = arg.substr(first + 1, last - first - 1);
+        in_addr a{};
+        if (inet_pton(AF_INET, out.address.c_str(), &a) != 1)
+            return hint + ": '" + out.address + "' is not an IPv4 address";
+    }
+    return "";
 }
 
 }  // namespace cli

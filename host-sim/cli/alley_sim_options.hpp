@@ -60,4 +60,15 @@ void add_sim_options(CLI::App& cli, SimOptions& o, const std::string& firmware_d
 // for a value that is not ID=VALUE (--frequency: a whole number of Hz) or an id given twice.
 void parse_node_overrides(SimOptions& o);
 
+// A --gdb value: ID:PORT (the gdb server on loopback) or ID:ADDR:PORT (on IPv4 address ADDR;
+// 0.0.0.0 = every interface). PORT 0: a free port.
+struct GdbTarget {
+    uint16_t id = 0;
+    std::string address = "127.0.0.1";
+    int port = 0;
+};
+
+// Parses a --gdb value into `out`; returns what is wrong with it, or "" if nothing.
+std::string parse_gdb_target(const std::string& arg, GdbTarget& out);
+
 }  // namespace cli

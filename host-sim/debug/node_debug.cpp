@@ -6,6 +6,7 @@
 
 #include "avr/avr_node.hpp"
 #include "avr/micaz_leds.hpp"
+#include "debug/gdb_bind.hpp"
 
 extern "C" {
 #include <avr_ioport.h>
@@ -17,12 +18,16 @@ extern "C" {
 
 namespace sim {
 
-void open_gdb_server(AvrNode& node, int port) {
+int open_gdb_server(AvrNode& node, const std::string& address, int port) {
     node.simulate_timer1_waveform(true);   // TCNT1 counts as on the chip
     avr_t* avr = node.avr();
+    const std::set<int> before = tcp_listeners();
     avr->gdb_port = port;
     if (avr_gdb_init(avr) != 0) throw SimError(fmt::format("cannot open the gdb server on port {}", port));
+    const int fd = find_new_listener(before, port);   // simavr's, on 0.0.0.0
+    const int bound = address == "0.0.0.0" ? bound_port(fd) : rebind_listener(fd, address);
     avr->state = cpu_Stopped;  // wait for gdb before running the first instruction
+    return bound;
 }
 
 PinTrace::PinTrace(AvrNode& node, const std::string& path, const std::vector<std::string>& pins) {

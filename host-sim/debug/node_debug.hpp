@@ -10,10 +10,11 @@ namespace sim {
 
 class AvrNode;
 
-// Opens simavr's gdb server on `port` and halts the node until gdb says
-// `continue`. The rest of the simulation waits with it (one timeline).
-// Note: simavr 1.6 listens on all interfaces, not only loopback.
-void open_gdb_server(AvrNode& node, int port);
+// Opens simavr's gdb server on `address`:`port` (port 0: a free one) and halts the node until
+// gdb says `continue`; returns the port. The rest of the simulation waits with it (one
+// timeline). simavr 1.6 listens on all interfaces: its socket is moved to `address`
+// (gdb_bind.hpp) unless that is 0.0.0.0.
+int open_gdb_server(AvrNode& node, const std::string& address, int port);
 
 // Records the given pins ("PB4", "PE5", or a whole port "PORTA") to a VCD file, and the
 // node's three MicaZ LEDs as led_red, led_green, led_yellow (1 = lit).

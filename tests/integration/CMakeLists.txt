@@ -205,3 +205,8 @@ set_tests_properties(docs.foreign-firmware PROPERTIES LABELS integration TIMEOUT
 add_test(NAME security.tshark-decrypt COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tshark_decrypt_test.sh
          $<TARGET_FILE:alley-sim> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/tshark-decrypt-test)
 set_tests_properties(security.tshark-decrypt PROPERTIES LABELS "integration;security" SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# Every listening socket binds 127.0.0.1 by default: alley-sim's gdb server, alley-programmer's STK500.
+add_test(NAME debug.listen-loopback
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/listen_loopback_test.py ${CMAKE_BINARY_DIR})
+set_tests_properties(debug.listen-loopback PROPERTIES LABELS "debug;integration;security" TIMEOUT 120)
