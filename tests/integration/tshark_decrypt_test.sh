@@ -7,8 +7,8 @@
 #     MIC verified and shows the message bytes; a frame with a flipped MIC bit, and every frame
 #     under a wrong key, does not; the Annex C frames decrypt with the Annex C key;
 #  2. the key table is mode 0600 and the tool never prints the key;
-#  3. with the firmware's security (alley-sim --keys), a secured test-bed run's own capture:
-#     every secured frame decrypts (skipped, exit 77, while alley-sim has no --keys).
+#  3. a secured test-bed run (alley-sim --keys, 30 simulated seconds): every secured frame of
+#     its capture decrypts with its MIC verified (skipped, exit 77, if alley-sim has no --keys).
 # usage: tshark_decrypt_test.sh ALLEY_SIM CHECKOUT WORK_DIR
 set -euo pipefail
 sim="$1"; root="$2"; work="$3"
@@ -73,13 +73,25 @@ ts -r "$work/synthetic.pcap" "${fields[@]}" -o 'uat:ieee802154_keys:"c0c1c2c3c4c
 echo "tampered MIC and wrong key: not decrypted; Annex C.2.1 and C.2.3: decrypted"
 
 # 3. A secured test-bed run of the firmware.
-"$sim" --help 2>&1 | grep -q -- '--keys' || { echo "SKIP: alley-sim has no --keys yet (secured firmware)"; exit 77; }
-"$sim" --scenario "$root/scenarios/testbed-3.toml" --keys "$keys" --set time_limit_s=60 -q -o "$work/run" \
-  --pcap "$work/run.pcap" 2>"$work/run.err" || [[ $? == 3 ]] || fail "alley-sim: $(cat "$work/run.err")"
+[[ "$("$sim" --help 2>&1)" == *--keys* ]] || { echo "SKIP: alley-sim has no --keys yet (secured firmware)"; exit 77; }
+"$sim" --scenario "$root/scenarios/testbed-3.toml" --keys "$keys" --set time_limit_s=30 -q -o "$work/run" \
+  >"$work/run.out" 2>"$work/run.err" || [[ $? == 3 ]] || fail "alley-sim: $(cat "$work/run.err")"
+cp "$work/run/radio.pcap" "$work/run.pcap"
 ts -r "$work/run.pcap" -Y wpan.security "${fields[@]}" > "$work/run.txt"
 secured=$(wc -l < "$work/run.txt")
 (( secured > 20 )) || fail "only $secured secured frames in the run's capture"
-failed=$(awk -F'\t' '$4 == "" || $6 != "" || $5 == ""' "$work/run.txt" | wc -l)
+failed=$(awk -F'\t' '$4 == "" || $6 != ""' "$work/run.txt" | wc -l)
 (( failed == 0 )) || fail "$failed of $secured secured frames not decrypted: $(awk -F'\t' '$4 == "" || $6 != ""' "$work/run.txt" | head -3)"
+# Each payload in the clear is an alley message (firmware/net/messages.hpp): format version 2,
+# type slot (1) or state (2) (bit 7: leaving), an origin of the test-bed (1, 2, 3, 254).
+not_alley=$("$py" -c '
+import sys
+bad = 0
+for line in open(sys.argv[1]):
+    m = bytes.fromhex(line.rstrip("\n").split("\t")[4])
+    bad += len(m) < 7 or m[0] != 2 or m[1] & 0x7F not in (1, 2) or int.from_bytes(m[2:4], "little") not in (1, 2, 3, 254)
+print(bad)' "$work/run.txt")
+(( not_alley == 0 )) || fail "$not_alley decrypted payloads are no alley message: $(awk -F'\t' '{print $5}' "$work/run.txt" | head -3)"
 plain_frames=$(ts -r "$work/run.pcap" -Y '!wpan.security && wpan.frame_type == 1' | wc -l)
-echo "secured test-bed run: $secured secured frames, all decrypted with MIC ok; $plain_frames data frames unsecured"
+(( plain_frames == 0 )) || fail "$plain_frames unsecured data frames in a secured run"
+echo "secured test-bed run: $secured secured frames, all decrypted with MIC ok, each an alley message"
