@@ -71,6 +71,12 @@ ts -r "$work/synthetic.pcap" "${fields[@]}" -o 'uat:ieee802154_keys:"c0c1c2c3c4c
   -c 2 > "$work/annex_c.txt"
 [[ $(awk -F'\t' '$4 != "" && $6 == ""' "$work/annex_c.txt" | wc -l) == 2 ]] || fail "Annex C frames: $(cat "$work/annex_c.txt")"
 echo "tampered MIC and wrong key: not decrypted; Annex C.2.1 and C.2.3: decrypted"
+# --tshark-options: the same tables as options, with no profile at all.
+opts=$("$py" "$root/tools/wireshark/alley_wireshark_keys.py" --keys "$keys" --scenario "$root/scenarios/testbed-3.toml" \
+       --alleys 2 --tshark-options)
+WIRESHARK_CONFIG_DIR="$work/empty" eval "tshark $opts -r '$work/synthetic.pcap' ${fields[*]}" 2>/dev/null > "$work/options.txt"
+[[ $(awk -F'\t' '$2 != "" && $4 != "" && $6 == ""' "$work/options.txt" | wc -l) == "$n_alley" ]] ||
+  fail "with --tshark-options: $(cat "$work/options.txt")"
 
 # 3. A secured test-bed run of the firmware.
 [[ "$("$sim" --help 2>&1)" == *--keys* ]] || { echo "SKIP: alley-sim has no --keys yet (secured firmware)"; exit 77; }

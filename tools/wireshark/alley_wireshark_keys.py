@@ -7,8 +7,9 @@ address): the `802154_addresses` table maps each short address on the PAN to A1:
 This writes both tables into a Wireshark configuration profile (default `alley`, in the personal
 configuration directory: $WIRESHARK_CONFIG_DIR, else $XDG_CONFIG_HOME/wireshark, else
 ~/.config/wireshark), the key table mode 0600; then `tshark -C alley -r run.pcap`. The key is never
-printed, unless `--tshark-options` asks for the `-o` options instead (they hold the key: anyone who
-sees the command line, e.g. in `ps`, sees the key).
+printed, unless `--tshark-options` asks for tshark's options instead, for
+`eval "tshark $(alley wireshark-keys --keys K --tshark-options) -r run.pcap"` (they hold the key:
+anyone who sees that command line, e.g. in `ps`, sees the key).
 
 Exit status: 0 written, 2 usage error or a bad key file or scenario (naming file, line, field),
 1 the profile cannot be written.
@@ -25,6 +26,8 @@ DEFAULT_PAN = 0xA11E
 DEFAULT_BEACON = 254
 KEY_TABLE = "ieee802154_keys"
 ADDRESS_TABLE = "802154_addresses"
+# An alley message is no 6LoWPAN, LwMesh or ZigBee: those heuristic dissectors would claim some.
+NO_HEURISTICS = ["--disable-heuristic %s" % h for h in ("6lowpan_wlan", "lwm_wlan", "zbee_nwk_gp_wlan", "zbee_nwk_wpan")]
 
 
 class InputError(Exception):
@@ -141,7 +144,7 @@ def main():
     key_row = '"%s","%d","No hash"' % (key, index)
     rows = address_rows(pans_ids)
     if a.tshark_options:
-        print(" ".join(["-o", "'uat:%s:%s'" % (KEY_TABLE, key_row)] +
+        print(" ".join(NO_HEURISTICS + ["-o", "'uat:%s:%s'" % (KEY_TABLE, key_row)] +
                        [w for r in rows for w in ("-o", "'uat:%s:%s'" % (ADDRESS_TABLE, r))]))
         return 0
     profile = config_dir() / "profiles" / a.profile
@@ -154,8 +157,8 @@ def main():
         print("alley wireshark-keys: cannot write the profile %s (%s)" % (profile, e.strerror), file=sys.stderr)
         return 1
     print("alley wireshark-keys: the fleet key (index %d) and %d short-address mappings are in %s (key table mode 0600);"
-          " decrypt with: tshark -C %s -r RUN.pcap (or Wireshark: Edit > Configuration Profiles > %s)" %
-          (index, len(rows), profile, a.profile, a.profile), file=sys.stderr)
+          " decrypt with: tshark -C %s %s -r RUN.pcap (or Wireshark: Edit > Configuration Profiles > %s)" %
+          (index, len(rows), profile, a.profile, " ".join(NO_HEURISTICS), a.profile), file=sys.stderr)
     return 0
 
 
