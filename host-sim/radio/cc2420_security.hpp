@@ -14,8 +14,6 @@
 
 namespace sim::cc2420_sec {
 
-using Block = uint8_t[16];
-
 // AES-128 encryption of one block (EVP AES-128-ECB, no padding), key in the standard's order.
 void aes128_encrypt(const uint8_t key[16], const uint8_t in[16], uint8_t out[16]);
 
@@ -50,6 +48,9 @@ Layout layout(const Setup& s, const std::vector<uint8_t>& frame);
 // TX: encrypts / authenticates the frame in place (the MIC is written before the FCS).
 // Returns false, with the frame untouched, when it does not fit (a misuse: too short).
 bool protect(const Setup& s, std::vector<uint8_t>& frame);
+// TX with the plaintext loaded only up to `end` (an underflow): the loaded body bytes are
+// encrypted (CTR, CCM), so what goes on air is never plaintext; no MIC.
+void encrypt_loaded(const Setup& s, std::vector<uint8_t>& frame, size_t end);
 // RX: decrypts / verifies in place. For CBC-MAC and CCM the last MIC byte is replaced by the
 // result as the chip reports it: 0x00 the MIC matched, 0xFF it did not (also when the frame is
 // too short to hold one). Returns whether the MIC matched (true for CTR).
