@@ -235,3 +235,13 @@ add_test(NAME keys.never-printed
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/key_secrecy_test.py $<TARGET_FILE:alley-sim>
                  $<TARGET_FILE:alley-eeprom> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/key-secrecy)
 set_tests_properties(keys.never-printed PROPERTIES LABELS integration TIMEOUT 300)
+
+# tshark decrypts secured frames with the profile `alley wireshark-keys` writes (docs/security.md).
+add_test(NAME security.tshark-decrypt COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tshark_decrypt_test.sh
+         $<TARGET_FILE:alley-sim> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/tshark-decrypt-test)
+set_tests_properties(security.tshark-decrypt PROPERTIES LABELS "integration;security" SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# Every listening socket binds 127.0.0.1 by default: alley-sim's gdb server, alley-programmer's STK500.
+add_test(NAME debug.listen-loopback
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/listen_loopback_test.py ${CMAKE_BINARY_DIR})
+set_tests_properties(debug.listen-loopback PROPERTIES LABELS "debug;integration;security" TIMEOUT 120)
