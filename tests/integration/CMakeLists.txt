@@ -203,14 +203,16 @@ set_tests_properties(docs.foreign-firmware PROPERTIES LABELS integration TIMEOUT
 
 # An attacker in the simulator ([[attacker]], scenarios/attack-*.toml): with security off each
 # attack acts and its effect shows; jammed fleets finish; bad tables exit 2. With security on
-# (--keys) forging, replay and modification leave the trace as it is (skipped until alley-sim
-# has --keys).
+# (--keys) forging, replay and modification leave the trace as it is and jammed fleets finish.
+# On the test-bed and on 3v3.
 foreach(case forge replay-fast replay-late replay-reboot modify jam-constant jam-reactive jam-3v3 jam-forever bad-tables
-        secure-forge secure-replay secure-replay-reboot secure-modify)
+        secure-forge secure-replay secure-replay-late secure-replay-reboot secure-modify
+        secure-jam-constant secure-jam-reactive secure-jam-3v3
+        forge-3v3 replay-3v3 modify-3v3 secure-forge-3v3 secure-replay-3v3 secure-modify-3v3)
   add_test(NAME attack.${case}
            COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/attack_test.py --sim $<TARGET_FILE:alley-sim>
                    --scenarios ${CMAKE_SOURCE_DIR}/scenarios --work ${CMAKE_CURRENT_BINARY_DIR}/attack ${case})
-  set_tests_properties(attack.${case} PROPERTIES LABELS integration TIMEOUT 600 SKIP_RETURN_CODE 77)
+  set_tests_properties(attack.${case} PROPERTIES LABELS integration TIMEOUT 600)
 endforeach()
 # The same attacks on native nodes (the firmware built for the host).
 foreach(case forge replay-late replay-reboot modify jam-constant jam-reactive)
@@ -219,14 +221,17 @@ foreach(case forge replay-late replay-reboot modify jam-constant jam-reactive)
                    --scenarios ${CMAKE_SOURCE_DIR}/scenarios --work ${CMAKE_CURRENT_BINARY_DIR}/attack --native ${case})
   set_tests_properties(attack.${case}.native PROPERTIES LABELS integration TIMEOUT 600)
 endforeach()
-# Security on (every node keyed, level 5) against off, under simavr: the same slot-by-slot
+# Security on (alley-sim --keys, level 5) against off, under simavr: the same slot-by-slot
 # trace, every frame on air secured, no frame dropped (tests/integration/secured_run_test.py).
 foreach(sc testbed-3 3v3)
   add_test(NAME secured.${sc} COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/secured_run_test.py $<TARGET_FILE:alley-sim>
-           ${CMAKE_SOURCE_DIR}/scenarios/${sc}.toml ${CMAKE_CURRENT_BINARY_DIR}/secured-${sc})
+           ${CMAKE_SOURCE_DIR}/scenarios/${sc}.toml ${CMAKE_CURRENT_BINARY_DIR}/secured-${sc} 5 --same-trace)
   set_tests_properties(secured.${sc} PROPERTIES LABELS "integration;security" TIMEOUT 600)
 endforeach()
-# Level 1 (MIC-32, the message in the clear) on the test-bed.
+# Level 1 (MIC-32, the message in the clear) on the test-bed: every frame secured at level 1, no
+# drops, every robot escapes. Not the same trace: the engine's shorter CCM time moves two robots'
+# state messages onto each other in slot 6, the repeats come after the decision deadline and two
+# robots escape a slot later (docs/security.md, "Cost").
 add_test(NAME secured.testbed-3.level1 COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/secured_run_test.py
          $<TARGET_FILE:alley-sim> ${CMAKE_SOURCE_DIR}/scenarios/testbed-3.toml ${CMAKE_CURRENT_BINARY_DIR}/secured-l1 1)
 set_tests_properties(secured.testbed-3.level1 PROPERTIES LABELS "integration;security" TIMEOUT 600)

@@ -15,7 +15,6 @@ import subprocess
 import sys
 from pathlib import Path
 
-SKIP = 77
 NOT_FINISHED = 3   # alley-sim: a robot had not escaped at the end
 
 
@@ -76,9 +75,17 @@ def differs(base_out, out):
     return (base_out / "trace.csv").read_text() != (out / "trace.csv").read_text()
 
 
-def case_forge(ctx):
-    b_out, b = baseline(ctx)
-    out, s = ctx.run("attack", ctx.scenario("attack-forge-slot"))
+def on_3v3(ctx, name):
+    """The attack scenario `name` played by the 3v3 fleet: 3v3.toml with its [[attacker]] tables."""
+    sc = ctx.scenario(name).read_text()
+    path = ctx.work / f"{name}-3v3.toml"
+    path.write_text(ctx.scenario("3v3").read_text() + "\n" + sc[sc.index("[[attacker]]"):])
+    return path
+
+
+def case_forge(ctx, base="testbed-3", scenario=None):
+    b_out, b = baseline(ctx, base)
+    out, s = ctx.run("attack", scenario or ctx.scenario("attack-forge-slot"))
     report("forge", b, s)
     print(f"  trace {'differs' if differs(b_out, out) else 'the same'}")
     if attacker(s)["forged"] != 1:
@@ -136,9 +143,23 @@ def case_replay_reboot(ctx):
         fail("the rebooted robot was not misled by the replayed slot message")
 
 
-def case_modify(ctx):
-    b_out, b = baseline(ctx)
-    out, s = ctx.run("attack", ctx.scenario("attack-modify"))
+def case_replay_3v3(ctx):
+    # Security off, 3v3: the same 2 ms replays of every frame. The duplicate filter drops them,
+    # but each copy counts as a neighbour's forward and stops the origin's repeats, and the
+    # doubled air time collides with the robots' own messages: the game is disturbed (the run
+    # may not finish in its time). Measured and reported; security on keeps it as it was.
+    b_out, b = baseline(ctx, "3v3")
+    out, s = ctx.run("attack", on_3v3(ctx, "attack-replay-fast"), expect=(0, NOT_FINISHED))
+    report("3v3, replay 2 ms", b, s)
+    if attacker(s)["replayed"] < 100:
+        fail(f"few frames replayed: {attacker(s)}")
+    if not differs(b_out, out):
+        fail("replaying every frame changed nothing on 3v3")
+
+
+def case_modify(ctx, base="testbed-3", scenario=None):
+    b_out, b = baseline(ctx, base)
+    out, s = ctx.run("attack", scenario or ctx.scenario("attack-modify"), expect=(0, NOT_FINISHED))
     report("modify", b, s)
     a = attacker(s)
     if a["modified"] < 20 or a["jammed_frames"] != a["modified"]:
@@ -230,11 +251,10 @@ def case_bad_tables(ctx):
 
 
 def secured(ctx):
-    """The key file, or None when alley-sim cannot run a secured fleet yet."""
+    """The demo fleet key file (alley-sim --keys)."""
     keys = ctx.scen / "keys" / "demo.toml"
-    help_text = subprocess.run([ctx.sim, "--help"], capture_output=True, text=True).stdout
-    if "--keys" not in help_text or not keys.exists():
-        return None
+    if not keys.exists():
+        fail(f"{keys}: no such file")
     return keys
 
 
@@ -250,9 +270,6 @@ def security_drops(out):
 
 def case_secure(ctx, name, scenario, counter, minimum, base=None):
     keys = secured(ctx)
-    if keys is None:
-        print("alley-sim has no --keys (or no scenarios/keys/demo.toml): skipped")
-        sys.exit(SKIP)
     b_out, b = ctx.run("baseline", base or ctx.scenario("testbed-3"), ["--keys", str(keys)])
     out, s = ctx.run("attack", scenario, ["--keys", str(keys)])
     report(f"secured, {name}", b, s)
@@ -277,13 +294,25 @@ def case_secure(ctx, name, scenario, counter, minimum, base=None):
         fail("no node counted a dropped frame")
 
 
-def case_secure_modify(ctx):
+def case_secure_modify(ctx, base=None):
     # Only the integrity check: copies with one byte changed sent right after each original
     # (no jam: a jam destroys frames whatever security does).
-    sc = ctx.scenario("attack-modify").read_text().replace('type = "slot"\n', "") + "jam = false\n"
+    sc = (on_3v3(ctx, "attack-modify").read_text() if base else ctx.scenario("attack-modify").read_text())
     path = ctx.work / "modify-nojam.toml"
-    path.write_text(sc)
-    case_secure(ctx, "modification", path, "modified", 20)
+    path.write_text(sc.replace('type = "slot"\n', "") + "jam = false\n")
+    case_secure(ctx, "modification", path, "modified", 20, base)
+
+
+def case_secure_jam(ctx, name, scenario, base=None):
+    # With security on a jam still destroys frames: the fleet does what it can without them and
+    # the run ends with every robot out (no deadlock), as with security off.
+    keys = secured(ctx)
+    _, b = ctx.run("baseline", base or ctx.scenario("testbed-3"), ["--keys", str(keys)])
+    _, s = ctx.run("attack", scenario, ["--keys", str(keys)])
+    report(f"secured, {name}", b, s)
+    if not any(a["jam_bursts"] or a["jammed_frames"] for a in s["attacker"]):
+        fail(f"the jammer did not act: {s['attacker']}")
+    finished(s, f"secured, {name}")
 
 
 CASES = {
@@ -302,6 +331,18 @@ CASES = {
     "secure-replay-reboot": lambda c: case_secure(c, "replay after a reboot", c.scenario("attack-replay-reboot"),
                                                   "replayed", 20, reboot_only(c)),
     "secure-modify": case_secure_modify,
+    "secure-replay-late": lambda c: case_secure(c, "replay a minute later", c.scenario("attack-replay"), "replayed", 20),
+    "secure-jam-constant": lambda c: case_secure_jam(c, "constant jam", c.scenario("attack-jam-constant")),
+    "secure-jam-reactive": lambda c: case_secure_jam(c, "reactive jam", c.scenario("attack-jam-reactive")),
+    "secure-jam-3v3": lambda c: case_secure_jam(c, "3v3 jams", c.scenario("attack-jam-3v3"), c.scenario("3v3")),
+    "forge-3v3": lambda c: case_forge(c, "3v3", on_3v3(c, "attack-forge-slot")),
+    "replay-3v3": case_replay_3v3,
+    "modify-3v3": lambda c: case_modify(c, "3v3", on_3v3(c, "attack-modify")),
+    "secure-forge-3v3": lambda c: case_secure(c, "forging", on_3v3(c, "attack-forge-slot"), "forged", 1,
+                                              c.scenario("3v3")),
+    "secure-replay-3v3": lambda c: case_secure(c, "replay", on_3v3(c, "attack-replay-fast"), "replayed", 100,
+                                               c.scenario("3v3")),
+    "secure-modify-3v3": lambda c: case_secure_modify(c, c.scenario("3v3")),
 }
 
 

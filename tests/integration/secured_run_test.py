@@ -1,12 +1,12 @@
 #!/usr/bin/env python3
-"""A scenario run with every node keyed (security on, level 5) under simavr against the same
-run without keys: the robots' slot-by-slot trace (positions, actions, collisions, elapsed
-time) must be identical, every frame on air must carry the security bit (802.15.4-2006,
-auxiliary header at level 5, key id mode 1) and no node may count a dropped frame.
+"""A scenario run with every node keyed (security on) under simavr against the same run without
+keys, both as a user starts them: `alley-sim --scenario S` and `alley-sim --scenario S --keys
+FILE`. Every frame on air must carry the security bit at the key file's level (802.15.4-2006,
+auxiliary header, key id mode 1) with a MIC the radio wrote, no node may count a dropped frame,
+and with --same-trace the robots' slot-by-slot trace (positions, actions, collisions, elapsed
+time) must be identical; without it every robot must still escape as it does unsecured.
 
-The keys go into each node's EEPROM image (the key store block at 0x0300, the layout of
-firmware/core/key_store.hpp) taken from the unsecured run's --dump-eeprom, so this test needs
-no key-file option. Usage: secured_run_test.py ALLEY_SIM SCENARIO WORK_DIR [LEVEL (5)]
+Usage: secured_run_test.py ALLEY_SIM SCENARIO WORK_DIR [LEVEL (5)] [--same-trace]
 """
 import json
 import os
@@ -15,35 +15,14 @@ import struct
 import subprocess
 import sys
 
-KEY = bytes(range(0xC0, 0xD0))   # a test key (never a fleet's)
-KEY_INDEX, LEVEL = 1, 5
+KEY_HEX = "000102030405060708090a0b0c0d0e0f"   # a test key (never a fleet's)
+LEVEL = 5
 
 
-def crc16_ccitt(data):
-    crc = 0xFFFF
-    for b in data:
-        crc ^= b << 8
-        for _ in range(8):
-            crc = ((crc << 1) ^ 0x1021) & 0xFFFF if crc & 0x8000 else (crc << 1) & 0xFFFF
-    return crc
-
-
-def key_block():
-    body = bytes([0x5E, 1, KEY_INDEX, LEVEL]) + KEY + bytes(2)
-    return body + struct.pack("<H", crc16_ccitt(body))
-
-
-def read_hex(path):
-    mem = bytearray(b"\xff" * 4096)
-    for line in open(path):
-        line = line.strip()
-        if not line.startswith(":"):
-            continue
-        raw = bytes.fromhex(line[1:])
-        n, addr, kind = raw[0], (raw[1] << 8) | raw[2], raw[3]
-        if kind == 0:
-            mem[addr:addr + n] = raw[4:4 + n]
-    return mem
+def write_key_file(path, level):
+    with open(path, "w") as f:
+        f.write(f'[fleet]\nkey = "{KEY_HEX}"\nkey_index = 1\nlevel = {level}\ndemo = true\n')
+    os.chmod(path, 0o600)
 
 
 def run(sim, scenario, out, extra):
@@ -53,7 +32,7 @@ def run(sim, scenario, out, extra):
     if p.returncode != 0:
         sys.exit(f"FAIL: {' '.join(cmd)} exit {p.returncode}: {p.stderr[-2000:]}")
     with open(os.path.join(out, "summary.json")) as f:
-        return json.load(f)
+        return json.load(f), p.stderr
 
 
 def pcap_frames(path):
@@ -72,29 +51,26 @@ def trace_rows(out):
 
 def main():
     global LEVEL
-    sim, scenario, work = sys.argv[1:4]
-    LEVEL = int(sys.argv[4]) if len(sys.argv) > 4 else LEVEL
+    args = [a for a in sys.argv[1:] if a != "--same-trace"]
+    same_trace = "--same-trace" in sys.argv
+    sim, scenario, work = args[:3]
+    LEVEL = int(args[3]) if len(args) > 3 else LEVEL
     os.makedirs(work, exist_ok=True)
-    dump = os.path.join(work, "eeprom")
-    plain = run(sim, scenario, os.path.join(work, "plain"), ["--dump-eeprom", dump])
-    assert plain["security"] == "off", plain["security"]
-    extra = []
-    for name in sorted(os.listdir(dump)):
-        node = name.split("-")[1].split(".")[0]
-        mem = read_hex(os.path.join(dump, name))
-        mem[0x300:0x300 + 24] = key_block()
-        path = os.path.join(work, f"node-{node}.keyed.bin")
-        open(path, "wb").write(bytes(mem))
-        extra += ["--eeprom", f"{node}={path}"]
-    sec_out = os.path.join(work, "secured")
-    sec = run(sim, scenario, sec_out, extra)
+    plain, plain_err = run(sim, scenario, os.path.join(work, "plain"), [])
     fails = []
+    if plain["security"] != "off" or "security OFF" not in plain_err:
+        fails.append(f"the run without keys: summary security {plain['security']}, stderr {plain_err[-300:]!r}")
+    keys = os.path.join(work, "fleet-key.toml")
+    write_key_file(keys, LEVEL)
+    sec_out = os.path.join(work, "secured")
+    sec, _ = run(sim, scenario, sec_out, ["--keys", keys])
     if sec["security"] != "on":
         fails.append(f"summary security is {sec['security']}, not on")
-    if trace_rows(os.path.join(work, "plain")) != trace_rows(sec_out):
+    same = trace_rows(os.path.join(work, "plain")) == trace_rows(sec_out)
+    if same_trace and not same:
         fails.append("trace.csv differs from the unsecured run")
     for a, b in zip(plain["robots"], sec["robots"]):
-        for k in ("escaped", "escape_slot", "elapsed", "collisions"):
+        for k in ("escaped", "escape_slot", "elapsed", "collisions") if same_trace else ("escaped",):
             if a[k] != b[k]:
                 fails.append(f"robot {a['id']} {k}: {a[k]} unsecured, {b[k]} secured")
     nodes = [(r["id"], r["security"]) for r in sec["robots"]] + [("assistance", sec["assistance"]["security"])]
@@ -121,7 +97,9 @@ def main():
     if fails:
         print("FAIL:\n  " + "\n  ".join(fails))
         return 1
-    print(f"secured {os.path.basename(scenario)}: trace identical ({len(trace_rows(sec_out)) - 1} rows), "
+    print(f"secured {os.path.basename(scenario)}: trace {'identical' if same else 'different'} "
+          f"({len(trace_rows(sec_out)) - 1} rows), escape slots {[r['escape_slot'] for r in sec['robots']]} "
+          f"(unsecured {[r['escape_slot'] for r in plain['robots']]}), "
           f"{len(frames)} frames on air all secured (level {LEVEL}), no drops; slots {sec['slots']} "
           f"(unsecured {plain['slots']})")
     return 0

@@ -52,6 +52,7 @@ class Result:
     indirect: list = field(default_factory=list)   # sites resolved by the indirect table
     restarts: bool = False                         # jumps to the reset vector
     returns: bool = False                          # reaches a ret (else it never returns)
+    tail_jumps: bool = False                       # jumps into another function (its frame counts here)
 
 
 def reg(text):
@@ -200,6 +201,8 @@ class Analysis:
         if t == 0 and self.ctx != "root":
             self.res.restarts = True   # to the reset vector: the start-up code sets SP again
             return []
+        if t != self.res.entry and t in self.img.by_addr:
+            self.res.tail_jumps = True   # a tail call flows on into the callee's code
         return [(t, s)]
 
     def call(self, i, s):

@@ -57,7 +57,8 @@ def vectors(img):
 
 def compare_su(img, graph, figures, isr_names):
     """Each analysed function's frame against -fstack-usage; returns the comparison and the raises."""
-    out = {"matched": 0, "agree": 0, "ambiguous": 0, "unmatched": 0, "compiler_higher": [], "compiler_lower": []}
+    out = {"matched": 0, "agree": 0, "ambiguous": 0, "unmatched": 0, "tail_jumps": 0, "compiler_higher": [],
+           "compiler_lower": []}
     raises = {}
     for (entry, ctx), res in sorted(graph.results.items()):
         if ctx == "root":
@@ -71,8 +72,11 @@ def compare_su(img, graph, figures, isr_names):
         if fig is None:
             out["ambiguous" if count else "unmatched"] += 1
             continue
-        out["matched"] += 1
         mine = res.frame + RETURN_ADDRESS
+        if res.tail_jumps and fig[0] <= mine:
+            out["tail_jumps"] += 1   # its frame here includes the callee's, -fstack-usage's does not
+            continue
+        out["matched"] += 1
         if fig[0] == mine:
             out["agree"] += 1
         elif fig[0] > mine:
@@ -183,7 +187,8 @@ def report(r):
     if su:
         checked += (f"; avr-gcc -fstack-usage: {su['matched']} matched by name, {su['agree']} agree"
                     f" ({su['ambiguous']} names with several figures, {su['unmatched']} without a .su figure:"
-                    f" library code and lambdas)")
+                    f" library code and lambdas; {su['tail_jumps']} that jump on into another function,"
+                    f" whose frame they include)")
     lines.append(f"  functions       {checked}")
     for s in (su or {}).get("compiler_higher", []):
         lines.append(f"    compiler higher, its figure is used: {s}")
