@@ -53,8 +53,28 @@ def run(sim, scenario, out, extra):
     return s, frames, air_us, awake
 
 
+def ram_parts(root):
+    """The static RAM of security's parts in the robot image: tools/security/ram_probe.cpp built
+    with the firmware's flags, each array's size from avr-nm."""
+    probe = os.path.join(root, "tools", "security", "ram_probe.cpp")
+    with tempfile.TemporaryDirectory() as tmp:
+        obj = os.path.join(tmp, "ram_probe.o")
+        subprocess.run(["avr-g++", "-mmcu=atmega128", "-DF_CPU=7372800UL", "-Os", "-std=gnu++14", "-fno-exceptions",
+                        "-fno-rtti", "-I", os.path.join(root, "firmware"),
+                        "-I", os.path.join(root, "firmware", "boards", "robot"),
+                        "-I", os.path.join(root, "hal", "include"), "-c", probe, "-o", obj], check=True)
+        out = subprocess.run(["avr-nm", "-S", obj], capture_output=True, text=True, check=True).stdout
+    parts = {}
+    for line in out.splitlines():
+        f = line.split()
+        if len(f) == 4 and f[3].startswith("ram_"):
+            parts[f[3][4:].replace("_", " ")] = int(f[1], 16)
+    return parts
+
+
 def main():
     build = sys.argv[1]
+    root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
     sim = os.path.join(build, "host-sim", "alley-sim")
     scenario = os.path.join(os.path.dirname(__file__), "..", "scenarios", "testbed-3.toml")
     print("== security cost on testbed-3 under simavr (tools/security_bench.py)")
@@ -78,6 +98,9 @@ def main():
               f"{awake:>17.3f} {extra:>18}")
     print("(extra cycles/frame: the robots' awake time above the unsecured run's, over the frames on air;"
           " each frame is encrypted once and checked by every robot that hears it)")
+    parts = ram_parts(root)
+    print("static RAM security takes in the robot image (sizeof, avr-g++): " +
+          ", ".join(f"{name} {size} B" for name, size in parts.items()) + f"; {sum(parts.values())} B in all")
 
 
 if __name__ == "__main__":

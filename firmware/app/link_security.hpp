@@ -60,7 +60,7 @@ public:
         on_ = st == core::KeyStatus::Ok && net::level_supported(ks.level);
         const bool keyed = on_ && radio.enable_security(ks.key, net::mic_size(ks.level));
         volatile uint8_t* v = ks.key;
-        for (uint8_t i = 0; i < sizeof ks.key; ++i) v[i] = 0;
+        for (uint8_t i = 0; i < core::kKeyLength; ++i) v[i] = 0;
         if (on_ && !keyed) {
             on_ = false;
             log << HAL_FLASH_STR("security: OFF (error: the radio did not take the key)");

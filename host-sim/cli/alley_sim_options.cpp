@@ -164,7 +164,7 @@ void add_sim_options(CLI::App& cli, SimOptions& o, const std::string& firmware_d
 
 std::string parse_gdb_target(const std::string& arg, GdbTarget& out) {
     const auto first = arg.find(':'), last = arg.rfind(':');
-    const std::string hint = fmt::format("expected ID:PORT or ID:ADDR:PORT (2:1234, 2:0.0.0.0:1234), got '{}'", arg);
+    std::string hint = fmt::format("expected ID:PORT or ID:ADDR:PORT (2:1234, 2:0.0.0.0:1234), got '{}'", arg);
     if (first == std::string::npos) return hint;
     const long id = whole_number(arg.substr(0, first), 1, 65534);
     const long port = whole_number(arg.substr(last + 1), 0, 65535);

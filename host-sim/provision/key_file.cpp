@@ -41,11 +41,11 @@ void read_key(const Reader& r, const Table& fleet, uint8_t (&out)[core::kKeyLeng
     if (!v) r.fail(nullptr, "fleet.key", "missing: 32 hex digits (the 16-byte AES key)");
     if (!v->is_string()) r.fail(v, "fleet.key", "must be a string of 32 hex digits");
     const std::string& s = v->as_string().str;
-    if (s.size() != 2 * core::kKeyLength)
+    if (s.size() != size_t(2) * core::kKeyLength)
         r.fail(v, "fleet.key", fmt::format("must be 32 hex digits (16 bytes), not {} characters", s.size()));
     bool zero = true;
     for (uint8_t i = 0; i < core::kKeyLength; ++i) {
-        const int hi = hex_digit(s[2 * i]), lo = hex_digit(s[2 * i + 1]);
+        const int hi = hex_digit(s[size_t(2) * i]), lo = hex_digit(s[size_t(2) * i + 1]);
         if (hi < 0 || lo < 0)
             r.fail(v, "fleet.key", fmt::format("character {} is not a hex digit", hi < 0 ? 2 * i + 1 : 2 * i + 2));
         out[i] = uint8_t(hi << 4 | lo);
@@ -94,7 +94,7 @@ FleetKey load_key_file(const std::string& path) {
     char buf[4096];
     while (in.read(buf, sizeof buf) || in.gcount() > 0) {
         text.append(buf, size_t(in.gcount()));
-        if (text.size() > 64 * 1024) throw ScenarioError(fmt::format("{}: not a key file: larger than 64 KiB", path));
+        if (text.size() > size_t(64) * 1024) throw ScenarioError(fmt::format("{}: not a key file: larger than 64 KiB", path));
     }
     return parse_key_file(text, path);
 }

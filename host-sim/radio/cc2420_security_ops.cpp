@@ -159,7 +159,7 @@ void Cc2420Model::sec_done() {
     case SecOp::RxDec:
         // Only the unread bytes of the same frame take the result; a flushed frame takes none.
         if (sec_rx_gen_ == rx_head_gen_ && !rx_frames_.empty()) {
-            const size_t at = size_t(rx_ram_pos_) + 128 * 2 - rxfifo_.size() - rx_head_read_;   // the frame in RAM
+            const size_t at = size_t(rx_ram_pos_) + size_t(128) * 2 - rxfifo_.size() - rx_head_read_;   // the frame in RAM
             for (size_t i = 0; i < sec_result_.size(); ++i) ram_[rx_ram_at(at + i)] = sec_result_[i];
             for (size_t i = rx_head_read_; i < sec_result_.size() && i - rx_head_read_ < rxfifo_.size(); ++i)
                 rxfifo_[i - rx_head_read_] = sec_result_[i];

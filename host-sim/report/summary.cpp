@@ -3,7 +3,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cstdio>
+#include <iterator>
+#include <sstream>
+#include <string>
 
 #include "game/group.hpp"
 #include "game/run_seed.hpp"
@@ -96,12 +100,23 @@ bool parse_security_line(const std::string& t, SecurityCounts& s) {
         s.on = t.rfind("security: on", 0) == 0;
         return true;
     }
-    char state[4] = {};
+    // "sec on|off mic_fail=N replay=N unsecured=N bad_key=N bad_sec=N bad_origin=N exhausted=N late=N"
     SecurityCounts c;
-    if (std::sscanf(t.c_str(), "sec %3s mic_fail=%u replay=%u unsecured=%u bad_key=%u bad_sec=%u bad_origin=%u exhausted=%u late=%u",
-                    state, &c.mic_fail, &c.replay, &c.unsecured, &c.bad_key, &c.bad_sec, &c.bad_origin, &c.exhausted,
-                    &c.late) != 9)
-        return false;
+    unsigned* const fields[] = {&c.mic_fail, &c.replay,     &c.unsecured, &c.bad_key, &c.bad_sec,
+                                &c.bad_origin, &c.exhausted, &c.late};
+    static const char* const names[] = {"mic_fail", "replay", "unsecured", "bad_key", "bad_sec",
+                                        "bad_origin", "exhausted", "late"};
+    std::istringstream in(t);
+    std::string word, state;
+    if (!(in >> word >> state) || word != "sec" || (state != "on" && state != "off")) return false;
+    for (size_t i = 0; i < std::size(fields); ++i) {
+        const std::string want = std::string(names[i]) + "=";
+        if (!(in >> word) || word.rfind(want, 0) != 0) return false;
+        const char* first = word.data() + want.size();
+        const char* last = word.data() + word.size();
+        const auto [end, err] = std::from_chars(first, last, *fields[i]);
+        if (err != std::errc() || end != last || first == last) return false;
+    }
     c.reported = s.reported;
     c.on = s.on;
     s = c;

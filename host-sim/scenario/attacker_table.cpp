@@ -31,7 +31,7 @@ const char* const kStateFields[] = {"id", "group", "vehicle", "x", "t_e", "decis
 // One of `options` (a string), or `dflt` when absent.
 std::string choice(const Reader& r, const Table& t, const std::string& where, const char* key, const std::string& dflt,
                    std::initializer_list<const char*> options) {
-    const std::string v = r.string(t, where, key, dflt);
+    std::string v = r.string(t, where, key, dflt);
     std::string list;
     for (const char* o : options) {
         if (v == o) return v;
@@ -116,9 +116,11 @@ ScenarioAttacker read_attacker(const Reader& r, const Value& table, size_t i) {
         a.kind = AttackKind::Jam;
         keys.insert(keys.end(), {"mode", "from", "type"});
     }
-    for (const auto& [k, v] : t)
+    for (const auto& entry : t) {
+        const std::string& k = entry.first;
         if (std::find_if(keys.begin(), keys.end(), [&](const char* x) { return k == x; }) == keys.end())
-            r.fail(&v, where + "." + k, fmt::format("unknown key for kind = \"{}\"", kind));
+            r.fail(&entry.second, fmt::format("{}.{}", where, k), fmt::format("unknown key for kind = \"{}\"", kind));
+    }
     read_common(r, t, where, a);
     if (a.kind == AttackKind::Forge) read_forge(r, t, where, a);
     if (a.kind != AttackKind::Forge) read_filter(r, t, where, a);

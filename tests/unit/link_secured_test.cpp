@@ -119,7 +119,9 @@ TEST(LinkSecured, SendsSecuredFramesWithANewCounterEach) {
         net::AuxHeader a;
         ASSERT_EQ(net::decode_secured_frame(air->data(), uint8_t(air->size()), true, {5, 1}, d, a), E::Ok);
         EXPECT_EQ(d.src, 5);
-        if (n > 1) EXPECT_GT(a.counter, last);
+        if (n > 1) {
+            EXPECT_GT(a.counter, last);
+        }
         last = a.counter;
         // Ciphertext: in the clear the message would start with the flooding version and type.
         EXPECT_FALSE(d.payload[0] == net::kNetVersion && d.payload[1] == net::kMsgState);
