@@ -3,8 +3,8 @@
 without keys, then with every node keyed at level 5 (ENC-MIC-32) and at level 1 (MIC-32).
 Per run: slots, frames on air, air time per slot (each frame's PPDU: 4 preamble + SFD + length
 byte + MPDU at 32 us a byte, from radio.pcap), and the CPU's awake time per frame against the
-unsecured run, in cycles at 7.3728 MHz (summary.json cpu_awake, all robots). The keys go into
-the EEPROM images the unsecured run dumps (key store block 0x0300, core/key_store.hpp).
+unsecured run, in cycles at 7.3728 MHz (summary.json cpu_awake, all robots). The keyed runs are
+`alley-sim --keys FILE` with a key file of that level (docs/security.md, "Keys").
 Usage: security_bench.py BUILD_DIR"""
 import json
 import os
@@ -14,29 +14,13 @@ import sys
 import tempfile
 
 F_CPU = 7372800
-KEY = bytes(range(0xC0, 0xD0))
+KEY_HEX = "c0c1c2c3c4c5c6c7c8c9cacbcccdcecf"   # the published demo key: a bench, not a fleet
 
 
-def crc16_ccitt(data):
-    crc = 0xFFFF
-    for b in data:
-        crc ^= b << 8
-        for _ in range(8):
-            crc = ((crc << 1) ^ 0x1021) & 0xFFFF if crc & 0x8000 else (crc << 1) & 0xFFFF
-    return crc
-
-
-def keyed_eeprom(hex_path, level):
-    mem = bytearray(b"\xff" * 4096)
-    for line in open(hex_path):
-        if line.startswith(":"):
-            raw = bytes.fromhex(line.strip()[1:])
-            if raw[3] == 0:
-                addr = (raw[1] << 8) | raw[2]
-                mem[addr:addr + raw[0]] = raw[4:4 + raw[0]]
-    body = bytes([0x5E, 1, 1, level]) + KEY + bytes(2)
-    mem[0x300:0x318] = body + struct.pack("<H", crc16_ccitt(body))
-    return bytes(mem)
+def write_key_file(path, level):
+    with open(path, "w") as f:
+        f.write(f'[fleet]\nkey = "{KEY_HEX}"\nkey_index = 1\nlevel = {level}\ndemo = true\n')
+    os.chmod(path, 0o600)
 
 
 def run(sim, scenario, out, extra):
@@ -79,17 +63,12 @@ def main():
     scenario = os.path.join(os.path.dirname(__file__), "..", "scenarios", "testbed-3.toml")
     print("== security cost on testbed-3 under simavr (tools/security_bench.py)")
     with tempfile.TemporaryDirectory() as tmp:
-        dump = os.path.join(tmp, "eeprom")
-        base = run(sim, scenario, os.path.join(tmp, "plain"), ["--dump-eeprom", dump])
+        base = run(sim, scenario, os.path.join(tmp, "plain"), [])
         rows = [("off", base)]
         for level in (5, 1):
-            extra = []
-            for name in sorted(os.listdir(dump)):
-                node = name.split("-")[1].split(".")[0]
-                path = os.path.join(tmp, f"n{node}-l{level}.bin")
-                open(path, "wb").write(keyed_eeprom(os.path.join(dump, name), level))
-                extra += ["--eeprom", f"{node}={path}"]
-            rows.append((f"level {level}", run(sim, scenario, os.path.join(tmp, f"l{level}"), extra)))
+            keys = os.path.join(tmp, f"keys-l{level}.toml")
+            write_key_file(keys, level)
+            rows.append((f"level {level}", run(sim, scenario, os.path.join(tmp, f"l{level}"), ["--keys", keys])))
     print(f"{'security':<9} {'slots':>5} {'frames':>6} {'B/frame':>7} {'air ms/slot':>11} {'robot CPU awake s':>17} {'extra cycles/frame':>18}")
     _, f0, _, a0 = base
     for name, (s, frames, air_us, awake) in rows:
