@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "core/frame_counter.hpp"
 #include "game/run_seed.hpp"
 #include "provision/key_file.hpp"
 
@@ -69,6 +70,11 @@ std::vector<std::pair<uint16_t, std::vector<uint8_t>>> NodeEeprom::blocks() cons
         core::encode_key_store(*key, kb);
         out.emplace_back(core::kKeyStoreAddress, std::vector<uint8_t>(kb, kb + core::kKeyStoreSize));
     }
+    if (key && counter_start) {
+        uint8_t cb[core::kFrameCounterRecordSize];
+        core::encode_counter_record(*counter_start, cb);
+        out.emplace_back(core::kFrameCounterAddress, std::vector<uint8_t>(cb, cb + core::kFrameCounterRecordSize));
+    }
     return out;
 }
 
@@ -91,6 +97,7 @@ std::vector<NodeEeprom> scenario_eeproms(const Scenario& sc, const ProvisionOpti
         n.node.level = o.level ? *o.level : r.level;
         n.experiment = experiment_of(sc, o, r, g);
         n.key = key;
+        n.counter_start = o.counter_start;
         out.push_back(n);
     }
     NodeEeprom b;
@@ -98,6 +105,7 @@ std::vector<NodeEeprom> scenario_eeproms(const Scenario& sc, const ProvisionOpti
     b.role = core::Role::Beacon;
     b.node = node_block(sc, core::Role::Beacon, sc.beacon_id);
     b.key = key;
+    b.counter_start = o.counter_start;
     out.push_back(b);
     return out;
 }

@@ -28,6 +28,10 @@ struct ProvisionOptions {
     std::optional<core::InfoLevel> level;    // every robot at this level instead of the scenario's
     // The fleet key for every node; unset: the scenario's key file (Scenario::keys), if any.
     std::optional<core::KeyStore> key;
+    // With a key: the first counter every node's frame counter may use (its ring's first record,
+    // core/frame_counter.hpp). alley flash gives one from the time, so that a node flashed again
+    // (the EEPROM erased) resumes above every counter it sent before; unset: counting from 0.
+    std::optional<uint32_t> counter_start;
 };
 
 // One node's EEPROM contents. Robots come in scenario order, then the assistance node.
@@ -38,6 +42,7 @@ struct NodeEeprom {
     core::NodeConfig node{};
     std::optional<core::ExperimentConfig> experiment;   // robots only
     std::optional<core::KeyStore> key;                   // the fleet key block (EEPROM 0x0300)
+    std::optional<uint32_t> counter_start;               // a frame counter record (EEPROM 0x0320)
 
     // (EEPROM address, bytes) of each block, as the firmware's own encoders lay them out.
     std::vector<std::pair<uint16_t, std::vector<uint8_t>>> blocks() const;

@@ -9,9 +9,11 @@ usage: fleet_test.py BUILD_DIR [unittest args]
 import json
 import os
 import shutil
+import struct
 import subprocess
 import sys
 import tempfile
+import time
 import unittest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -199,6 +201,11 @@ class FleetKeys(FleetBase):
         rc, text = self.read_back(prog, "keyed.hex")
         self.assertIn("key: present (index 1, level 5)", text)
         self.assertNotIn("c0 c1 c2", text.lower())
+        # The frame counter's first record starts the node at 16 counters a second since 2026
+        # (tools/flash/fleet.py counter_start): a node flashed again resumes above what it sent.
+        start = counter_record(os.path.join(self.tmp, "keyed.hex"))
+        now = 16 * (int(time.time()) - 1767225600)
+        self.assertTrue(now - 16 * 900 <= start <= now, "counter record %r, now %d" % (start, now))
         rc, out, err = self.flash("--scenario", SCENARIO, "--verify-only", "--port", prog.address, "--keys", self.DEMO)
         self.assertEqual(rc, 0, out + err)
         self.assertIn("EEPROM matches", out)
@@ -214,6 +221,18 @@ class FleetKeys(FleetBase):
             for n in names:
                 mode = os.stat(os.path.join(root, n)).st_mode & 0o777
                 self.assertEqual(mode & 0o077, 0, "%s is mode %o" % (os.path.join(root, n), mode))
+
+
+def counter_record(hex_path):
+    """The limit of the frame counter record at EEPROM 0x0320 (core/frame_counter.hpp), or None."""
+    mem = bytearray(b"\xff" * 4096)
+    for line in open(hex_path):
+        raw = bytes.fromhex(line.strip()[1:]) if line.startswith(":") else b""
+        if len(raw) > 4 and raw[3] == 0:
+            addr = (raw[1] << 8) | raw[2]
+            mem[addr:addr + raw[0]] = raw[4:4 + raw[0]]
+    rec = mem[0x320:0x328]
+    return struct.unpack_from("<I", rec, 2)[0] if rec[:2] == b"\xfc\x01" else None
 
 
 def fleet_nodes(emitted):

@@ -150,3 +150,21 @@ TEST_F(FrameCounterTest, ExhaustionStopsTheCounter) {
     EXPECT_EQ(d.boot(), core::kFrameCounterExhausted);
     EXPECT_EQ(d.next(), core::kFrameCounterExhausted);
 }
+
+// What alley flash writes with a key (host-sim/provision: the ring's first record, at a start
+// taken from the time): the node's first frame counter is there, not 0, so a node flashed again
+// (its EEPROM erased) is above every counter it sent before and its peers take its frames.
+TEST_F(FrameCounterTest, AFlashedStartRecordIsWhereTheCounterBegins) {
+    const uint32_t start = 16u * 30000000u;
+    uint8_t rec[core::kFrameCounterRecordSize];
+    core::encode_counter_record(start, rec);
+    std::copy(rec, rec + sizeof rec, dev.eeprom.begin() + core::kFrameCounterAddress);
+    Counter c;
+    EXPECT_GE(c.boot(), start);
+    const uint32_t first = c.next();
+    EXPECT_GE(first, start);
+    EXPECT_LT(first, start + 2 * core::kFrameCounterBlock);
+    Counter again;   // a reboot keeps going above it
+    again.boot();
+    EXPECT_GT(again.next(), first);
+}

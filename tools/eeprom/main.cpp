@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include "eeprom_fields.hpp"
 #include "eeprom_image.hpp"
@@ -24,6 +25,7 @@ struct Options {
     eeprom::ConfigInput in;
     std::string out_path, format = "ihex", file, other, scenario, roster, level, keys;
     uint64_t run = 0;
+    std::optional<uint32_t> counter_start;
     bool json = false;
 };
 
@@ -59,6 +61,7 @@ sim::ProvisionOptions provision_options(const Options& o) {
         po.level = eeprom::parse_config(in).level;
     }
     if (!o.keys.empty()) po.key = sim::load_key_file(o.keys).store;
+    po.counter_start = o.counter_start;
     return po;
 }
 
@@ -182,6 +185,10 @@ void add_options(CLI::App& cli, Options& o, CLI::App*& make, CLI::App*& dump, CL
     fleet = cli.add_subcommand("fleet", "the EEPROM of every node of a scenario (checked against a roster): "
                                         "node-ID.eeprom.hex and fleet.json in --out");
     fleet->add_option("-o,--out", o.out_path, "directory to write (all or nothing); without it, only check and print");
+    fleet->add_option("--counter-start", o.counter_start,
+                      "with a key: every node's frame counter starts at N (alley flash gives 16 per second since "
+                      "2026, so that a node flashed again never repeats a counter); default 0")
+        ->check(CLI::Range(uint32_t(0), uint32_t(0xFFFF0000u)));
     fleet->add_option("--roster", o.roster, "roster CSV: id[,port,label,group,level,role]")->check(CLI::ExistingFile);
     for (CLI::App* sub : {dump, fleet}) {
         sub->add_option("--scenario", o.scenario, "scenario TOML file, as alley-sim runs it")->check(CLI::ExistingFile);

@@ -73,6 +73,18 @@ def file_hash(path):
         return hashlib.sha256(f.read()).hexdigest()
 
 
+COUNTER_EPOCH = 1767225600   # 2026-01-01 00:00 UTC
+COUNTER_RATE = 16            # counters a second: 7 times the busiest node's frames (testbed-3-flooding)
+
+
+def counter_start(now=None):
+    """Where a flashed node's frame counter starts: 16 a second since 2026, so that a node
+    flashed again (avrdude erases the EEPROM) starts above every counter it sent before, and its
+    peers' replay guards take its frames at once. 2^32 lasts to 2034."""
+    t = int(time.time() if now is None else now)
+    return max(0, min(COUNTER_RATE * (t - COUNTER_EPOCH), 0xFFFF0000))
+
+
 def make_plan(args, workdir):
     """Runs alley-eeprom fleet into workdir/plan; returns fleet.json with each node's image,
     EEPROM image and hashes filled in. Nothing reaches a robot before this has passed."""
@@ -83,7 +95,7 @@ def make_plan(args, workdir):
     if args.level:
         cmd += ["--level", args.level]
     if getattr(args, "keys", None):
-        cmd += ["--keys", args.keys]
+        cmd += ["--keys", args.keys, "--counter-start", str(counter_start())]
     try:
         p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     except FileNotFoundError:
