@@ -11,6 +11,7 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <string>
 
 #include "timeline/sim_error.hpp"
 
@@ -38,9 +39,10 @@ std::set<int> tcp_listeners() {
     std::set<int> fds;
     std::error_code ec;
     for (const auto& e : std::filesystem::directory_iterator("/proc/self/fd", ec)) {
+        const std::string name = e.path().filename().string();   // kept: `end` points into it
         char* end = nullptr;
-        const long fd = std::strtol(e.path().filename().c_str(), &end, 10);
-        if (end != nullptr && *end == '\0' && is_tcp_listener(int(fd))) fds.insert(int(fd));
+        const long fd = std::strtol(name.c_str(), &end, 10);
+        if (end != nullptr && end != name.c_str() && *end == '\0' && is_tcp_listener(int(fd))) fds.insert(int(fd));
     }
     return fds;
 }
