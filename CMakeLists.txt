@@ -24,6 +24,7 @@ pkg_check_modules(LIBELF REQUIRED IMPORTED_TARGET libelf)
 find_package(toml11 CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 find_package(GTest REQUIRED)
 find_package(Threads REQUIRED)
 

@@ -1,6 +1,7 @@
 # host-sim: the simulator of a MicaZ fleet, one library per concern; may include firmware and hal.
 # Lower folders first: each links only folders added before it.
 set(ALLEY_HOST_SIM_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+add_subdirectory(json)
 add_subdirectory(image)
 add_subdirectory(timeline)
 add_subdirectory(radio)

@@ -1,7 +1,5 @@
 #include "attack/attacker.hpp"
 
-#include <fmt/format.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -134,14 +132,21 @@ void Attacker::send_due(uint64_t now) {
     }
 }
 
-std::string Attacker::json() const {
+Json Attacker::json() const {
     const Position p = medium_.position(node_);
-    return fmt::format(
-        "{{\"kind\": \"{}\", \"mode\": \"{}\", \"position\": [{}, {}], \"power_dbm\": {}, \"channel\": {}, "
-        "\"heard\": {}, \"matched\": {}, \"forged\": {}, \"replayed\": {}, \"modified\": {}, \"jammed_frames\": {}, "
-        "\"jam_bursts\": {}, \"jam_air_s\": {:.3f}}}",
-        attack_kind_name(a_.kind), a_.kind == AttackKind::Jam ? a_.mode : "", p.x, p.y, a_.power_dbm, channel_, c_.heard,
-        c_.matched, c_.forged, c_.replayed, c_.modified, c_.jammed_frames, c_.jam_bursts, c_.jam_air_s);
+    return Json{{"kind", attack_kind_name(a_.kind)},
+                {"mode", a_.kind == AttackKind::Jam ? a_.mode : ""},
+                {"position", {number(p.x), number(p.y)}},
+                {"power_dbm", number(a_.power_dbm)},
+                {"channel", channel_},
+                {"heard", c_.heard},
+                {"matched", c_.matched},
+                {"forged", c_.forged},
+                {"replayed", c_.replayed},
+                {"modified", c_.modified},
+                {"jammed_frames", c_.jammed_frames},
+                {"jam_bursts", c_.jam_bursts},
+                {"jam_air_s", rounded(c_.jam_air_s, 3)}};
 }
 
 }  // namespace sim::attack

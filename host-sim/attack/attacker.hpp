@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "attack/forge.hpp"
+#include "json/json_text.hpp"
 #include "radio/medium.hpp"
 #include "scenario/attacker_table.hpp"
 
@@ -47,7 +48,7 @@ public:
     const AttackerCounters& counters() const { return c_; }
     const ScenarioAttacker& spec() const { return a_; }
     int medium_node() const { return node_; }
-    std::string json() const;   // summary.json's "attacker" entry
+    Json json() const;   // summary.json's "attacker" entry
 
 private:
     struct Send {

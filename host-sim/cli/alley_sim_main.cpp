@@ -27,6 +27,7 @@
 #include "debug/uart_pty.hpp"
 #include "fleet/radio_world.hpp"
 #include "fleet/simulation.hpp"
+#include "json/json_text.hpp"
 #include "provision/key_file.hpp"
 #include "report/uart_logs.hpp"
 #include "run/alley_run.hpp"
@@ -273,10 +274,10 @@ Attachments attach(const SimOptions& o, sim::Simulation& simulation, const std::
 
 // summary.json of a plain run; rc 3 if a node stopped or crashed.
 int nodes_summary(const SimOptions& o, sim::Simulation& simulation, const std::vector<sim::NodeSetup>& setups,
-                  const sim::RadioWorld* radio_world, std::string& json) {
+                  const sim::RadioWorld* radio_world, sim::Json& summary) {
     int rc = 0;
-    json = fmt::format("{{\n  \"seed\": {},\n  \"duration_s\": {},\n  \"quantum_us\": {},\n  \"nodes\": [\n", o.seed,
-                       o.duration, o.quantum_us);
+    summary = {{"seed", o.seed}, {"duration_s", sim::number(o.duration)}, {"quantum_us", o.quantum_us}};
+    sim::Json nodes = sim::Json::array();
     for (size_t i = 0; i < simulation.size(); ++i) {
         auto& n = simulation.base(i);
         const char* state = n.state() == sim::Node::State::Running   ? "running"
@@ -288,13 +289,16 @@ int nodes_summary(const SimOptions& o, sim::Simulation& simulation, const std::v
         }
         const double ran = double(n.global_cycle() - n.boot_cycle());
         const double awake = ran > 0 ? 1.0 - double(n.sleep_cycles()) / ran : 0.0;
-        const std::string radio_json = radio_world ? ", \"radio\": " + radio_world->counters_json(i) : "";
-        json += fmt::format("    {{\"id\": {}, \"runner\": \"{}\", \"elf\": \"{}\", \"state\": \"{}\", "
-                            "\"cpu_awake\": {:.6f}{}{}}}{}\n",
-                            setups[i].node_id, n.kind(), n.kind() == std::string("native") ? "" : setups[i].elf, state,
-                            awake, sim::leds_field(n), radio_json, i + 1 < simulation.size() ? "," : "");
+        sim::Json node = {{"id", setups[i].node_id},
+                          {"runner", n.kind()},
+                          {"elf", n.kind() == std::string("native") ? "" : setups[i].elf},
+                          {"state", state},
+                          {"cpu_awake", sim::rounded(awake, 6)}};
+        if (sim::Json leds = sim::node_leds_json(n); !leds.is_null()) node["leds"] = leds;
+        if (radio_world) node["radio"] = radio_world->counters_json(i);
+        nodes.push_back(node);
     }
-    json += "  ]\n}\n";
+    summary["nodes"] = nodes;
     return rc;
 }
 
@@ -327,9 +331,9 @@ int run_nodes(const SimOptions& o, const std::vector<sim::NodeSetup>& setups) {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (radio_world) radio_world->flush();
     if (!o.out_dir.empty()) sim::write_led_records(simulation, setups, [&](size_t) { return fs::path(o.out_dir); });
-    std::string json;
-    const int rc = nodes_summary(o, simulation, setups, radio_world.get(), json);
-    if (!o.out_dir.empty() && !(std::ofstream(fs::path(o.out_dir) / "summary.json") << json))
+    sim::Json summary;
+    const int rc = nodes_summary(o, simulation, setups, radio_world.get(), summary);
+    if (!o.out_dir.empty() && !(std::ofstream(fs::path(o.out_dir) / "summary.json") << sim::json_text(summary)))
         throw sim::OutputError("cannot write " + (fs::path(o.out_dir) / "summary.json").string());
     if (o.speed) print_speed(simulation.size(), o.duration, wall, cpu_now() - cpu0);
     return rc;

@@ -37,15 +37,20 @@ RadioWorld::RadioWorld(Simulation& simulation, const RadioSetup& setup)
 
 RadioWorld::~RadioWorld() { medium_->flush(); }
 
-std::string RadioWorld::counters_json(size_t i) const {
+nlohmann::ordered_json RadioWorld::counters_json(size_t i) const {
     const Cc2420Counters& c = models_[i]->counters();
     const MediumCounters& m = medium_->counters(int(i));
-    return fmt::format(
-        "{{\"tx_frames\": {}, \"tx_underflow\": {}, \"rx_ok\": {}, \"rx_crc_bad\": {}, \"rx_address_rejected\": {}, "
-        "\"rx_overflow\": {}, \"locked\": {}, \"collisions\": {}, \"bit_errors\": {}, \"link_losses\": {}, "
-        "\"below_sensitivity\": {}}}",
-        c.tx_frames, c.tx_underflow, c.rx_ok, c.rx_crc_bad, c.rx_address_rejected, c.rx_overflow, m.locked,
-        m.collisions, m.bit_errors, m.link_losses, m.below_sensitivity);
+    return {{"tx_frames", c.tx_frames},
+            {"tx_underflow", c.tx_underflow},
+            {"rx_ok", c.rx_ok},
+            {"rx_crc_bad", c.rx_crc_bad},
+            {"rx_address_rejected", c.rx_address_rejected},
+            {"rx_overflow", c.rx_overflow},
+            {"locked", m.locked},
+            {"collisions", m.collisions},
+            {"bit_errors", m.bit_errors},
+            {"link_losses", m.link_losses},
+            {"below_sensitivity", m.below_sensitivity}};
 }
 
 std::vector<Position> RadioWorld::line(size_t n, double spacing) {

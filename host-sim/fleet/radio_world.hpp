@@ -4,6 +4,8 @@
 // optional per-link loss and the pcap capture. Delivery across nodes is exact
 // when the simulation's quantum is at most kMaxQuantumUs: a frame is announced
 // at its TX strobe, 12 symbols before it is on air.
+#include <nlohmann/json.hpp>
+
 #include <memory>
 #include <string>
 #include <tuple>
@@ -34,8 +36,8 @@ public:
     Medium& medium() { return *medium_; }
     Cc2420Model& radio(size_t i) { return *models_[i]; }
     size_t size() const { return models_.size(); }
-    // The node's radio counters as a JSON object (model and medium).
-    std::string counters_json(size_t i) const;
+    // The node's radio counters as a JSON object (model and medium), keys in summary.json's order.
+    nlohmann::ordered_json counters_json(size_t i) const;
     void flush() { medium_->flush(); }
 
     static std::vector<Position> line(size_t n, double spacing);

@@ -24,13 +24,11 @@ bool write_leds_csv(const std::filesystem::path& path, uint16_t node_id, uint32_
     return bool(f.flush());
 }
 
-std::string leds_json(const LedTotals& t, uint32_t hz) {
-    std::string s = "{";
-    for (int i = 0; i < 3; ++i)
-        s += fmt::format("{}\"{}\": {{\"on\": {}, \"lit_s\": {:.6f}}}", i ? ", " : "", kLed[i], t.on[i],
-                         double(t.lit_cycles[i]) / hz);
-    if (t.dropped) s += fmt::format(", \"records_dropped\": {}", t.dropped);
-    return s + "}";
+Json leds_json(const LedTotals& t, uint32_t hz) {
+    Json leds = Json::object();
+    for (int i = 0; i < 3; ++i) leds[kLed[i]] = {{"on", t.on[i]}, {"lit_s", rounded(double(t.lit_cycles[i]) / hz, 6)}};
+    if (t.dropped) leds["records_dropped"] = t.dropped;
+    return leds;
 }
 
 }  // namespace sim

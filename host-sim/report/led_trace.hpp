@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "json/json_text.hpp"
+
 namespace sim {
 
 struct LedRecord {
@@ -29,6 +31,6 @@ bool write_leds_csv(const std::filesystem::path& path, uint16_t node_id, uint32_
                     const std::vector<LedRecord>& records);
 
 // {"red": {"on": N, "lit_s": S}, "green": ..., "yellow": ...} (+ "records_dropped" when some were).
-std::string leds_json(const LedTotals& t, uint32_t hz);
+Json leds_json(const LedTotals& t, uint32_t hz);
 
 }  // namespace sim

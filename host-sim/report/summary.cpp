@@ -30,16 +30,10 @@ const char* policy_of(core::InfoLevel l) {
 }
 
 // A node's boots as a JSON array: [{"at_s": 0.0, "cause": "power-on"}, ...].
-std::string resets_json(const std::vector<BootRecord>& boots) {
-    std::string s = "[";
-    for (size_t i = 0; i < boots.size(); ++i)
-        s += fmt::format("{}{{\"at_s\": {:.3f}, \"cause\": \"{}\"}}", i ? ", " : "", boots[i].at_s, boots[i].cause);
-    return s + "]";
-}
-
-// The recovery keys of a robot's object: its boots and the game slots it lost to re-sync.
-std::string recovery_json(const RobotOutcome& r) {
-    return fmt::format(", \"resets\": {}, \"slots_lost\": {}", resets_json(r.resets), r.slots_lost);
+Json resets_json(const std::vector<BootRecord>& boots) {
+    Json a = Json::array();
+    for (const BootRecord& b : boots) a.push_back({{"at_s", rounded(b.at_s, 3)}, {"cause", b.cause}});
+    return a;
 }
 
 // summary.txt's lines on resets after the power-on and slots lost (none when nothing happened).
@@ -58,15 +52,27 @@ std::string recovery_lines(const Scenario& sc, const AlleyRunResult& r) {
     return s;
 }
 
-std::string robot_json(const RobotOutcome& r, const std::string& radio_json) {
-    return fmt::format(
-        "    {{\"id\": {}, \"group\": \"{}\", \"order\": {}, \"vehicle\": {}, \"level\": \"{}\", \"runner\": \"{}\", \"escaped\": {}, "
-        "\"escape_slot\": {}, \"elapsed\": {}, \"collisions\": {}, \"states_sent\": {}, \"states_heard\": {}, "
-        "\"cpu_awake\": {:.4f}, \"radio_on\": {:.4f}, \"stack_unused_bytes\": {}, \"max_offset_mm\": {:.1f}, \"radio\": {}{}, "
-        "\"security\": {}}}",
-        r.id, r.group, r.order, r.game_index, r.level, r.runner, r.escaped ? "true" : "false", r.escape_slot,
-        r.elapsed, r.collisions, r.sent, r.heard, r.cpu_awake, r.radio_on, r.stack_unused, r.max_offset_mm, radio_json,
-        recovery_json(r), security_json(r.security));
+Json robot_json(const RobotOutcome& r, const Json& radio) {
+    return Json{{"id", r.id},
+                {"group", std::string(1, r.group)},
+                {"order", r.order},
+                {"vehicle", r.game_index},
+                {"level", r.level},
+                {"runner", r.runner},
+                {"escaped", r.escaped},
+                {"escape_slot", r.escape_slot},
+                {"elapsed", r.elapsed},
+                {"collisions", r.collisions},
+                {"states_sent", r.sent},
+                {"states_heard", r.heard},
+                {"cpu_awake", rounded(r.cpu_awake, 4)},
+                {"radio_on", rounded(r.radio_on, 4)},
+                {"stack_unused_bytes", r.stack_unused},
+                {"max_offset_mm", rounded(r.max_offset_mm, 1)},
+                {"radio", radio},
+                {"resets", resets_json(r.resets)},   // its boots and the game slots it lost to re-sync
+                {"slots_lost", r.slots_lost},
+                {"security", security_json(r.security)}};
 }
 
 // "on" when every node reported security on, "off" when none did, else "mixed".
@@ -78,18 +84,33 @@ const char* fleet_security(const AlleyRunResult& res) {
 
 // What each attacker did (frames forged, replayed, modified, jammed) and what the robots' slot
 // clocks went through (the attack's effect on the game's clock).
-std::string attacker_json(const AlleyRunResult& res) {
-    std::string json = ",\n  \"attacker\": [";
-    for (size_t i = 0; i < res.attackers.size(); ++i) json += (i ? ",\n    " : "\n    ") + res.attackers[i];
-    json += "\n  ],\n  \"attack_effect\": [";
-    for (size_t i = 0; i < res.robots.size(); ++i) {
-        const RobotOutcome& r = res.robots[i];
-        json += fmt::format("{}\n    {{\"id\": {}, \"clock_syncs\": {}, \"clock_lost\": {}, \"clock_takeovers\": {}, "
-                            "\"slots_lost\": {}, \"escaped\": {}, \"elapsed\": {}}}",
-                            i ? "," : "", r.id, r.clock_syncs, r.clock_lost, r.clock_takeovers, r.slots_lost,
-                            r.escaped ? "true" : "false", r.elapsed);
+void add_attackers(const AlleyRunResult& res, Json& summary) {
+    summary["attacker"] = res.attackers;
+    Json effect = Json::array();
+    for (const RobotOutcome& r : res.robots)
+        effect.push_back({{"id", r.id},
+                          {"clock_syncs", r.clock_syncs},
+                          {"clock_lost", r.clock_lost},
+                          {"clock_takeovers", r.clock_takeovers},
+                          {"slots_lost", r.slots_lost},
+                          {"escaped", r.escaped},
+                          {"elapsed", r.elapsed}});
+    summary["attack_effect"] = effect;
+}
+
+// A fault that began: kind, node (loss: from, to; null: every node), at, for (null: to the end).
+Json fault_json(const Fault& f) {
+    const auto id = [](int v) { return v < 0 ? Json() : Json(v); };
+    Json j = {{"kind", fault_kind_name(f.kind)}};
+    if (f.kind == FaultKind::Loss) {
+        j["from"] = id(f.from);
+        j["to"] = id(f.to);
+    } else {
+        j["node"] = f.node;
     }
-    return json + "\n  ]";
+    j["at"] = number(f.at);
+    j["for"] = f.duration < 0 ? Json() : number(f.duration);
+    return j;
 }
 
 }  // namespace
@@ -123,11 +144,16 @@ bool parse_security_line(const std::string& t, SecurityCounts& s) {
     return true;
 }
 
-std::string security_json(const SecurityCounts& s) {
-    return fmt::format("{{\"on\": {}, \"mic_fail\": {}, \"replay\": {}, \"unsecured\": {}, \"bad_key\": {}, "
-                       "\"bad_sec\": {}, \"bad_origin\": {}, \"counter_exhausted\": {}, \"stamp_late\": {}}}",
-                       s.on ? "true" : "false", s.mic_fail, s.replay, s.unsecured, s.bad_key, s.bad_sec, s.bad_origin,
-                       s.exhausted, s.late);
+Json security_json(const SecurityCounts& s) {
+    return Json{{"on", s.on},
+                {"mic_fail", s.mic_fail},
+                {"replay", s.replay},
+                {"unsecured", s.unsecured},
+                {"bad_key", s.bad_key},
+                {"bad_sec", s.bad_sec},
+                {"bad_origin", s.bad_origin},
+                {"counter_exhausted", s.exhausted},
+                {"stamp_late", s.late}};
 }
 
 std::string trace_csv(const Scenario& sc, std::vector<TraceRow>& rows, core::InfoLevel level, uint32_t run) {
@@ -146,31 +172,30 @@ std::string trace_csv(const Scenario& sc, std::vector<TraceRow>& rows, core::Inf
     return csv;
 }
 
-std::string summary_json(const Scenario& sc, uint32_t run, const AlleyRunResult& res,
-                         const std::vector<std::string>& radio_json) {
-    std::string json = fmt::format(
-        "{{\n  \"scenario\": \"{}\",\n  \"seed\": {},\n  \"run\": {},\n  \"run_seed\": {},\n  \"security\": \"{}\",\n"
-        "  \"all_escaped\": {},\n"
-        "  \"slots\": {},\n  \"simulated_s\": {:.1f},\n  \"wall_s\": {:.3f},\n  \"speed\": {:.1f},\n"
-        "  \"position_mismatches\": {},\n  \"robots\": [\n",
-        sc.name, sc.seed, run, game::run_seed(sc.seed, run), fleet_security(res),
-        res.all_escaped ? "true" : "false", res.slots,
-        res.simulated_s, res.wall_s, res.wall_s > 0 ? res.simulated_s / res.wall_s : 0.0, res.position_mismatches);
-    for (size_t i = 0; i < res.robots.size(); ++i)
-        json += robot_json(res.robots[i], radio_json[i]) + (i + 1 < res.robots.size() ? ",\n" : "\n");
-    json += fmt::format("  ],\n  \"assistance\": {{\"id\": {}, \"resets\": {}, \"security\": {}}},\n  \"leds\": {},\n  \"faults\": [",
-                        sc.beacon_id, resets_json(res.beacon_resets), security_json(res.beacon_security), res.leds);
-    for (size_t i = 0; i < res.faults.size(); ++i) {   // kind, node (loss: from, to; null: every node), at, for
-        const Fault& f = res.faults[i];
-        const auto id = [](int v) { return v < 0 ? std::string("null") : std::to_string(v); };
-        json += fmt::format("{}\n    {{\"kind\": \"{}\", ", i ? "," : "", fault_kind_name(f.kind));
-        json += f.kind == FaultKind::Loss ? fmt::format("\"from\": {}, \"to\": {}, ", id(f.from), id(f.to))
-                                          : fmt::format("\"node\": {}, ", f.node);
-        json += fmt::format("\"at\": {}, \"for\": {}}}", f.at, f.duration < 0 ? "null" : fmt::format("{}", f.duration));
-    }
-    json += res.faults.empty() ? "]" : "\n  ]";
-    if (!res.attackers.empty()) json += attacker_json(res);
-    return json + "\n}\n";
+Json summary_json(const Scenario& sc, uint32_t run, const AlleyRunResult& res, const std::vector<Json>& radio) {
+    Json j = {{"scenario", sc.name},
+              {"seed", sc.seed},
+              {"run", run},
+              {"run_seed", game::run_seed(sc.seed, run)},
+              {"security", fleet_security(res)},
+              {"all_escaped", res.all_escaped},
+              {"slots", res.slots},
+              {"simulated_s", rounded(res.simulated_s, 1)},
+              {"wall_s", rounded(res.wall_s, 3)},
+              {"speed", rounded(res.wall_s > 0 ? res.simulated_s / res.wall_s : 0.0, 1)},
+              {"position_mismatches", res.position_mismatches}};
+    Json robots = Json::array();
+    for (size_t i = 0; i < res.robots.size(); ++i) robots.push_back(robot_json(res.robots[i], radio.at(i)));
+    j["robots"] = robots;
+    j["assistance"] = {{"id", sc.beacon_id},
+                       {"resets", resets_json(res.beacon_resets)},
+                       {"security", security_json(res.beacon_security)}};
+    j["leds"] = res.leds;
+    Json faults = Json::array();
+    for (const Fault& f : res.faults) faults.push_back(fault_json(f));
+    j["faults"] = faults;
+    if (!res.attackers.empty()) add_attackers(res, j);
+    return j;
 }
 
 std::string format_table(const Scenario& sc, const AlleyRunResult& r) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/node_config.hpp"
+#include "json/json_text.hpp"
 #include "report/space_time.hpp"
 #include "scenario/scenario.hpp"
 
@@ -29,7 +30,7 @@ struct SecurityCounts {
 };
 // Reads either line into `s` (other lines: false, `s` untouched).
 bool parse_security_line(const std::string& text, SecurityCounts& s);
-std::string security_json(const SecurityCounts& s);
+Json security_json(const SecurityCounts& s);   // summary.json's "security" of a node
 
 struct RobotOutcome {
     uint16_t id = 0;
@@ -66,17 +67,16 @@ struct AlleyRunResult {
     SecurityCounts beacon_security;
     std::string trace_csv;
     std::vector<Fault> faults;     // the faults that began during the run (summary.json "faults")
-    std::vector<std::string> attackers;   // summary.json "attacker": one JSON object per [[attacker]] (none: no key)
-    std::string leds = "{}";       // the MicaZ LED counts of the nodes whose LEDs changed, by id (JSON object)
+    std::vector<Json> attackers;   // summary.json "attacker": one object per [[attacker]] (none: no key)
+    Json leds = Json::object();    // the MicaZ LED counts of the nodes whose LEDs changed, by id
 };
 
 // The trace in the model runner's format and order (slot, then vehicle): `rows` as the robots
 // logged them (sorted here); `level` the robots' information level, `run` the model's run index.
 std::string trace_csv(const Scenario& sc, std::vector<TraceRow>& rows, core::InfoLevel level, uint32_t run);
 
-// summary.json; radio_json[i]: robot i's radio counters as a JSON object.
-std::string summary_json(const Scenario& sc, uint32_t run, const AlleyRunResult& r,
-                         const std::vector<std::string>& radio_json);
+// summary.json (written with json_text); radio[i]: robot i's radio counters.
+Json summary_json(const Scenario& sc, uint32_t run, const AlleyRunResult& r, const std::vector<Json>& radio);
 
 // The per-robot table (what ./alley sim prints, and summary.txt).
 std::string format_table(const Scenario& sc, const AlleyRunResult& r);

@@ -15,6 +15,7 @@
 #include "attack/attacker.hpp"
 #include "fleet/radio_world.hpp"
 #include "fleet/simulation.hpp"
+#include "json/json_text.hpp"
 #include "report/uart_logs.hpp"
 #include "run/alley.hpp"
 #include "run/led_records.hpp"
@@ -215,9 +216,9 @@ void write_files(const Alley& a, const AlleyRunOptions& o, const RadioWorld& rad
     std::ofstream(a.out / "positions.csv") << a.positions->csv();
     std::ofstream(a.out / "positions.svg") << a.positions->svg(
         fmt::format("body positions: {}, seed {} run {} (x = bumper contact)", sc.name, sc.seed, o.run));
-    std::vector<std::string> radio_json;
-    for (size_t i = 0; i < a.n_robots; ++i) radio_json.push_back(radio.counters_json(a.first + i));
-    std::ofstream(a.out / "summary.json") << summary_json(sc, o.run, res, radio_json);
+    std::vector<Json> robots_radio;
+    for (size_t i = 0; i < a.n_robots; ++i) robots_radio.push_back(radio.counters_json(a.first + i));
+    std::ofstream(a.out / "summary.json") << json_text(summary_json(sc, o.run, res, robots_radio));
     std::ofstream(a.out / "summary.txt") << format_table(sc, res);
 }
 

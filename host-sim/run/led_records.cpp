@@ -12,7 +12,7 @@ namespace sim {
 
 namespace {
 
-std::string leds_object(AvrNode& a) {
+Json leds_object(AvrNode& a) {
     const MicazLeds::Counts c = a.leds().counts(a.global_cycle());
     LedTotals t;
     for (int i = 0; i < MicazLeds::kCount; ++i) {
@@ -25,20 +25,20 @@ std::string leds_object(AvrNode& a) {
 
 }  // namespace
 
-std::string leds_field(Node& n) {
+Json node_leds_json(Node& n) {
     auto* a = dynamic_cast<AvrNode*>(&n);
-    return a ? ", \"leds\": " + leds_object(*a) : "";
+    return a ? leds_object(*a) : Json();
 }
 
-std::string changed_leds_json(Simulation& simulation, const std::vector<NodeSetup>& setups,
-                              const std::function<bool(size_t)>& include) {
-    std::string json;
+Json changed_leds_json(Simulation& simulation, const std::vector<NodeSetup>& setups,
+                       const std::function<bool(size_t)>& include) {
+    Json leds = Json::object();
     for (size_t i = 0; i < simulation.size(); ++i) {
         auto* a = include(i) ? dynamic_cast<AvrNode*>(&simulation.base(i)) : nullptr;
         if (!a || a->leds().changes().empty()) continue;
-        json += fmt::format("{}\"{}\": {}", json.empty() ? "" : ", ", setups[i].node_id, leds_object(*a));
+        leds[std::to_string(setups[i].node_id)] = leds_object(*a);
     }
-    return "{" + json + "}";
+    return leds;
 }
 
 void write_led_records(Simulation& simulation, const std::vector<NodeSetup>& setups,

@@ -9,17 +9,18 @@
 #include <vector>
 
 #include "fleet/simulation.hpp"
+#include "json/json_text.hpp"
 #include "timeline/node.hpp"
 
 namespace sim {
 
-// ", \"leds\": {...}" for a simavr node, "" for a native one.
-std::string leds_field(Node& n);
+// A simavr node's LED counts ({"red": {...}, ...}); null for a native one (it has no LEDs).
+Json node_leds_json(Node& n);
 
 // {"ID": {...}, ...}: the counts of every simavr node i with include(i) whose LEDs changed
 // ({} if none did).
-std::string changed_leds_json(Simulation& simulation, const std::vector<NodeSetup>& setups,
-                              const std::function<bool(size_t)>& include);
+Json changed_leds_json(Simulation& simulation, const std::vector<NodeSetup>& setups,
+                       const std::function<bool(size_t)>& include);
 
 // Writes dir_of(i)/node-ID.leds.csv for every simavr node i whose LEDs changed; throws
 // OutputError when one cannot be written.

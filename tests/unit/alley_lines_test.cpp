@@ -80,13 +80,16 @@ TEST(AlleyLines, SummarySaysIt) {
     l.beacon(41.9, Lines::banner("beacon", 254, "watchdog"));
     l.record(8, 1, 0);
     l.record(16, 3, 1);
-    const std::string json = sim::summary_json(l.sc, 0, l.a.res, {"{}"});
-    EXPECT_NE(json.find("\"resets\": [{\"at_s\": 0.002, \"cause\": \"power-on\"}], \"slots_lost\": 1"), std::string::npos)
+    const sim::Json json = sim::summary_json(l.sc, 0, l.a.res, {sim::Json::object()});
+    const sim::Json power_on = {{"at_s", 0.002}, {"cause", "power-on"}};
+    EXPECT_EQ(json["robots"][0]["resets"], sim::Json::array({power_on})) << json;
+    EXPECT_EQ(json["robots"][0]["slots_lost"], 1) << json;
+    const sim::Json& assistance = json["assistance"];
+    EXPECT_EQ(assistance["id"], 254) << json;
+    EXPECT_EQ(assistance["resets"], sim::Json::array({{{"at_s", 0.003}, {"cause", "power-on"}},
+                                                      {{"at_s", 41.9}, {"cause", "watchdog"}}}))
         << json;
-    EXPECT_NE(json.find("\"assistance\": {\"id\": 254, \"resets\": [{\"at_s\": 0.003, \"cause\": \"power-on\"}, "
-                        "{\"at_s\": 41.900, \"cause\": \"watchdog\"}], \"security\": {\"on\": false, "),
-              std::string::npos)
-        << json;
+    EXPECT_EQ(assistance["security"]["on"], false) << json;
     const std::string txt = sim::format_table(l.sc, l.a.res);
     EXPECT_NE(txt.find("assistance node 254 reset: watchdog at 41.9 s"), std::string::npos) << txt;
     EXPECT_NE(txt.find("robot 1 lost 1 game slot(s) to re-sync"), std::string::npos) << txt;
@@ -109,7 +112,11 @@ TEST(AlleyLines, SecurityLinesGiveTheNodesCounters) {
     EXPECT_EQ(c.bad_sec, 6u);
     EXPECT_EQ(c.bad_origin, 4u);
     EXPECT_EQ(c.late, 7u);
-    EXPECT_NE(sim::security_json(c).find("\"on\": true, \"mic_fail\": 3, \"replay\": 1"), std::string::npos);
+    const sim::Json counts = sim::security_json(c);
+    EXPECT_EQ(counts["on"], true);
+    EXPECT_EQ(counts["mic_fail"], 3);
+    EXPECT_EQ(counts["replay"], 1);
+    EXPECT_EQ(counts["stamp_late"], 7);
     EXPECT_TRUE(sim::parse_security_line("security: OFF (no key in EEPROM)", c));
     EXPECT_FALSE(c.on);
 }

@@ -6,7 +6,7 @@ target_link_libraries(alley_model PUBLIC alley_fw_host Threads::Threads)
 target_compile_options(alley_model PRIVATE -O2)
 
 add_executable(alley-model main.cpp)
-target_link_libraries(alley-model PRIVATE alley_model alley_cli_common fmt::fmt)
+target_link_libraries(alley-model PRIVATE alley_model alley_cli_common alley_json fmt::fmt)
 
 # The AVR build of the decision under simavr (host-sim's AvrNode): equality with the host
 # build and its CPU cycles.

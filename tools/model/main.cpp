@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "cli/cli_common.hpp"
+#include "json/json_text.hpp"
 #include "monte_carlo.hpp"
 
 namespace {
@@ -44,19 +45,33 @@ int parse_half_slots(const std::string& text, int L, const char* what) {
 
 std::string fmt_half(int half2) { return half2 % 2 ? fmt::format("{}.5", half2 / 2) : fmt::format("{}", half2 / 2); }
 
-void write_params_json(std::ostream& o, const model::Config& c, unsigned threads) {
+// A number of half-slots as the trace header writes it (60 or 30.5), as a JSON number.
+sim::Json half_json(int half2) { return half2 % 2 ? sim::Json(half2 / 2.0) : sim::Json(half2 / 2); }
+
+sim::Json params_json(const model::Config& c, unsigned threads) {
     const auto& p = c.params;
-    fmt::print(o,
-               "  \"params\": {{\"L\": {}, \"k\": {}, \"D\": {}, \"tau\": {}, \"w\": {}, \"tau2\": {}, \"w2\": {}, "
-               "\"east\": {}, \"west\": {}, \"seed\": {}, \"runs\": {}, \"cap\": {}, \"threads\": {}, "
-               "\"run_seed\": \"splitmix64(seed + run)\", \"vehicle_stream\": \"pcg32(run_seed, vehicle_id)\"}}",
-               p.L, p.k, p.D, fmt_half(p.tau2), fmt_half(p.w2), p.tau2, p.w2, c.east, c.west, c.seed, c.runs,
-               c.cap, threads);
+    return {{"L", p.L},
+            {"k", p.k},
+            {"D", p.D},
+            {"tau", half_json(p.tau2)},
+            {"w", half_json(p.w2)},
+            {"tau2", p.tau2},
+            {"w2", p.w2},
+            {"east", c.east},
+            {"west", c.west},
+            {"seed", c.seed},
+            {"runs", c.runs},
+            {"cap", c.cap},
+            {"threads", threads},
+            {"run_seed", "splitmix64(seed + run)"},
+            {"vehicle_stream", "pcg32(run_seed, vehicle_id)"}};
 }
 
-std::string stat_json(const model::Stat& s) {
-    return fmt::format("{{\"mean\": {:.6f}, \"ci95\": {:.6f}, \"min\": {}, \"max\": {}}}", s.mean, s.ci95, s.min,
-                       s.max);
+sim::Json stat_json(const model::Stat& s) {
+    return {{"mean", sim::rounded(s.mean, 6)},
+            {"ci95", sim::rounded(s.ci95, 6)},
+            {"min", sim::number(s.min)},
+            {"max", sim::number(s.max)}};
 }
 
 int run_trace(const model::Config& c, game::Policy policy, uint32_t run, const std::string& path) {
@@ -221,18 +236,16 @@ void write_summary_csv(std::ostream& sc, const Options& o, const std::vector<mod
 
 void write_summary_json(std::ostream& js, const model::Config& c, unsigned threads,
                         const std::vector<model::Summary>& summaries) {
-    fmt::print(js, "{{\n  \"tool\": \"alley-model\",\n");
-    write_params_json(js, c, threads);
-    fmt::print(js, ",\n  \"policies\": [\n");
-    for (size_t i = 0; i < summaries.size(); ++i) {
-        const auto& s = summaries[i];
-        fmt::print(js,
-                   "    {{\"policy\": \"{}\", \"runs\": {}, \"mean_elapsed\": {}, \"makespan\": {}, "
-                   "\"collisions\": {}, \"slots\": {}, \"deadlocks\": {}}}{}\n",
-                   model::policy_name(s.policy), s.runs, stat_json(s.mean_elapsed), stat_json(s.makespan),
-                   stat_json(s.collisions), stat_json(s.slots), s.deadlocks, i + 1 < summaries.size() ? "," : "");
-    }
-    fmt::print(js, "  ]\n}}\n");
+    sim::Json policies = sim::Json::array();
+    for (const auto& s : summaries)
+        policies.push_back({{"policy", model::policy_name(s.policy)},
+                            {"runs", s.runs},
+                            {"mean_elapsed", stat_json(s.mean_elapsed)},
+                            {"makespan", stat_json(s.makespan)},
+                            {"collisions", stat_json(s.collisions)},
+                            {"slots", stat_json(s.slots)},
+                            {"deadlocks", s.deadlocks}});
+    js << sim::json_text({{"tool", "alley-model"}, {"params", params_json(c, threads)}, {"policies", policies}});
 }
 
 // The batch mode: every policy's runs, the summary table on stdout, the files into -o.
