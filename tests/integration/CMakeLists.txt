@@ -13,6 +13,14 @@ add_test(NAME alley-sim.cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/alley_sim_c
          $<TARGET_FILE:alley-sim> ${CMAKE_CURRENT_BINARY_DIR}/cli-test)
 set_tests_properties(alley-sim.cli PROPERTIES LABELS integration)
 
+# Every JSON file written parses and gives back the user's text: a scenario name and an image
+# path with quotes, backslashes, control characters and non-ASCII (summary.json, alley-model's).
+add_test(NAME json.escaping
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/json_escaping_test.py --sim $<TARGET_FILE:alley-sim>
+                 --model $<TARGET_FILE:alley-model> --scenario ${CMAKE_SOURCE_DIR}/scenarios/1v1.toml
+                 --firmware-dir ${ALLEY_FIRMWARE_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/json-escaping)
+set_tests_properties(json.escaping PROPERTIES LABELS integration TIMEOUT 120)
+
 # The radio capture read by tshark: every FCS correct, nothing malformed.
 add_test(NAME alley-sim.radio-pcap COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/radio_pcap_test.sh
          $<TARGET_FILE:alley-sim> ${CMAKE_CURRENT_BINARY_DIR}/radio-pcap-test)

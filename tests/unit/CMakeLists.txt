@@ -41,6 +41,7 @@ add_executable(alley-unit-tests
   space_time_test.cpp
   log_test.cpp
   alley_lines_test.cpp
+  json_text_test.cpp
   key_store_test.cpp
   frame_counter_test.cpp
   replay_guard_test.cpp
