@@ -2,9 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <charconv>
 #include <cmath>
 #include <cstdint>
-#include <charconv>
+#include <string>
+#include <system_error>
 
 namespace sim {
 
@@ -37,9 +39,9 @@ bool objects_array(const Json& v) {
 double rounded(double x, int decimals) {
     if (!std::isfinite(x)) return x;
     const std::string text = fmt::format("{:.{}f}", x, decimals);
-    double back = x;
-    std::from_chars(text.data(), text.data() + text.size(), back);   // not strtod: no locale's decimal comma
-    return back;
+    double back = x;   // from_chars, not strtod: no locale's decimal comma
+    const auto [end, err] = std::from_chars(text.data(), text.data() + text.size(), back);
+    return err == std::errc() && end == text.data() + text.size() ? back : x;
 }
 
 Json number(double x) {
