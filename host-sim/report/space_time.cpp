@@ -41,7 +41,7 @@ Trace parse_trace(const std::string& csv, const std::string& source) {
         if (line.empty()) continue;
         const std::string where = fmt::format("{}:{}", source, n);
         if (line[0] == '#') {
-            static const std::string tag = "# alley trace v1:";
+            static const std::string tag = "# alley trace v2:";
             if (line.compare(0, tag.size(), tag) == 0) {
                 std::istringstream kv(line.substr(tag.size()));
                 std::string pair;
@@ -51,8 +51,11 @@ Trace parse_trace(const std::string& csv, const std::string& source) {
             continue;
         }
         if (!have_header) {
-            if (line != "slot,vehicle,group,x,action,collision,t_e")
-                throw TraceError(where + ": expected the header 'slot,vehicle,group,x,action,collision,t_e'");
+            if (line == "slot,vehicle,group,x,action,collision,t_e")
+                throw TraceError(where + ": a v1 trace (robots numbered 0..n-1); write it again with this version "
+                                         "(v2 names robots by their ids, docs/trace-format.md)");
+            if (line != "slot,robot,group,x,action,collision,t_e")
+                throw TraceError(where + ": expected the header 'slot,robot,group,x,action,collision,t_e'");
             have_header = true;
             continue;
         }
@@ -63,19 +66,19 @@ Trace parse_trace(const std::string& csv, const std::string& source) {
         if (f.size() != 7) throw TraceError(fmt::format("{}: {} fields, a trace row has 7", where, f.size()));
         TraceRow r;
         r.slot = to_int(f[0], where);
-        r.vehicle = to_int(f[1], where);
+        r.robot = to_int(f[1], where);
         if (f[2] != "E" && f[2] != "W") throw TraceError(where + ": group must be E or W");
         r.group = f[2][0];
         r.x = to_int(f[3], where);
         r.action = to_int(f[4], where);
         r.collision = to_int(f[5], where);
         r.t_e = to_int(f[6], where);
-        if (r.slot < 0 || r.vehicle < 0 || r.vehicle > 255) throw TraceError(where + ": slot or vehicle out of range");
+        if (r.slot < 0 || r.robot < 0 || r.robot > 65535) throw TraceError(where + ": slot or robot id out of range");
         t.rows.push_back(r);
     }
     if (!have_header) throw TraceError(source + ": no trace header (docs/trace-format.md)");
     auto it = t.meta.find("L");
-    if (it == t.meta.end()) throw TraceError(source + ": the '# alley trace v1:' line has no L=");
+    if (it == t.meta.end()) throw TraceError(source + ": the '# alley trace v2:' line has no L=");
     t.L = to_int(it->second, source + ": L");
     if (t.L < 1 || t.L > 1000) throw TraceError(source + ": L must be 1..1000 (the game plays at most 120 cells)");
     return t;
@@ -83,16 +86,18 @@ Trace parse_trace(const std::string& csv, const std::string& source) {
 
 namespace {
 
-// One vehicle's rows of a trace, in slot order.
+// One robot's rows of a trace, in slot order.
 struct Track {
+    int robot = 0;
     char group = 'E';
     std::vector<const TraceRow*> rows;
 };
 
-// A trace's rows by vehicle and the ranges they span (cells: -1 and L are the queues).
+// A trace's rows by robot, in the order the trace first lists them, and the ranges they span
+// (cells: -1 and L are the queues).
 struct SlotTracks {
     int L = 0;
-    std::map<int, Track> tracks;
+    std::vector<Track> tracks;
     int max_slot = 1, min_cell = -1, max_cell = 0;
 };
 
@@ -103,15 +108,18 @@ SlotTracks collect_tracks(const Trace& t) {
     SlotTracks st;
     st.L = t.L;
     st.max_cell = t.L;
+    std::map<int, size_t> track_of;   // robot id -> index into st.tracks
     for (const auto& r : t.rows) {
-        Track& tr = st.tracks[r.vehicle];
+        const auto [it, added] = track_of.emplace(r.robot, st.tracks.size());
+        if (added) st.tracks.push_back(Track{r.robot, r.group, {}});
+        Track& tr = st.tracks[it->second];
         tr.group = r.group;
         tr.rows.push_back(&r);
         st.max_slot = std::max(st.max_slot, r.slot);
         st.min_cell = std::min(st.min_cell, cell_of(r, t.L));
         st.max_cell = std::max(st.max_cell, cell_of(r, t.L));
     }
-    for (auto& [v, tr] : st.tracks)
+    for (auto& tr : st.tracks)
         std::stable_sort(tr.rows.begin(), tr.rows.end(), [](auto* a, auto* b) { return a->slot < b->slot; });
     return st;
 }
@@ -150,8 +158,8 @@ std::string slot_background(const Frame& f, const SlotTracks& st) {
     return s;
 }
 
-// Vehicle v's step line (a cross in `collisions` at each slot it collided) and its legend entry.
-std::string slot_track(const Frame& f, const SlotTracks& st, int v, const Track& tr, const std::string& col,
+// A robot's step line (a cross in `collisions` at each slot it collided) and its legend entry.
+std::string slot_track(const Frame& f, const SlotTracks& st, const Track& tr, const std::string& col,
                        int legend_row, svg::Markers& collisions) {
     std::string d;
     for (size_t i = 0; i < tr.rows.size(); ++i) {
@@ -160,16 +168,16 @@ std::string slot_track(const Frame& f, const SlotTracks& st, int v, const Track&
         if (i == 0) d += fmt::format("M{:.1f} {:.1f}", x, y);
         else d += fmt::format("H{:.1f}V{:.1f}", x, y);
         if (r.collision > 0) {
-            collisions.paths += fmt::format("<path class=\"collision\" data-vehicle=\"{}\" data-slot=\"{}\" d=\"{}\"/>\n",
-                                            v, r.slot, svg::cross(x, y, 4));
+            collisions.paths += fmt::format("<path class=\"collision\" data-robot=\"{}\" data-slot=\"{}\" d=\"{}\"/>\n",
+                                            tr.robot, r.slot, svg::cross(x, y, 4));
             ++collisions.count;
         }
     }
     const TraceRow& last = *tr.rows.back();
     if (last.x < st.L) d += fmt::format("H{:.1f}", f.px(st.max_slot + 1));   // still in the alley at the end
-    std::string s = svg::track(tr.group, "vehicle", v, col, "1.6", d);
+    std::string s = svg::track(tr.group, "robot", tr.robot, col, "1.6", d);
     s += svg::legend_entry(f, legend_row, col, tr.group == 'W',
-                           fmt::format("vehicle {} ({})", v, last.x >= st.L ? fmt::format("{}, t_e {}", tr.group, last.t_e)
+                           fmt::format("robot {} ({})", tr.robot, last.x >= st.L ? fmt::format("{}, t_e {}", tr.group, last.t_e)
                                                                             : fmt::format("{}, not escaped", tr.group)));
     return s;
 }
@@ -182,12 +190,12 @@ std::string space_time_svg(const Trace& t, const std::string& title_in) {
     std::string s = svg::header(f, slot_title(t, title_in));
     s += slot_background(f, st);
     std::map<char, int> in_group, group_size;
-    for (auto& [v, tr] : st.tracks) group_size[tr.group]++;
+    for (auto& tr : st.tracks) group_size[tr.group]++;
     int legend_row = 0;
     svg::Markers collisions;
-    for (auto& [v, tr] : st.tracks) {
+    for (auto& tr : st.tracks) {
         const int idx = in_group[tr.group]++;
-        s += slot_track(f, st, v, tr, svg::colour(tr.group, idx, group_size[tr.group]), legend_row++, collisions);
+        s += slot_track(f, st, tr, svg::colour(tr.group, idx, group_size[tr.group]), legend_row++, collisions);
     }
     s += svg::marker_group(collisions);
     s += svg::legend_entry(f, legend_row++, "white", false, "");
@@ -196,8 +204,12 @@ std::string space_time_svg(const Trace& t, const std::string& title_in) {
     return s;
 }
 
-PositionRecorder::PositionRecorder(const world::AlleyWorld& w, double interval_s)
-    : w_(w), interval_s_(interval_s), per_robot_(size_t(w.size())), contacts_seen_(size_t(w.size()), 0) {}
+PositionRecorder::PositionRecorder(const world::AlleyWorld& w, std::vector<int> listing, double interval_s)
+    : w_(w), listing_(std::move(listing)), interval_s_(interval_s), per_robot_(size_t(w.size())),
+      contacts_seen_(size_t(w.size()), 0) {
+    if (listing_.empty())
+        for (int i = 0; i < w.size(); ++i) listing_.push_back(i);
+}
 
 void PositionRecorder::on_quantum(double now_s) {
     if (now_s + 1e-12 < next_s_) return;
@@ -217,9 +229,10 @@ std::string PositionRecorder::csv() const {
     static const char* const kPlace[] = {"queued", "alley", "escaped"};
     std::string s = "t_s,robot,x_mm,place,bump\n";
     for (size_t k = 0; k < t_.size(); ++k)
-        for (size_t i = 0; i < per_robot_.size(); ++i) {
-            const Sample& sm = per_robot_[i][k];
-            s += fmt::format("{:.3f},{},{:.1f},{},{}\n", t_[k], i, sm.x_mm, kPlace[sm.place], sm.bump ? 1 : 0);
+        for (const int i : listing_) {
+            const Sample& sm = per_robot_[size_t(i)][k];
+            s += fmt::format("{:.3f},{},{:.1f},{},{}\n", t_[k], w_.robot(i).id, sm.x_mm, kPlace[sm.place],
+                             sm.bump ? 1 : 0);
         }
     return s;
 }
@@ -287,7 +300,7 @@ std::string PositionRecorder::svg_background(const Frame& f) const {
 
 // Robot i's track up to the sample it escaped at (a cross in `bumps` at each bumper
 // contact) and its legend entry.
-std::string PositionRecorder::svg_track(const Frame& f, int i, char g, const std::string& col,
+std::string PositionRecorder::svg_track(const Frame& f, int i, int row, char g, const std::string& col,
                                         svg::Markers& bumps) const {
     const world::Robot& r = w_.robot(i);
     const auto& rs = per_robot_[size_t(i)];
@@ -312,7 +325,7 @@ std::string PositionRecorder::svg_track(const Frame& f, int i, char g, const std
     }
     std::string s = svg::track(g, "robot", r.id, col, "1.4", d);
     const bool escaped = end < rs.size() || (!rs.empty() && rs.back().place == uint8_t(world::Place::Escaped));
-    s += svg::legend_entry(f, i, col, g == 'W',
+    s += svg::legend_entry(f, row, col, g == 'W',
                            fmt::format("robot {} ({}{})", r.id, g,
                                        escaped ? fmt::format(", out at {:.0f} s", t_[end - 1]) : ", not out"));
     return s;
@@ -324,9 +337,10 @@ std::string PositionRecorder::svg(const std::string& title) const {
     s += svg_background(f);
     std::map<char, int> in_group;
     svg::Markers bumps;
-    for (int i = 0; i < w_.size(); ++i) {
+    int row = 0;
+    for (const int i : listing_) {
         const char g = w_.robot(i).heading == world::Heading::East ? 'E' : 'W';
-        s += svg_track(f, i, g, svg::colour(g, in_group[g]++, 0), bumps);
+        s += svg_track(f, i, row++, g, svg::colour(g, in_group[g]++, 0), bumps);
     }
     s += svg::marker_group(bumps);
     s += svg::marker_legend(f, w_.size() + 1, "bumper contact", bumps);

@@ -2,13 +2,14 @@
 // Space-time diagrams of one run, as SVG written directly (no plotting library, so every
 // alley-sim run has them and the bytes depend only on the run):
 //  - the slot diagram, from a trace in docs/trace-format.md (the firmware's trace.csv or
-//    alley-model --trace): slots across, cells up, one step line per vehicle (E solid blue,
+//    alley-model --trace): slots across, cells up, one step line per robot (E solid blue,
 //    W dashed red), a cross at every slot with a collision, queues outside the shaded alley;
 //  - the physical diagram, from the world's body positions sampled while the run goes
 //    (PositionRecorder): simulated seconds across, millimetres along the alley up, the
 //    slot boundaries the assistance node announced, a cross at every bumper contact.
-// Both SVGs carry their series as <path class="track E|W" data-vehicle|data-robot=...> and
-// markers as <path class="collision"|"bump" ...>, so tests and scripts can read them back.
+// Both name robots by their scenario id and list them in the trace's (the scenario's) order;
+// they carry their series as <path class="track E|W" data-robot=ID> and markers as
+// <path class="collision"|"bump" data-robot=ID ...>, so tests and scripts can read them back.
 #include <cstdint>
 #include <map>
 #include <stdexcept>
@@ -32,13 +33,13 @@ public:
 };
 
 struct TraceRow {
-    int slot = 0, vehicle = 0;
+    int slot = 0, robot = 0;   // robot: its scenario id (alley-model: 1..n, or its --ids)
     char group = 'E';
     int x = 0, action = 0, collision = 0, t_e = 0;
 };
 
 struct Trace {
-    std::map<std::string, std::string> meta;   // the "# alley trace v1:" key=value pairs
+    std::map<std::string, std::string> meta;   // the "# alley trace v2:" key=value pairs
     std::vector<TraceRow> rows;
     int L = 0;
 };
@@ -53,11 +54,13 @@ std::string space_time_svg(const Trace& t, const std::string& title = {});
 // (bumper contacts are collected every quantum in between, so none is missed).
 class PositionRecorder {
 public:
-    explicit PositionRecorder(const world::AlleyWorld& w, double interval_s = 0.05);
+    // `listing`: the world's robot indices in the order the files list them (the scenario's);
+    // empty: the world's order.
+    explicit PositionRecorder(const world::AlleyWorld& w, std::vector<int> listing = {}, double interval_s = 0.05);
     void on_quantum(double now_s);           // after the world stepped
     void on_slot(int slot, double now_s);    // a slot boundary (the game's slot numbering)
     std::string svg(const std::string& title) const;
-    // The samples as CSV: t_s,robot,x_mm,place,bump (robot = world index, place queued|alley|escaped).
+    // The samples as CSV: t_s,robot,x_mm,place,bump (robot = its id, place queued|alley|escaped).
     std::string csv() const;
     size_t samples() const { return t_.size(); }
 
@@ -72,9 +75,11 @@ private:
     svg::Frame svg_frame() const;
     std::string svg_background(const svg::Frame& f) const;
     std::string svg_slots(const svg::Frame& f) const;
-    std::string svg_track(const svg::Frame& f, int i, char group, const std::string& colour,
+    // Robot i (world index) drawn in legend row `row`.
+    std::string svg_track(const svg::Frame& f, int i, int row, char group, const std::string& colour,
                           svg::Markers& bumps) const;
     const world::AlleyWorld& w_;
+    std::vector<int> listing_;   // world indices in listing order
     double interval_s_, next_s_ = 0;
     std::vector<double> t_;
     std::vector<std::vector<Sample>> per_robot_;

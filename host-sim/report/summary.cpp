@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cstdio>
 #include <iterator>
+#include <map>
 #include <sstream>
 #include <string>
 
@@ -132,17 +133,21 @@ std::string security_json(const SecurityCounts& s) {
 
 std::string trace_csv(const Scenario& sc, std::vector<TraceRow>& rows, core::InfoLevel level, uint32_t run) {
     int n_east = 0, n_west = 0;
-    for (const auto& r : sc.robots) (r.group == game::Group::kEast ? n_east : n_west)++;
-    std::stable_sort(rows.begin(), rows.end(), [](const TraceRow& x, const TraceRow& y) {
-        return x.slot != y.slot ? x.slot < y.slot : x.vehicle < y.vehicle;
+    std::map<int, size_t> listed_at;   // robot id -> its place in the scenario
+    for (const auto& r : sc.robots) {
+        (r.group == game::Group::kEast ? n_east : n_west)++;
+        listed_at.emplace(r.id, listed_at.size());
+    }
+    std::stable_sort(rows.begin(), rows.end(), [&](const TraceRow& x, const TraceRow& y) {
+        return x.slot != y.slot ? x.slot < y.slot : listed_at[x.robot] < listed_at[y.robot];
     });
     std::string csv = fmt::format(
-        "# alley trace v1: policy={} L={} k={} D={} tau={} w={} east={} west={} seed={} run={} run_seed={} cap={}\n",
+        "# alley trace v2: policy={} L={} k={} D={} tau={} w={} east={} west={} seed={} run={} run_seed={} cap={}\n",
         policy_of(level), sc.cells, sc.k, sc.sense_cells, half(2 * sc.tau_or_default()), half(2 * sc.w_or_default()),
         n_east, n_west, sc.seed, run, game::run_seed(sc.seed, run), sc.slot_cap);
-    csv += "slot,vehicle,group,x,action,collision,t_e\n";
+    csv += "slot,robot,group,x,action,collision,t_e\n";
     for (const TraceRow& r : rows)
-        csv += fmt::format("{},{},{},{},{},{},{}\n", r.slot, r.vehicle, r.group, r.x, r.action, r.collision, r.t_e);
+        csv += fmt::format("{},{},{},{},{},{},{}\n", r.slot, r.robot, r.group, r.x, r.action, r.collision, r.t_e);
     return csv;
 }
 

@@ -70,8 +70,9 @@ struct AlleyRunResult {
     std::string leds = "{}";       // the MicaZ LED counts of the nodes whose LEDs changed, by id (JSON object)
 };
 
-// The trace in the model runner's format and order (slot, then vehicle): `rows` as the robots
-// logged them (sorted here); `level` the robots' information level, `run` the model's run index.
+// The trace in the model runner's format (slot, then the robots in scenario order, each by its
+// id): `rows` as the robots logged them (sorted here); `level` the robots' information level,
+// `run` the model's run index.
 std::string trace_csv(const Scenario& sc, std::vector<TraceRow>& rows, core::InfoLevel level, uint32_t run);
 
 // summary.json; radio_json[i]: robot i's radio counters as a JSON object.

@@ -80,7 +80,7 @@ void on_robot_line(Alley& a, const LogLine& l, size_t local, bool& stop) {
         const int col = res == "col2" ? 2 : res == "col" ? 1 : 0;
         count_slots_lost(r, s);
         a.rebooted[local] = false;
-        a.rows.push_back(TraceRow{s, r.game_index, r.group, x, act, col, te});
+        a.rows.push_back(TraceRow{s, int(r.id), r.group, x, act, col, te});
         a.last_x[local] = x;
         ++r.slots_logged;
         r.collisions += unsigned(col);

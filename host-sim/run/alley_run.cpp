@@ -260,7 +260,7 @@ std::vector<AlleyRunResult> run_alleys(const std::vector<Scenario>& scenarios, c
     RadioWorld radio(simulation, rs);
     for (auto& a : alleys) {
         a.binding = std::make_unique<world::WorldBinding>(*a.world);
-        a.positions = std::make_unique<PositionRecorder>(*a.world);
+        a.positions = std::make_unique<PositionRecorder>(*a.world, a.world_index);   // in scenario order
         for (size_t i = 0; i < a.n_robots; ++i) a.binding->attach(a.world_index[i], simulation.base(a.first + i));
     }
     for (auto& a : alleys) a.faults = fault_schedule(a, simulation, radio, setups);

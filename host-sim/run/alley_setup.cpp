@@ -69,7 +69,7 @@ void build_world(Alley& a) {
     a.rebooted.assign(a.n_robots, false);
     for (size_t i = 0; i < a.n_robots; ++i) {
         a.last_x[i] = -(sc.robots[i].order + 1);
-        a.rows.push_back(TraceRow{0, a.res.robots[i].game_index, a.res.robots[i].group, a.last_x[i], 0, 0, 0});
+        a.rows.push_back(TraceRow{0, int(a.res.robots[i].id), a.res.robots[i].group, a.last_x[i], 0, 0, 0});
     }
 }
 

@@ -1,4 +1,5 @@
-// host-sim's space-time diagrams: traces read back, one series per vehicle/robot, markers.
+// host-sim's space-time diagrams: traces read back, one series per robot (by its id, in the
+// trace's order), markers.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -9,19 +10,20 @@
 namespace {
 
 // 1 vs 1 in L = 3: W backs out after a collision in slot 2, E escapes in slot 3; W never does.
+// Robot 7 (E) is listed before robot 3 (W): the diagram keeps the trace's order, not the ids'.
 const char* kTrace =
-    "# alley trace v1: policy=nocomm L=3 k=10 D=2 tau=9 w=6 east=1 west=1 seed=7 run=0 run_seed=1 cap=50\n"
-    "slot,vehicle,group,x,action,collision,t_e\n"
-    "0,0,E,-1,0,0,0\n"
-    "0,1,W,-1,0,0,0\n"
-    "1,0,E,0,1,0,1\n"
-    "1,1,W,0,1,0,1\n"
-    "2,0,E,0,1,1,12\n"
-    "2,1,W,0,1,1,12\n"
-    "3,0,E,1,1,0,13\n"
-    "3,1,W,-1,-1,0,13\n"
-    "4,0,E,3,1,0,14\n"
-    "4,1,W,-1,0,0,14\n";
+    "# alley trace v2: policy=nocomm L=3 k=10 D=2 tau=9 w=6 east=1 west=1 seed=7 run=0 run_seed=1 cap=50\n"
+    "slot,robot,group,x,action,collision,t_e\n"
+    "0,7,E,-1,0,0,0\n"
+    "0,3,W,-1,0,0,0\n"
+    "1,7,E,0,1,0,1\n"
+    "1,3,W,0,1,0,1\n"
+    "2,7,E,0,1,1,12\n"
+    "2,3,W,0,1,1,12\n"
+    "3,7,E,1,1,0,13\n"
+    "3,3,W,-1,-1,0,13\n"
+    "4,7,E,3,1,0,14\n"
+    "4,3,W,-1,0,0,14\n";
 
 size_t count(const std::string& hay, const std::string& needle) {
     size_t n = 0;
@@ -38,6 +40,7 @@ TEST(SpaceTime, ParsesTheTraceFormat) {
     ASSERT_EQ(t.rows.size(), 10u);
     EXPECT_EQ(t.rows[5].slot, 2);
     EXPECT_EQ(t.rows[5].group, 'W');
+    EXPECT_EQ(t.rows[5].robot, 3);
     EXPECT_EQ(t.rows[5].collision, 1);
     EXPECT_EQ(t.rows[5].t_e, 12);
 }
@@ -51,28 +54,34 @@ TEST(SpaceTime, MalformedTracesNameTheLine) {
         }
         return std::string("no error");
     };
-    const std::string meta = "# alley trace v1: L=3\n";
-    const std::string hdr = "slot,vehicle,group,x,action,collision,t_e\n";
-    EXPECT_EQ(err(meta + "slot,x\n"), "bad.csv:2: expected the header 'slot,vehicle,group,x,action,collision,t_e'");
+    const std::string meta = "# alley trace v2: L=3\n";
+    const std::string hdr = "slot,robot,group,x,action,collision,t_e\n";
+    EXPECT_EQ(err(meta + "slot,x\n"), "bad.csv:2: expected the header 'slot,robot,group,x,action,collision,t_e'");
+    EXPECT_EQ(err("# alley trace v1: L=3\nslot,vehicle,group,x,action,collision,t_e\n"),
+              "bad.csv:2: a v1 trace (robots numbered 0..n-1); write it again with this version (v2 names robots "
+              "by their ids, docs/trace-format.md)");
+    EXPECT_EQ(err(meta + hdr + "0,65536,E,-1,0,0,0\n"), "bad.csv:3: slot or robot id out of range");
     EXPECT_EQ(err(meta + hdr + "0,0,E,-1,0,0\n"), "bad.csv:3: 6 fields, a trace row has 7");
     EXPECT_EQ(err(meta + hdr + "0,0,E,minus,0,0,0\n"), "bad.csv:3: 'minus' is not an integer");
     EXPECT_EQ(err(meta + hdr + "0,0,N,-1,0,0,0\n"), "bad.csv:3: group must be E or W");
-    EXPECT_EQ(err(hdr + "0,0,E,-1,0,0,0\n"), "bad.csv: the '# alley trace v1:' line has no L=");
+    EXPECT_EQ(err(hdr + "0,0,E,-1,0,0,0\n"), "bad.csv: the '# alley trace v2:' line has no L=");
     EXPECT_EQ(err(""), "bad.csv: no trace header (docs/trace-format.md)");
 }
 
-TEST(SpaceTime, OneTrackPerVehicleAndACrossPerCollision) {
+TEST(SpaceTime, OneTrackPerRobotAndACrossPerCollision) {
     const std::string svg = sim::space_time_svg(sim::parse_trace(kTrace, "t.csv"));
     EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
     EXPECT_NE(svg.find("</svg>\n"), std::string::npos);
     EXPECT_EQ(count(svg, "class=\"track "), 2u);
-    EXPECT_EQ(count(svg, "class=\"track E\" data-vehicle=\"0\""), 1u);
-    EXPECT_EQ(count(svg, "class=\"track W\" data-vehicle=\"1\""), 1u);
+    EXPECT_EQ(count(svg, "class=\"track E\" data-robot=\"7\""), 1u);
+    EXPECT_EQ(count(svg, "class=\"track W\" data-robot=\"3\""), 1u);
     EXPECT_EQ(count(svg, "stroke-dasharray"), 2u) << "W's track and its legend line are dashed, E's are not";
     EXPECT_EQ(count(svg, "class=\"collision\""), 2u);
-    EXPECT_EQ(count(svg, "class=\"collision\" data-vehicle=\"1\" data-slot=\"2\""), 1u);
-    EXPECT_NE(svg.find("vehicle 0 (E, t_e 14)"), std::string::npos);
-    EXPECT_NE(svg.find("vehicle 1 (W, not escaped)"), std::string::npos);
+    EXPECT_EQ(count(svg, "class=\"collision\" data-robot=\"3\" data-slot=\"2\""), 1u);
+    const size_t first = svg.find("robot 7 (E, t_e 14)"), second = svg.find("robot 3 (W, not escaped)");
+    ASSERT_NE(first, std::string::npos);
+    ASSERT_NE(second, std::string::npos);
+    EXPECT_LT(first, second) << "the legend lists the robots in the trace's order";
     EXPECT_NE(svg.find("nocomm 1 vs 1, L=3"), std::string::npos);
     EXPECT_EQ(svg, sim::space_time_svg(sim::parse_trace(kTrace, "t.csv"))) << "deterministic";
 }
@@ -83,7 +92,7 @@ TEST(SpaceTime, PositionDiagramHasEveryRobotSlotLinesAndBumps) {
     world::AlleyWorld w(p);
     const int e = w.add_robot(5, world::Heading::East);
     const int wst = w.add_robot(9, world::Heading::West);
-    sim::PositionRecorder rec(w, 0.05);
+    sim::PositionRecorder rec(w, {wst, e}, 0.05);   // listed W first, as a scenario may
     for (int i : {e, wst}) {
         auto& d = w.robot(i).drive;
         d.dir_left = d.dir_right = 1;
@@ -106,4 +115,8 @@ TEST(SpaceTime, PositionDiagramHasEveryRobotSlotLinesAndBumps) {
     EXPECT_EQ(count(svg, "class=\"slot\""), 2u);
     EXPECT_GE(count(svg, "class=\"bump\" data-robot=\"5\""), 1u);
     EXPECT_GE(count(svg, "class=\"bump\" data-robot=\"9\""), 1u);
+    EXPECT_LT(svg.find("robot 9 (W"), svg.find("robot 5 (E")) << "the legend in listing order";
+    const std::string csv = rec.csv();
+    EXPECT_EQ(csv.rfind("t_s,robot,x_mm,place,bump\n0.001,9,", 0), 0u) << csv.substr(0, 80);
+    EXPECT_NE(csv.find("\n0.001,5,"), std::string::npos) << "robots by their ids, W's first";
 }
