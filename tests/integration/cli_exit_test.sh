@@ -99,9 +99,12 @@ case "$name" in
   alley-model)
     usage -r nan
     usage -L 1
-    expect 2 "--tau: 'nan' is not a number of slots" --tau nan
-    expect 2 "--w: 'inf' is not a number of slots" --w inf
-    expect 2 "--tau: '-3' is not a number of slots" --tau -3
+    expect 2 "--utility-end: 'nan' is not a number of slots" --utility-end nan
+    expect 2 "--utility-width: 'inf' is not a number of slots" --utility-width inf
+    expect 2 "--utility-end: '-3' is not a number of slots" --utility-end -3
+    expect 2 "were not expected: 2L --w" --w 2L   # the old name of --utility-width, a dash from -w
+    expect 2 "--ids: '7:W1': group W has 1 robot (--west)" --ids 1:E0,7:W1
+    expect 2 "--ids: robot id 7 is listed twice" --ids 7:E0,7:W0
     expect 2 "--seed: must be a whole number >= 0, got '-1'" -s -1
     expect 2 "--policy: unknown policy 'x'" -p x
     expect 1 "alley-model: cannot create the output directory '$work/file/out'" -q -r 10 -o "$work/file/out"

@@ -4,12 +4,14 @@
 #include <fmt/core.h>
 #include <fmt/ostream.h>
 
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -42,6 +44,57 @@ int parse_half_slots(const std::string& text, int L, const char* what) {
     return int(std::lround(half));
 }
 
+// A robot of the trace: the model's vehicle (east 0..east-1 from the queue's head, then west)
+// and the id the trace names it by.
+struct ListedRobot {
+    uint8_t vehicle = 0;
+    int id = 0;
+};
+
+// One --ids entry, ID:GN (robot ID is group G's N-th in its queue, 0 = the head). Throws.
+ListedRobot parse_listed_robot(const std::string& entry, int east, int west) {
+    const auto bad = [&](const std::string& why) {
+        return CLI::ValidationError("--ids", "'" + entry + "': " + why + " (entries are ID:GN, e.g. 7:W0,3:E0,12:E1)");
+    };
+    const size_t colon = entry.find(':');
+    if (colon == std::string::npos || colon + 2 > entry.size()) throw bad("not ID:GN");
+    const char g = entry[colon + 1];
+    if (g != 'E' && g != 'W') throw bad("the group is E or W");
+    int id = -1, place = -1;
+    const auto whole = [](const std::string& t, int& v) {
+        const auto [end, err] = std::from_chars(t.data(), t.data() + t.size(), v);
+        return !t.empty() && err == std::errc() && end == t.data() + t.size();
+    };
+    if (!whole(entry.substr(0, colon), id) || id < 0 || id > 65535) throw bad("the id is 0..65535");
+    const int size = g == 'E' ? east : west;
+    if (!whole(entry.substr(colon + 2), place) || place < 0 || place >= size)
+        throw bad(fmt::format("group {} has {} robot{} (--{})", g, size, size == 1 ? "" : "s",
+                              g == 'E' ? "east" : "west"));
+    return ListedRobot{uint8_t(g == 'E' ? place : east + place), id};
+}
+
+// The robots in the order the trace lists them: --ids as given, or (empty) ids 1..n, E then W.
+std::vector<ListedRobot> listed_robots(const std::string& list, int east, int west) {
+    std::vector<ListedRobot> robots;
+    if (list.empty()) {
+        for (int v = 0; v < east + west; ++v) robots.push_back(ListedRobot{uint8_t(v), v + 1});
+        return robots;
+    }
+    std::set<int> ids, vehicles;
+    std::stringstream ss(list);
+    for (std::string entry; std::getline(ss, entry, ',');) {
+        robots.push_back(parse_listed_robot(entry, east, west));
+        if (!ids.insert(robots.back().id).second)
+            throw CLI::ValidationError("--ids", fmt::format("robot id {} is listed twice", robots.back().id));
+        if (!vehicles.insert(robots.back().vehicle).second)
+            throw CLI::ValidationError("--ids", "'" + entry + "': that queue place is taken twice");
+    }
+    if (int(robots.size()) != east + west)
+        throw CLI::ValidationError("--ids", fmt::format("{} robot{} listed, --east and --west make {}", robots.size(),
+                                                        robots.size() == 1 ? "" : "s", east + west));
+    return robots;
+}
+
 std::string fmt_half(int half2) { return half2 % 2 ? fmt::format("{}.5", half2 / 2) : fmt::format("{}", half2 / 2); }
 
 void write_params_json(std::ostream& o, const model::Config& c, unsigned threads) {
@@ -59,23 +112,24 @@ std::string stat_json(const model::Stat& s) {
                        s.max);
 }
 
-int run_trace(const model::Config& c, game::Policy policy, uint32_t run, const std::string& path) {
+int run_trace(const model::Config& c, game::Policy policy, uint32_t run, const std::string& path,
+              const std::vector<ListedRobot>& robots) {
     std::ofstream f(path);
     if (!f) {
         fmt::print(stderr, "alley-model: cannot write {}\n", path);
         return 1;
     }
     const auto& p = c.params;
-    fmt::print(f, "# alley trace v1: policy={} L={} k={} D={} tau={} w={} east={} west={} seed={} run={} run_seed={} cap={}\n",
+    fmt::print(f, "# alley trace v2: policy={} L={} k={} D={} tau={} w={} east={} west={} seed={} run={} run_seed={} cap={}\n",
                model::policy_name(policy), p.L, p.k, p.D, fmt_half(p.tau2), fmt_half(p.w2), c.east, c.west, c.seed,
                run, model::run_seed(c.seed, run), c.cap);
-    fmt::print(f, "slot,vehicle,group,x,action,collision,t_e\n");
+    fmt::print(f, "slot,robot,group,x,action,collision,t_e\n");
     const auto r = model::run_one(c, policy, run, [&](const game::World& w) {
-        for (uint8_t i = 0; i < w.size(); ++i) {
-            const auto& v = w.vehicle(i);
-            const auto& rec = w.record(i);
+        for (const ListedRobot& robot : robots) {
+            const auto& v = w.vehicle(robot.vehicle);
+            const auto& rec = w.record(robot.vehicle);
             if (w.slot() > 0 && !rec.active) continue;  // escaped before this slot
-            fmt::print(f, "{},{},{},{},{},{},{}\n", w.slot(), v.id, v.group == game::Group::kEast ? 'E' : 'W', v.x,
+            fmt::print(f, "{},{},{},{},{},{},{}\n", w.slot(), robot.id, v.group == game::Group::kEast ? 'E' : 'W', v.x,
                        w.slot() == 0 ? 0 : int(rec.action), w.slot() == 0 ? 0 : int(rec.collided), v.t_e);
         }
     });
@@ -111,20 +165,22 @@ int run_bench(const model::Config& base, const std::vector<game::Policy>& polici
 // The command line as given (validated into a model::Config by make_config).
 struct Options {
     int L = 20, k = 10, D = 2, east = 1, west = 1, cap = game::kDefaultSlotCap;
-    std::string tau = "3L", w = "2L", policy_list = "all", out_dir, trace_path;
+    std::string utility_end = "3L", utility_width = "2L", policy_list = "all", out_dir, trace_path, ids;
     uint64_t seed = 1;
     uint32_t runs = 10000, trace_run = 0;
     unsigned threads = std::max(1u, std::thread::hardware_concurrency());
     bool bench = false, quiet = false;
-    int tau2 = 0, w2 = 0;  // --tau and --w in half-slots, set by make_config
+    int tau2 = 0, w2 = 0;  // --utility-end (tau) and --utility-width (w) in half-slots, set by make_config
 };
 
 void add_options(CLI::App& app, Options& o) {
     app.add_option("-L,--length", o.L, "alley length in cells")->check(CLI::Range(2, int(game::kMaxL)));
     app.add_option("-k,--collision-cost", o.k, "collision cost k in slots")->check(CLI::Range(0, int(game::kMaxK)));
     app.add_option("-D,--range", o.D, "sensing range in cells")->check(CLI::Range(1, int(game::kMaxL)));
-    app.add_option("--tau", o.tau, "end of the utility block: slots or a multiple of L (60, 1.5L)")->capture_default_str();
-    app.add_option("--w", o.w, "width of the utility's triangle leg: slots or a multiple of L")->capture_default_str();
+    app.add_option("--utility-end", o.utility_end, "tau, the end of the utility block: slots or a multiple of L (60, 1.5L)")
+        ->capture_default_str();
+    app.add_option("--utility-width", o.utility_width, "w, the width of the utility's triangle leg: slots or a multiple of L")
+        ->capture_default_str();
     app.add_option("-e,--east", o.east, "eastbound group size")->check(CLI::Range(0, int(game::kMaxVehicles)));
     app.add_option("-w,--west", o.west, "westbound group size")->check(CLI::Range(0, int(game::kMaxVehicles)));
     app.add_option("-p,--policy", o.policy_list,
@@ -136,6 +192,9 @@ void add_options(CLI::App& app, Options& o) {
     app.add_option("-o,--out", o.out_dir, "directory for runs.csv, summary.csv, summary.json");
     app.add_option("--trace", o.trace_path, "write one run's slot-by-slot trace (docs/trace-format.md) to this CSV");
     app.add_option("--trace-run", o.trace_run, "run index of the trace");
+    app.add_option("--ids", o.ids,
+                   "the trace's robots in the order it lists them, ID:GN each (robot ID is group G's N-th, 0 = the "
+                   "queue's head), e.g. 7:W0,3:E0,12:E1; default 1..n, E then W");
     app.add_flag("--bench", o.bench, "print one-vs-one runs per second on 1 and on all threads");
     app.add_flag("-q,--quiet", o.quiet, "no progress on stderr");
 }
@@ -146,11 +205,11 @@ model::Config make_config(Options& o) {
     c.params = game::default_params(game::Policy::kRandom, int16_t(o.L));
     c.params.k = int16_t(o.k);
     c.params.D = int16_t(o.D);
-    o.tau2 = parse_half_slots(o.tau, o.L, "--tau");
-    o.w2 = parse_half_slots(o.w, o.L, "--w");
-    if (o.tau2 > game::kMaxTau2) throw CLI::ValidationError("--tau", "too large");
+    o.tau2 = parse_half_slots(o.utility_end, o.L, "--utility-end");
+    o.w2 = parse_half_slots(o.utility_width, o.L, "--utility-width");
+    if (o.tau2 > game::kMaxTau2) throw CLI::ValidationError("--utility-end", "too large");
     if (o.w2 < 1 || o.w2 > game::kMaxW2)
-        throw CLI::ValidationError("--w", fmt::format("must be 0.5 .. {} slots", game::kMaxW2 / 2));
+        throw CLI::ValidationError("--utility-width", fmt::format("must be 0.5 .. {} slots", game::kMaxW2 / 2));
     if (o.D > o.L) throw CLI::ValidationError("--range", "must not exceed the alley length");
     if (o.east + o.west < 1 || o.east + o.west > game::kMaxVehicles)
         throw CLI::ValidationError("--east/--west", fmt::format("1 .. {} vehicles in total", game::kMaxVehicles));
@@ -273,7 +332,8 @@ int main(int argc, char** argv) {
             app.parse(argc, argv);
             const model::Config c = make_config(o);
             const std::vector<game::Policy> policies = parse_policies(o.policy_list);
-            if (!o.trace_path.empty()) return run_trace(c, policies.front(), o.trace_run, o.trace_path);
+            const std::vector<ListedRobot> robots = listed_robots(o.ids, o.east, o.west);
+            if (!o.trace_path.empty()) return run_trace(c, policies.front(), o.trace_run, o.trace_path, robots);
             if (o.bench) return run_bench(c, policies, o.threads);
             return run_batches(o, c, policies);
         } catch (const CLI::ParseError& e) {   // also make_config's and parse_policies' checks
