@@ -145,18 +145,18 @@ def case_crystal(args):
     check(abs(fast - 1.0 / 1.02) < 1e-4, f"node 1's heartbeat every {fast:.6f} s, want {1 / 1.02:.6f} s (+20000 ppm)")
 
 
-def positions(run, robot_index):
+def positions(run, robot_id):
     rows = (run.out / "positions.csv").read_text().splitlines()[1:]
-    return [(float(t), float(x)) for t, r, x, _, _ in (row.split(",") for row in rows) if int(r) == robot_index]
+    return [(float(t), float(x)) for t, r, x, _, _ in (row.split(",") for row in rows) if int(r) == robot_id]
 
 
 def case_wheel(args):
     r = Run(args, "wheel", '[[fault]]\nkind = "wheel"\nnode = 1\nmode = "stall"\nat = 0\n', duration=40)
-    xs = {x for _, x in positions(r, 0)}
+    xs = {x for _, x in positions(r, 1)}
     check(len(xs) == 1, f"robot 1's wheels stalled, but its body moved: {sorted(xs)[:5]}")
     moves = [x for _, x in r.lines(1) if re.match(r"slot \d+ x=\d+ .* a=1 ", x)]
     check(moves, "robot 1 never drove (no 'a=1' slot record): the stall was not tested")
-    others = {x for _, x in positions(r, 1)}
+    others = {x for _, x in positions(r, 2)}
     check(len(others) > 1, "robot 2 (no fault) did not move either")
 
 

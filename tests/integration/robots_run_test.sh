@@ -10,16 +10,16 @@ for f in summary.json summary.txt trace.csv space-time.svg positions.svg radio.p
   [[ -s "$work/run/$f" ]] || fail "missing or empty $f"
 done
 grep -q "all escaped" "$work/table.txt" || fail "not every robot escaped: $(cat "$work/table.txt")"
-head -2 "$work/run/trace.csv" | tail -1 | grep -qx "slot,vehicle,group,x,action,collision,t_e" || fail "trace header"
-grep -q '^0,0,E,-1,0,0,0$' "$work/run/trace.csv" || fail "slot 0 row of vehicle 0"
+head -2 "$work/run/trace.csv" | tail -1 | grep -qx "slot,robot,group,x,action,collision,t_e" || fail "trace header"
+grep -q '^0,1,E,-1,0,0,0$' "$work/run/trace.csv" || fail "slot 0 row of robot 1"
 # Each robot escapes exactly once, at x = L, and logs its escape and the radio going off.
 for id in 1 2; do
   [[ $(grep -c "escaped slot" "$work/run/node-$id.log") == 1 ]] || fail "robot $id escape line"
   grep -q "radio off for good" "$work/run/node-$id.log" || fail "robot $id radio not powered down"
 done
 # The space-time diagrams: one track per robot (E and W), a cross per collision in the trace.
-[[ $(grep -c 'class="track E" data-vehicle="0"' "$work/run/space-time.svg") == 1 ]] || fail "space-time.svg: E track"
-[[ $(grep -c 'class="track W" data-vehicle="1"' "$work/run/space-time.svg") == 1 ]] || fail "space-time.svg: W track"
+[[ $(grep -c 'class="track E" data-robot="1"' "$work/run/space-time.svg") == 1 ]] || fail "space-time.svg: E track"
+[[ $(grep -c 'class="track W" data-robot="2"' "$work/run/space-time.svg") == 1 ]] || fail "space-time.svg: W track"
 cols=$(awk -F, 'NR > 2 && $6 > 0' "$work/run/trace.csv" | wc -l)
 [[ $(grep -c 'class="collision"' "$work/run/space-time.svg") == "$cols" ]] || fail "space-time.svg: collision marks"
 [[ $(grep -c 'class="track [EW]" data-robot="[12]"' "$work/run/positions.svg") == 2 ]] || fail "positions.svg: tracks"

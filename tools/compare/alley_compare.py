@@ -32,7 +32,8 @@ def scenario_params(path):
     robots = s.get("robot", [])
     east = sum(1 for r in robots if r.get("group") == "E")
     return dict(L=L, k=g.get("k", 10), D=g.get("D", 2), tau=g.get("tau", 3 * L), w=g.get("w", 2 * L),
-                east=east, west=len(robots) - east, seed=s.get("seed", 1), cap=s.get("slot_cap", 2000),
+                east=east, west=len(robots) - east, ids=alley_stat.model_ids(robots), seed=s.get("seed", 1),
+                cap=s.get("slot_cap", 2000),
                 ideal=s.get("radio", {}).get("ideal", True), noise=s.get("sensors", {}).get("ir_noise_mv", 0),
                 extra_loss=s.get("radio", {}).get("extra_loss", 0))
 
@@ -48,9 +49,8 @@ def run_case(a, scenario, level, seed, work):
     if r.returncode not in (0, 3):
         return False, f"alley-sim failed ({r.returncode}): {r.stderr.strip()[-400:]}", None
     model_trace = os.path.join(out, "model-trace.csv")
-    m = [a.model, "-L", str(p["L"]), "-k", str(p["k"]), "-D", str(p["D"]), "--tau", str(p["tau"]),
-         "--w", str(p["w"]), "-e", str(p["east"]), "-w", str(p["west"]), "-s", str(seed),
-         "--cap", str(p["cap"]), "-p", level.lower(), "--trace", model_trace, "--trace-run", str(a.run)]
+    m = [a.model, *alley_stat.model_args(p), "-s", str(seed), "--cap", str(p["cap"]), "-p", level.lower(),
+         "--trace", model_trace, "--trace-run", str(a.run)]
     r2 = subprocess.run(m, capture_output=True, text=True)
     if r2.returncode != 0:
         return False, f"alley-model failed: {r2.stderr.strip()}", None
@@ -58,13 +58,13 @@ def run_case(a, scenario, level, seed, work):
     mo = open(model_trace).read().splitlines()
     slots = max((int(l.split(",")[0]) for l in mo[2:]), default=0)
 
-    def elapsed(lines):   # t_e of each vehicle's last row (its escape time once escaped)
+    def elapsed(lines):   # t_e of each robot's last row (its escape time once escaped), in trace order
         last = {}
         for l in lines[2:]:
             f = l.split(",")
             last[int(f[1])] = int(f[6])
-        return " ".join(str(last[v]) for v in sorted(last))
-    times = f"elapsed per vehicle: firmware {elapsed(fw)} / model {elapsed(mo)}" 
+        return " ".join(f"{r}:{t}" for r, t in last.items())
+    times = f"elapsed per robot: firmware {elapsed(fw)} / model {elapsed(mo)}"
     for i in range(max(len(fw), len(mo))):
         lf = fw[i] if i < len(fw) else "(end)"
         lm = mo[i] if i < len(mo) else "(end)"

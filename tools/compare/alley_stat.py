@@ -73,28 +73,46 @@ def parse_seeds(text):
     return seeds
 
 
+def model_ids(robots):
+    """alley-model --ids for a scenario's [[robot]] tables: each robot in scenario order as ID:GN,
+    N its place in its group's queue (its `order`, by default the next of its group, as alley-sim
+    numbers them), so the model's trace names and lists the robots as the firmware's trace.csv."""
+    listed, next_place = [], {"E": 0, "W": 0}
+    for r in robots:
+        g = r.get("group", "E")
+        listed.append(f"{r.get('id')}:{g}{r.get('order', next_place[g])}")
+        next_place[g] += 1
+    return ",".join(listed)
+
+
+def model_args(p):
+    """The alley-model options of a scenario's game: L, k, D, tau, w, the group sizes and --ids."""
+    return ["-L", str(p["L"]), "-k", str(p["k"]), "-D", str(p["D"]), "--utility-end", str(p["tau"]),
+            "--utility-width", str(p["w"]), "-e", str(p["east"]), "-w", str(p["west"]), "--ids", p["ids"]]
+
+
 def read_trace(path):
     rows = []
     with open(path) as f:
         for line in f:
             if line.startswith("#") or line.startswith("slot,"):
                 continue
-            s, v, g, x, a, c, te = line.strip().split(",")
-            rows.append((int(s), int(v), g, int(x), int(a), int(c), int(te)))
+            s, rid, g, x, a, c, te = line.strip().split(",")
+            rows.append((int(s), int(rid), g, int(x), int(a), int(c), int(te)))
     return rows
 
 
-def per_vehicle_elapsed(rows):
-    """t_e of each vehicle's last row: its escape time, or t_e so far if it did not escape."""
+def per_robot_elapsed(rows):
+    """t_e of each robot's last row: its escape time, or t_e so far if it did not escape."""
     last = {}
-    for s, v, g, x, a, c, te in rows:
-        last[v] = te
-    return [last[v] for v in sorted(last)]
+    for s, rid, g, x, a, c, te in rows:
+        last[rid] = te
+    return list(last.values())
 
 
 def true_distances(rows, L, D):
     """What a noise-free ranger senses at the start of each slot, from the trace's own positions:
-    {(slot, vehicle): d}, d = cells to the nearest body ahead in the alley if within D, else 0."""
+    {(slot, robot id): d}, d = cells to the nearest body ahead in the alley if within D, else 0."""
     by_slot = {}
     for s, v, g, x, a, c, te in rows:
         by_slot.setdefault(s, {})[v] = (g, x)
@@ -130,9 +148,8 @@ def firmware_run(a, p, level, seed, work):
     # run of the sample like any other (the model caps its runs too), not a failure.
     if r.returncode not in (0, 3):
         raise RuntimeError(f"alley-sim {level} seed {seed} failed ({r.returncode}): {r.stderr.strip()[-300:]}")
-    m = [a.model, "-q", "-L", str(p["L"]), "-k", str(p["k"]), "-D", str(p["D"]), "--tau", str(p["tau"]),
-         "--w", str(p["w"]), "-e", str(p["east"]), "-w", str(p["west"]), "-s", str(seed), "-r", "1",
-         "--cap", str(p["cap"]), "-p", level.lower(), "--trace", model_trace, "--trace-run", "0"]
+    m = [a.model, "-q", *model_args(p), "-s", str(seed), "-r", "1", "--cap", str(p["cap"]), "-p", level.lower(),
+         "--trace", model_trace, "--trace-run", "0"]
     r2 = subprocess.run(m, capture_output=True, text=True)
     if r2.returncode != 0:
         raise RuntimeError(f"alley-model {level} seed {seed} failed: {r2.stderr.strip()}")
@@ -169,17 +186,16 @@ def analyse_run(out, p, seed, model_trace):
     mo_rows = read_trace(model_trace)
     with open(os.path.join(out, "summary.json")) as f:
         summary = json.load(f)
-    vehicle_of = {r["id"]: r["vehicle"] for r in summary["robots"]}
     # Sensed distances the firmware logged against what a noise-free ranger would have read.
     truth = true_distances(fw_rows, p["L"], p["D"])
     decisions = slot_missed = 0
     misread_at = set()
-    for rid, v in vehicle_of.items():
+    for rid in (r["id"] for r in summary["robots"]):
         with open(os.path.join(out, f"node-{rid}.log")) as f:
             for line in f:
                 m_ = LOG_SLOT.search(line)
                 if m_:
-                    key = (int(m_.group(1)), v)
+                    key = (int(m_.group(1)), rid)
                     if key in truth:
                         decisions += 1
                         if int(m_.group(3)) != truth[key]:
@@ -190,8 +206,8 @@ def analyse_run(out, p, seed, model_trace):
     air = sum(r["radio"]["collisions"] for r in summary["robots"])   # frames lost to interference
     lost = sum(r["radio"]["link_losses"] + r["radio"]["below_sensitivity"] + r["radio"]["rx_crc_bad"]
                for r in summary["robots"])
-    fw_el = per_vehicle_elapsed(fw_rows)
-    mo_el = per_vehicle_elapsed(mo_rows)
+    fw_el = per_robot_elapsed(fw_rows)
+    mo_el = per_robot_elapsed(mo_rows)
     n_v = max(1, len(fw_el))
     cause, row = first_divergence(fw_rows, mo_rows, misread_at)
     # The true distances come from the robots' own x: once a robot's x left the world's
@@ -219,9 +235,8 @@ def model_batch(a, p, level, work):
             raise RuntimeError(f"--report-only: {out} was run with runs={got['runs']} seed={got['seed']} "
                                f"cap={got['cap']}, not {want}: give the same --model-runs/--model-seed/--cap")
         return read_batch(out)
-    m = [a.model, "-q", "-L", str(p["L"]), "-k", str(p["k"]), "-D", str(p["D"]), "--tau", str(p["tau"]),
-         "--w", str(p["w"]), "-e", str(p["east"]), "-w", str(p["west"]), "-s", str(a.model_seed),
-         "-r", str(a.model_runs), "--cap", str(p["cap"]), "-p", level.lower(), "-o", out, "-j", "1"]
+    m = [a.model, "-q", *model_args(p), "-s", str(a.model_seed), "-r", str(a.model_runs), "--cap", str(p["cap"]),
+         "-p", level.lower(), "-o", out, "-j", "1"]
     r = subprocess.run(m, capture_output=True, text=True)
     if r.returncode != 0:
         raise RuntimeError(f"alley-model batch {level} failed: {r.stderr.strip()}")

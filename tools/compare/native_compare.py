@@ -62,13 +62,6 @@ def run(a, scenario, level, seed, out, extra):
     return open(os.path.join(out, "trace.csv")).read().splitlines(), None
 
 
-def vehicle_ids(out):
-    """vehicle index -> node id, from the run's summary.json."""
-    import json
-    with open(os.path.join(out, "summary.json")) as f:
-        return {r["vehicle"]: r["id"] for r in json.load(f)["robots"]}
-
-
 def slot_lines(out, node_id, slot):
     """The robot's log lines from its slot record before `slot` to its record of `slot`."""
     path = os.path.join(out, f"node-{node_id}.log")
@@ -86,13 +79,10 @@ def slot_lines(out, node_id, slot):
 def explain(ref_out, out, row_ref, row_other):
     fields = (row_ref if row_ref[:1].isdigit() else row_other).split(",")
     try:
-        slot, vehicle = int(fields[0]), int(fields[1])
+        slot, node = int(fields[0]), int(fields[1])   # the trace names robots by their node ids
     except ValueError:
         return ""
-    node = vehicle_ids(ref_out).get(vehicle)
-    if node is None:
-        return ""
-    text = f"    robot {node} (vehicle {vehicle}) in game slot {slot}:\n"
+    text = f"    robot {node} in game slot {slot}:\n"
     for name, d in (("simavr", ref_out), ("other", out)):
         text += f"    -- {name}: {d}/node-{node}.log\n"
         text += "".join(f"      {l}\n" for l in slot_lines(d, node, slot)[-25:])
@@ -100,7 +90,7 @@ def explain(ref_out, out, row_ref, row_other):
 
 
 def rows_by_key(lines):
-    """(slot, vehicle) -> row, for the trace's data rows."""
+    """(slot, robot id) -> row, for the trace's data rows, in the trace's order."""
     out = {}
     for l in lines:
         p = l.split(",")
@@ -110,17 +100,18 @@ def rows_by_key(lines):
 
 
 def compare(ref, other):
-    """None if identical, else (line, simavr row, other row) of the first (slot, vehicle) whose rows
+    """None if identical, else (line, simavr row, other row) of the first (slot, robot) whose rows
     differ (a row one trace lacks shows as '(none)')."""
     if ref == other:
         return None
     if ref[:2] != other[:2]:
         return 1, " / ".join(ref[:2]), " / ".join(other[:2])
     a, b = rows_by_key(ref), rows_by_key(other)
-    for i, key in enumerate(sorted(set(a) | set(b))):
+    keys = sorted(list(a) + [k for k in b if k not in a], key=lambda k: k[0])   # stable: the trace's order in a slot
+    for i, key in enumerate(keys):
         if a.get(key) != b.get(key):
-            return i + 3, a.get(key, f"(none for slot {key[0]} vehicle {key[1]})"), \
-                b.get(key, f"(none for slot {key[0]} vehicle {key[1]})")
+            return i + 3, a.get(key, f"(none for slot {key[0]} robot {key[1]})"), \
+                b.get(key, f"(none for slot {key[0]} robot {key[1]})")
     return 0, "(same rows)", "(different line order)"
 
 

@@ -223,23 +223,23 @@ def spacetime(trace_path, png_path):
     L = int(meta["L"])
     tracks = {}
     for r in rows:
-        vid, g, x = int(r["vehicle"]), r["group"], int(r["x"])
-        # cell, with queued vehicles stacked outside their entrance
+        rid, g, x = int(r["robot"]), r["group"], int(r["x"])
+        # cell, with queued robots stacked outside their entrance
         cell = x if g == "E" else L - 1 - x
-        tracks.setdefault(vid, {"g": g, "t": [], "c": [], "col": []})
-        tr = tracks[vid]
+        tracks.setdefault(rid, {"g": g, "t": [], "c": [], "col": []})   # in the trace's order
+        tr = tracks[rid]
         tr["t"].append(int(r["slot"]))
         tr["c"].append(cell)
         tr["col"].append(int(r["collision"]))
     fig, ax = plt.subplots(figsize=(10, 4.5))
-    east = [i for i, t in sorted(tracks.items()) if t["g"] == "E"]
-    west = [i for i, t in sorted(tracks.items()) if t["g"] == "W"]
-    for vid, tr in sorted(tracks.items()):
+    east = [i for i, t in tracks.items() if t["g"] == "E"]
+    west = [i for i, t in tracks.items() if t["g"] == "W"]
+    for rid, tr in tracks.items():
         group = east if tr["g"] == "E" else west
-        shade = 0.45 + 0.5 * group.index(vid) / max(1, len(group) - 1) if len(group) > 1 else 0.8
+        shade = 0.45 + 0.5 * group.index(rid) / max(1, len(group) - 1) if len(group) > 1 else 0.8
         color = plt.cm.Blues(shade) if tr["g"] == "E" else plt.cm.Reds(shade)
         ax.step(tr["t"], tr["c"], where="post", color=color, lw=1.2, alpha=0.85,
-                label=f"vehicle {vid} ({'east' if tr['g'] == 'E' else 'west'}bound)")
+                label=f"robot {rid} ({'east' if tr['g'] == 'E' else 'west'}bound)")
         ct = [t for t, c in zip(tr["t"], tr["col"]) if c]
         cc = [c for c, k in zip(tr["c"], tr["col"]) if k]
         ax.plot(ct, cc, "x", color="black", ms=7)

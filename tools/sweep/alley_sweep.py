@@ -197,8 +197,8 @@ def _as_done(pool, fn, items):
         yield f.result()
 
 
-def per_vehicle_elapsed(trace_path):
-    """t_e of each vehicle's last row of trace.csv (its escape time once escaped)."""
+def per_robot_elapsed(trace_path):
+    """robot id -> t_e of its last row of trace.csv (its escape time once escaped)."""
     last = {}
     with open(trace_path) as f:
         for line in f:
@@ -222,7 +222,7 @@ def merge(out, quiet=False):
         try:
             with open(os.path.join(run_dir, "summary.json")) as f:
                 s = json.load(f)
-            te = per_vehicle_elapsed(os.path.join(run_dir, "trace.csv"))
+            te = per_robot_elapsed(os.path.join(run_dir, "trace.csv"))
         except (OSError, ValueError) as e:
             missing.append(j["job"])
             continue
