@@ -82,6 +82,14 @@ add_test(NAME native.match-simavr-3v3
 set_tests_properties(native.match-simavr-1v1 native.match-simavr-2v1 native.match-simavr-3v3
                      PROPERTIES LABELS integration TIMEOUT 900)
 
+# One vocabulary of robot ids (issue 18): a run with ids 7 (W), 3, 12 (E), W listed first, names
+# them so and in that order in every file; alley-model --ids writes the same trace.csv.
+add_test(NAME ids.cross-check
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/ids_cross_check_test.py --sim $<TARGET_FILE:alley-sim>
+                 --model $<TARGET_FILE:alley-model> --plot $<TARGET_FILE:alley-plot> --root ${CMAKE_SOURCE_DIR}
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/ids-cross-check)
+set_tests_properties(ids.cross-check PROPERTIES LABELS integration TIMEOUT 120)
+
 # ./alley sweep: plan, local runs, merged tables; the same jobs through GNU parallel.
 add_test(NAME sweep.local-and-parallel
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:alley-sim>
