@@ -87,6 +87,8 @@ case "$name" in
     expect 2 "alley-plot: cannot read $work/none.csv" "$work/none.csv"
     printf 'not a trace\n' > "$work/bad.csv"
     expect 2 "alley-plot: $work/bad.csv" "$work/bad.csv"
+    printf '# alley trace v1: L=3\nslot,vehicle,group,x,action,collision,t_e\n0,0,E,-1,0,0,0\n' > "$work/v1.csv"
+    expect 2 "$work/v1.csv:2: a v1 trace (robots numbered 0..n-1); write it again" "$work/v1.csv"
     expect 2 "alley-plot: /dev/zero is larger than 256 MiB: not a trace" /dev/zero   # was read forever
     ;;
   alley-programmer)
