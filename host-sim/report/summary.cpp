@@ -57,7 +57,6 @@ Json robot_json(const RobotOutcome& r, const Json& radio) {
     return Json{{"id", r.id},
                 {"group", std::string(1, r.group)},
                 {"order", r.order},
-                {"vehicle", r.game_index},
                 {"level", r.level},
                 {"runner", r.runner},
                 {"escaped", r.escaped},
