@@ -17,7 +17,9 @@ std::string esc(const std::string& s) {
             case '<': o += "&lt;"; break;
             case '>': o += "&gt;"; break;
             case '"': o += "&quot;"; break;
-            default: o += c;
+            case '\t': case '\n': case '\r': o += c; break;
+            // XML 1.0 allows no other C0 control character, not even as a reference.
+            default: o += static_cast<unsigned char>(c) < 0x20 ? std::string("\xEF\xBF\xBD") : std::string(1, c);
         }
     }
     return o;

@@ -13,7 +13,7 @@ namespace sim::svg {
 // groups stay apart in grey-scale print.
 std::string colour(char group, int index, int count);
 
-// Text with the XML special characters escaped.
+// Text with the XML special characters escaped; a C0 control character (not allowed in XML 1.0) becomes U+FFFD.
 std::string esc(const std::string& s);
 
 // A tick step from {1, 2, 5} x 10^n giving at most `max_ticks` ticks over `span`.

@@ -4,7 +4,7 @@ whose name has quotes, backslashes, a tab, a control character and non-ASCII (wi
 and a fault, so that summary.json has every section), run from a directory whose path has them
 too; a plain run whose firmware image lies at such a path (summary.json names the image); and
 alley-model's summary.json. Each file is read with Python's json module; the name and the path
-come back exactly, and summary.txt opens with the name.
+come back exactly, summary.txt opens with the name, both SVGs are well-formed XML, and positions.svg shows it.
 
 usage: json_escaping_test.py --sim ALLEY_SIM --model ALLEY_MODEL --scenario 1v1.toml
                              --firmware-dir DIR --work DIR
@@ -14,6 +14,7 @@ import json
 import shutil
 import subprocess
 import sys
+from xml.etree import ElementTree
 from pathlib import Path
 
 # What a user may type into a scenario's name: TOML's escapes give the tab and the U+0001.
@@ -88,7 +89,15 @@ def scenario_run(args, work):
     text = (out / "summary.txt").read_text(encoding="utf-8")
     if not text.startswith(NAME + ": "):
         fail(f"summary.txt does not open with the name: {text[:120]!r}")
-    print(f"ok scenario run: name {NAME!r} back from summary.json and summary.txt, "
+    for svg in ("space-time.svg", "positions.svg"):
+        try:
+            title = " ".join(ElementTree.parse(out / svg).getroot().itertext())
+        except ElementTree.ParseError as e:
+            fail(f"{svg} is not well-formed XML: {e}")
+        shown = NAME.replace("\x01", "\ufffd")  # XML 1.0 has no U+0001: the SVGs show U+FFFD
+        if svg == "positions.svg" and shown not in title:  # space-time's title is the trace's header
+            fail(f"{svg} does not show the name {shown!r}: {title[:200]!r}")
+    print(f"ok scenario run: name {NAME!r} back from summary.json, summary.txt and positions.svg, "
           f"{len(summary['robots'])} robots, {len(summary['attacker'])} attacker, {len(summary['faults'])} fault")
 
 
