@@ -396,10 +396,13 @@ int run(const CLI::App& cli, SimOptions& o) {
         if (!o.keys_path.empty()) scenario.keys = o.keys_path;
         const std::optional<sim::FleetKey> key =
             scenario.keys.empty() ? std::nullopt : std::optional<sim::FleetKey>(sim::load_key_file(scenario.keys));
+        if (o.check_only) return cli::kExitOk;
         prepare_out_dir(o.out_dir);
         warn_security(key);
         return run_scenario(o, scenario, cli.count("--level") ? std::optional<core::InfoLevel>(level) : std::nullopt);
     }
+    if (o.check_only)
+        throw CLI::ValidationError("--check", "applies to scenario runs (--scenario FILE), not to plain nodes");
     if (!o.fault_args.empty())
         throw CLI::ValidationError("--fault", "applies to scenario runs (--scenario FILE), not to plain nodes");
     if (!o.keys_path.empty())

@@ -64,6 +64,9 @@ void add_run_options(CLI::App& cli, SimOptions& o) {
                    "scenario: the fleet key file (TOML [fleet] key, key_index, level; docs/security.md): every "
                    "alley node's EEPROM gets the key block; replaces the scenario's keys = \"FILE\"")
         ->check(CLI::ExistingFile);
+    cli.add_flag("--check", o.check_only,
+                 "scenario: read and check the scenario with its --set values and the options, run nothing "
+                 "(exit 0, or 2 naming the problem; ./alley sweep checks its grid so)");
     cli.add_option("--run", o.run_index, "scenario: the model's run index (run seed = splitmix64(seed + run), as alley-model)");
     cli.add_flag("--native", o.native, "run the firmware built for the host HAL instead of under simavr: "
                                      "the robots, and with --scenario the assistance node too");

@@ -25,6 +25,7 @@ struct SimOptions {
     std::vector<uint16_t> corrupt, blank;
     std::vector<std::string> uart_args;
     bool quiet = false, speed = false;
+    bool check_only = false;   // --check: read and check the scenario and the options, run nothing
     std::string level_name = "NOCOMM";
     unsigned channel = core::kDefaultChannel;
     bool native = false;

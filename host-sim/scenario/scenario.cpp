@@ -147,9 +147,11 @@ void read_keys(const Reader& r, const Table& root, Scenario& s) {
 }
 
 // The top-level keys: name, seed and the limits (the tables are read by the functions below).
+// [sweep] is the grid of ./alley sweep (docs/sweep.md, read by tools/sweep): one run ignores it.
 void read_top_level(const Reader& r, const Table& root, const std::string& source, Scenario& s) {
     r.only(root, "", {"name", "seed", "time_limit_s", "slot_cap", "alley", "game", "sensors", "radio", "network",
-                      "robot", "fault", "node", "attacker", "keys"});
+                      "robot", "fault", "node", "attacker", "keys", "sweep"});
+    r.table(root, "sweep");   // a table if present
     s.name = r.string(root, "", "name", source);
     read_keys(r, root, s);
     r.number(root, "", "seed", s.seed, 0, 9.0e15);

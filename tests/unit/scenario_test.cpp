@@ -44,6 +44,17 @@ TEST(Scenario, Defaults) {
     EXPECT_EQ(s.robots[0].level, core::InfoLevel::NoComm);
 }
 
+// A [sweep] table is the grid of ./alley sweep (docs/sweep.md): one run reads the scenario without it.
+TEST(Scenario, ASweepTableIsIgnoredByOneRun) {
+    const auto with = parse_scenario(std::string("[sweep]\nseeds = \"1-20\"\n\"game.k\" = [2, 5]\ngame.D = [1]\n") + kTwo,
+                                     "t.toml");
+    const auto without = parse_scenario(kTwo, "t.toml");
+    EXPECT_EQ(with.k, without.k);
+    EXPECT_EQ(with.seed, without.seed);
+    EXPECT_EQ(with.robots.size(), 2u);
+    EXPECT_EQ(error_of(std::string("sweep = 3\n") + kTwo), "t.toml:1: sweep: must be a table ([sweep])");
+}
+
 TEST(Scenario, ErrorsNameTheLineAndTheKey) {
     EXPECT_EQ(error_of(std::string("seed = 3\n[alley]\ncels = 20\n") + kTwo), "t.toml:3: alley.cels: unknown key");
     EXPECT_EQ(error_of(std::string("[alley]\ncells = \"twenty\"\n") + kTwo), "t.toml:2: alley.cells: must be a number");

@@ -4,19 +4,24 @@
 
 Each case runs alley-sim on a scenario with an ideal radio and noise-free sensors, writes its
 trace.csv (the model runner's format, docs/trace-format.md), runs alley-model --trace with the
-same L, k, D, tau, w, group sizes, seed and run, and compares the two files row by row. Prints
-one line per case and the first differing row; exits 1 if any case differs.
+same L, k, D, tau, w, group sizes, seed and run, and compares the two files row by row. The cases
+run -j N at a time (default: the machine's cores) with an N/M progress line and ETA on stderr
+(--quiet: none); prints one line per case, in case order, and the first differing row; exits 1
+if any case differs.
 
 With --stat (one scenario, with sensor noise and/or radio loss): the firmware's mean elapsed time
 over many seeds against the model's confidence interval, per level (alley_stat.py)."""
 import argparse
+import concurrent.futures
 import os
 import subprocess
 import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
 import alley_stat  # noqa: E402
+from progress import Progress  # noqa: E402
 
 LEVELS = ["RANDOM", "RANDOM-C", "NOCOMM", "TYPES", "STATE"]
 # RANDOM is left out of --stat by default: its runs last ~750 slots (50 min simulated) each.
@@ -82,19 +87,22 @@ def main():
     ap.add_argument("--seeds", default=None, help="seeds: 1,2,3 or a range 1-30 (default 1,2,3; with --stat 1-30)")
     ap.add_argument("--run", type=int, default=0)
     ap.add_argument("--work", help="keep the runs in this directory (default: a temporary one)")
+    ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1,
+                    help="cases (with --stat: simulations) at a time (default: the machine's cores)")
+    ap.add_argument("--quiet", action="store_true", help="no progress line on stderr")
     st = ap.add_argument_group("--stat: noise and loss against the model's confidence intervals")
     st.add_argument("--stat", action="store_true", help="firmware means over the seeds against the model's CI")
-    st.add_argument("--jobs", type=int, default=2, help="simulations in parallel (default 2)")
     st.add_argument("--model-runs", type=int, default=10000, help="the model's Monte Carlo runs per level")
     st.add_argument("--model-seed", type=int, default=20260101, help="the model's base seed")
     st.add_argument("--cap", type=int, default=0,
                     help="slot cap for both the firmware (run time 4 s a slot) and the model (default: the scenario's)")
     st.add_argument("--report-only", action="store_true",
                     help="make the report again from the runs already in --work (no simulation)")
-    st.add_argument("--quiet", action="store_true", help="no progress on stderr")
     a = ap.parse_args()
     if not a.scenario:
         ap.error("give at least one --scenario")
+    if a.jobs < 1:
+        ap.error("--jobs must be at least 1")
     a.work_given = bool(a.work)
     work = a.work or tempfile.mkdtemp(prefix="alley-compare-")
     os.makedirs(work, exist_ok=True)
@@ -120,23 +128,42 @@ def main():
             print(f"alley compare --stat: {e}", file=sys.stderr)
             return 1
     a.levels = a.levels or ",".join(LEVELS)
-    bad = 0
-    total = 0
+    return slot_by_slot(a, seeds, work)
+
+
+def slot_by_slot(a, seeds, work):
+    """Every (scenario, level, seed) case, a.jobs at a time, its line printed in case order."""
+    plan = []   # a scenario that does not apply (its line), or a case
     for scen in a.scenario:
         p = scenario_params(scen)
         if not p["ideal"] or p["noise"]:
-            print(f"{scen}: not an ideal-radio, noise-free scenario: the slot-by-slot match does not apply")
-            bad += 1
+            plan.append(f"{scen}: not an ideal-radio, noise-free scenario: the slot-by-slot match does not apply")
             continue
-        for level in a.levels.split(","):
-            for seed in seeds:
-                total += 1
-                ok, msg, _ = run_case(a, scen, level, int(seed), work)
-                print(f"{os.path.basename(scen):14} {level:9} seed {seed:>3}: {'MATCH' if ok else 'DIFFERS'}  {msg}",
-                      flush=True)
-                bad += 0 if ok else 1
-    print(f"{total - bad}/{total} cases match the model slot by slot (runs in {work})")
-    return 1 if bad else 0
+        plan += [(scen, level, int(seed)) for level in a.levels.split(",") for seed in seeds]
+    cases = [c for c in plan if not isinstance(c, str)]
+    progress = Progress("alley compare", len(cases), "cases", quiet=a.quiet)
+
+    def one(case):
+        try:
+            return run_case(a, *case, work)
+        finally:
+            progress.step(f"{os.path.basename(case[0])} {case[1]} seed {case[2]}")
+
+    skipped = differ = 0
+    with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as pool:
+        futures = iter([pool.submit(one, c) for c in cases])
+        for item in plan:
+            if isinstance(item, str):
+                progress.print(item)
+                skipped += 1
+                continue
+            scen, level, seed = item
+            ok, msg, _ = next(futures).result()
+            progress.print(f"{os.path.basename(scen):14} {level:9} seed {seed:>3}: {'MATCH' if ok else 'DIFFERS'}  {msg}")
+            differ += 0 if ok else 1
+    progress.finish()
+    print(f"{len(cases) - differ}/{len(cases)} cases match the model slot by slot (runs in {work})")
+    return 1 if skipped or differ else 0
 
 
 if __name__ == "__main__":

@@ -21,6 +21,9 @@ import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+from progress import Progress  # noqa: E402
+
 # Two-sided 95 % Student t quantiles by degrees of freedom (beyond the table: the normal 1.96).
 T95 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306, 9: 2.262,
        10: 2.228, 11: 2.201, 12: 2.179, 13: 2.160, 14: 2.145, 15: 2.131, 16: 2.120, 17: 2.110,
@@ -299,21 +302,22 @@ def run_stat(a, scenario_params):
     jobs = [(lv, s) for lv in levels for s in seeds]
     results = {lv: [] for lv in levels}
     batches = {}
-    done = 0
+    progress = Progress("alley compare --stat", len(jobs), "firmware runs", quiet=a.quiet)
+
+    def one_run(lv, s):
+        try:
+            return firmware_run(a, p, lv, s, work)
+        finally:
+            progress.step(f"{lv} seed {s}")
+
     with ThreadPoolExecutor(max_workers=max(1, a.jobs)) as pool:
         futures = [(lv, pool.submit(model_batch, a, p, lv, work)) for lv in levels]
-        runs = [(lv, s, pool.submit(firmware_run, a, p, lv, s, work)) for lv, s in jobs]
+        runs = [(lv, pool.submit(one_run, lv, s)) for lv, s in jobs]
         for lv, f in futures:
             batches[lv] = f.result()
-        for lv, s, f in runs:
+        for lv, f in runs:
             results[lv].append(f.result())
-            done += 1
-            if not a.quiet and (sys.stderr.isatty() or done % 10 == 0 or done == len(jobs)):
-                end = "" if sys.stderr.isatty() else "\n"
-                print(f"\ralley compare --stat: {done}/{len(jobs)} firmware runs ({lv} seed {s})", end=end,
-                      flush=True, file=sys.stderr)
-    if not a.quiet and sys.stderr.isatty():
-        print(file=sys.stderr)
+    progress.finish()
     report = dict(scenario=a.scenario, params={k: p[k] for k in ("L", "k", "D", "tau", "w", "east", "west", "cap")},
                   noise=noise, seeds=seeds, model_runs=a.model_runs, model_seed=a.model_seed,
                   metric="mean elapsed time per vehicle and run (slots, collisions priced at k)", levels=[])

@@ -7,14 +7,20 @@ every node native (--native) and/or a mixed fleet (every other robot native, the
 simavr, and the assistance node native), same level, seed and run, and compares the
 trace.csv files row by row (docs/trace-format.md). On a difference it prints the first
 differing row and, for the robot of that row, its log lines of that game slot in both runs
-(node-ID.log). Prints one line per fleet and case; exits 1 if any differs."""
+(node-ID.log). The cases run -j N at a time (default: the machine's cores) with an N/M progress
+line of the alley-sim runs and an ETA on stderr (--quiet: none). Prints one line per fleet and
+case, in case order; exits 1 if any differs."""
 import argparse
+import concurrent.futures
 import os
 import re
 import subprocess
 import sys
 import tempfile
 import tomllib
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+from progress import Progress  # noqa: E402
 
 LEVELS = ["RANDOM", "RANDOM-C", "NOCOMM", "TYPES", "STATE"]
 
@@ -135,56 +141,85 @@ def main():
     ap.add_argument("--slots", type=int, default=0, help="compare the first N game slots only (default: to the end)")
     ap.add_argument("--work", help="keep the runs in this directory (default: a temporary one)")
     ap.add_argument("--quiet-diff", action="store_true", help="no log excerpts on a difference")
+    ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1,
+                    help="cases at a time (default: the machine's cores)")
+    ap.add_argument("--quiet", action="store_true", help="no progress line on stderr")
     a = ap.parse_args()
+    if a.jobs < 1:
+        ap.error("--jobs must be at least 1")
     work = a.work or tempfile.mkdtemp(prefix="alley-native-")
     os.makedirs(work, exist_ok=True)
     fleets = [f for f in a.fleets.split(",") if f]
     for f in fleets:
         if f not in ("native", "mixed"):
             ap.error(f"--fleets: unknown fleet '{f}'")
-    bad = total = 0
+    plan = []   # a scenario that does not apply (its line), or a case (scenario, mixed scenario, level, seed)
     for scen in a.scenario:
         with open(scen, "rb") as f:
             s = tomllib.load(f)
         if not s.get("radio", {}).get("ideal", True) or s.get("sensors", {}).get("ir_noise_mv", 0):
-            print(f"{scen}: not an ideal-radio, noise-free scenario: the slot-by-slot match does not apply")
-            bad += 1
+            plan.append(f"{scen}: not an ideal-radio, noise-free scenario: the slot-by-slot match does not apply")
             continue
         base = os.path.basename(scen)[:-5]
         mixed = mixed_scenario(scen, os.path.join(work, f"{base}-mixed.toml")) if "mixed" in fleets else None
-        for level in a.levels.split(","):
-            for seed in a.seeds.split(","):
-                tag = f"{base}-{level}-s{seed}"
-                ref_out = os.path.join(work, f"{tag}-simavr")
-                ref, err = run(a, scen, level, seed, ref_out, [])
-                for fleet in fleets:
-                    total += 1
-                    label = f"{os.path.basename(scen):14} {level:9} seed {seed:>3} {fleet:6}"
-                    if err:
-                        print(f"{label}: FAILED  simavr run: {err}", flush=True)
-                        bad += 1
-                        continue
-                    out = os.path.join(work, f"{tag}-{fleet}")
-                    if fleet == "native":
-                        other, err2 = run(a, scen, level, seed, out, ["--native"])
-                    else:
-                        other, err2 = run(a, mixed, level, seed, out, [])
-                    if err2:
-                        print(f"{label}: FAILED  {err2}", flush=True)
-                        bad += 1
-                        continue
-                    d = compare(ref, other)
-                    slots = max((int(l.split(",")[0]) for l in ref[2:]), default=0)
-                    if d is None:
-                        print(f"{label}: MATCH    {slots} slots, {len(ref) - 2} rows identical", flush=True)
-                    else:
-                        bad += 1
-                        i, lr, lo = d
-                        print(f"{label}: DIFFERS  from row {i}: simavr '{lr}' {fleet} '{lo}' ({out})", flush=True)
-                        if not a.quiet_diff:
-                            print(explain(ref_out, out, lr, lo), end="", flush=True)
+        plan += [(scen, mixed, level, seed) for level in a.levels.split(",") for seed in a.seeds.split(",")]
+    cases = [c for c in plan if not isinstance(c, str)]
+    progress = Progress("alley compare-native", len(cases) * (1 + len(fleets)), "alley-sim runs", quiet=a.quiet)
+    bad = total = 0
+    with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as pool:
+        futures = iter([pool.submit(compare_case, a, c, fleets, work, progress) for c in cases])
+        for item in plan:
+            if isinstance(item, str):
+                progress.print(item)
+                bad += 1
+                continue
+            lines, differ = next(futures).result()
+            if lines:
+                progress.print("\n".join(lines))
+            total += len(fleets)
+            bad += differ
+    progress.finish()
     print(f"{total - bad}/{total} cases give the simavr trace slot by slot (runs in {work})")
     return 1 if bad else 0
+
+
+def compare_case(a, case, fleets, work, progress):
+    """One level and seed of a scenario: the all-simavr run, then each fleet's against it. Returns
+    the output lines (one per fleet, and log excerpts on a difference) and the fleets that differ."""
+    scen, mixed, level, seed = case
+    tag = f"{os.path.basename(scen)[:-5]}-{level}-s{seed}"
+    ref_out = os.path.join(work, f"{tag}-simavr")
+    ref, err = run(a, scen, level, seed, ref_out, [])
+    progress.step(f"{tag} simavr")
+    lines, bad = [], 0
+    for fleet in fleets:
+        label = f"{os.path.basename(scen):14} {level:9} seed {seed:>3} {fleet:6}"
+        if err:
+            lines.append(f"{label}: FAILED  simavr run: {err}")
+            bad += 1
+            progress.step()
+            continue
+        out = os.path.join(work, f"{tag}-{fleet}")
+        if fleet == "native":
+            other, err2 = run(a, scen, level, seed, out, ["--native"])
+        else:
+            other, err2 = run(a, mixed, level, seed, out, [])
+        progress.step(f"{tag} {fleet}")
+        if err2:
+            lines.append(f"{label}: FAILED  {err2}")
+            bad += 1
+            continue
+        d = compare(ref, other)
+        slots = max((int(l.split(",")[0]) for l in ref[2:]), default=0)
+        if d is None:
+            lines.append(f"{label}: MATCH    {slots} slots, {len(ref) - 2} rows identical")
+        else:
+            bad += 1
+            i, lr, lo = d
+            lines.append(f"{label}: DIFFERS  from row {i}: simavr '{lr}' {fleet} '{lo}' ({out})")
+            if not a.quiet_diff:
+                lines += explain(ref_out, out, lr, lo).splitlines()
+    return lines, bad
 
 
 if __name__ == "__main__":

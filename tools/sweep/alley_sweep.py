@@ -3,8 +3,13 @@
 run per job, merged into one table.
 
   ./alley sweep --scenario scenarios/1v1.toml --seeds 1-20 --levels NOCOMM,STATE --set game.k=2,5,10
-      plans the jobs (the product of seeds x runs x levels x every --set list), runs them on
-      this machine's cores (-j, default: all) with progress, then merges.
+      plans the jobs (the product of seeds x runs x levels x every --set list), checks every
+      parameter combination with alley-sim --check, runs the jobs on this machine's cores (-j,
+      default: all) with an N/M progress line and ETA on stderr, then merges.
+  ./alley sweep --scenario scenarios/1v1.toml [--sweep FILE]
+      the same grid from a TOML [sweep] table (seeds, runs, levels, "game.k" = [2, 5, 10]) in the
+      scenario or in FILE (sweep_table.py): FILE's keys replace the scenario's, the flags replace
+      both key by key, and a --set of another key extends the grid.
   ./alley sweep ... --emit-jobs | parallel --bar --sshlogin 8/host1,8/host2,:
       plans the same jobs and prints one shell command line per job instead of running them,
       for GNU parallel to spread over the cores of several machines (every host needs this
@@ -30,6 +35,11 @@ import shlex
 import subprocess
 import sys
 import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from progress import Progress  # noqa: E402
+from sweep_table import OWN_KEYS, UsageError, read_sweep_table  # noqa: E402
 
 LEVELS = ["RANDOM", "RANDOM-C", "NOCOMM", "TYPES", "STATE"]
 PLAN = "jobs.csv"
@@ -82,35 +92,93 @@ def int_list(text, what):
             else:
                 out.append(int(part))
         except ValueError:
-            raise SystemExit(f"alley sweep: {what}: '{part}' is not a number or a range A-B")
+            raise UsageError(f"{what}: '{part}' is not a number or a range A-B (e.g. 1-20 or 1,4,9)")
     if any(v < 0 for v in out):
-        raise SystemExit(f"alley sweep: {what}: negative values")
+        raise UsageError(f"{what}: negative values")
     return out
+
+
+def flag_spec(a):
+    """The grid the flags give (only what they give): --seeds, --runs, --levels, each --set."""
+    spec = {"grid": []}
+    for key in ("seeds", "runs"):
+        if getattr(a, key) is not None:
+            spec[key] = getattr(a, key)
+    if a.levels is not None:
+        spec["levels"] = [l.strip() for l in a.levels.split(",")]
+    for s in a.set or []:
+        k, _, v = s.partition("=")
+        if "=" not in s or not k:
+            raise UsageError(f"--set {s}: expected KEY=V1,V2,... (e.g. --set game.k=2,5,10)")
+        values = v.split(",")
+        if "" in values:
+            raise UsageError(f"--set {s}: an empty value (expected KEY=V1,V2,..., e.g. --set game.k=2,5,10)")
+        spec["grid"].append((k, values))
+    return spec
+
+
+def sweep_spec(a):
+    """The sweep's seeds, runs, levels and grid: the scenario's [sweep] table, replaced key by key
+    by --sweep FILE's, then by the flags (a --set of a key the tables do not have extends the grid)."""
+    spec = {"seeds": "1-10", "runs": "0", "levels": [""], "grid": [], "from": {}}
+    layers = [(a.scenario, read_sweep_table(a.scenario))]
+    if a.sweep:
+        layers.append((a.sweep, read_sweep_table(a.sweep)))
+        if not layers[-1][1]:
+            raise UsageError(f"{a.sweep}: no [sweep] table (docs/sweep.md)")
+    layers.append(("flags", flag_spec(a)))
+    for source, layer in layers:
+        for key in OWN_KEYS:
+            if key in layer:
+                spec[key] = layer[key]
+                spec["from"][key] = source
+        grid = dict(spec["grid"])   # a key given again keeps its place in the grid
+        grid.update(layer.get("grid", []))
+        spec["grid"] = list(grid.items())
+    return spec
 
 
 def plan(a):
     if not os.path.isfile(a.scenario):
-        raise SystemExit(f"alley sweep: {a.scenario}: no such scenario file")
-    levels = [l.strip() for l in a.levels.split(",")] if a.levels else [""]
+        raise UsageError(f"{a.scenario}: no such scenario file")
+    spec = sweep_spec(a)
+    levels = spec["levels"]
     for l in levels:
         if l and l not in LEVELS:
-            raise SystemExit(f"alley sweep: --levels: '{l}' is not one of {', '.join(LEVELS)}")
-    grid = []   # [(key, [values])]
-    for s in a.set or []:
-        if "=" not in s or s.startswith("="):
-            raise SystemExit(f"alley sweep: --set {s}: expected KEY=V1,V2,...")
-        k, v = s.split("=", 1)
-        grid.append((k, [x for x in v.split(",") if x != ""]))
-    seeds = int_list(a.seeds, "--seeds")
-    runs = int_list(a.runs, "--runs")
+            where = "--levels" if spec["from"].get("levels") == "flags" else f"{spec['from'].get('levels')}: sweep.levels"
+            raise UsageError(f"{where}: '{l}' is not one of {', '.join(LEVELS)}")
+    seeds = int_list(spec["seeds"], "--seeds" if spec["from"].get("seeds") in (None, "flags")
+                     else f"{spec['from']['seeds']}: sweep.seeds")
+    runs = int_list(spec["runs"], "--runs" if spec["from"].get("runs") in (None, "flags")
+                    else f"{spec['from']['runs']}: sweep.runs")
     jobs = []
-    for combo in itertools.product(*[[(k, v) for v in vals] for k, vals in grid]):
+    for combo in itertools.product(*[[(k, v) for v in vals] for k, vals in spec["grid"]]):
         for level in levels:
             for seed in seeds:
                 for run in runs:
                     jobs.append({"job": f"j{len(jobs) + 1:05d}", "level": level or "scenario", "seed": seed,
-                                 "run": run, "params": " ".join(f"{k}={v}" for k, v in combo)})
+                                 "run": run, "params": " ".join(f"{k}={v}" for k, v in combo),
+                                 "sets": [f"{k}={v}" for k, v in combo]})
     return jobs
+
+
+def check_grid(a, jobs):
+    """Every parameter combination read by alley-sim --check before any job runs: a key the
+    scenario does not have or a bad value is alley-sim's own message (file, key, problem), exit 2."""
+    seen = set()
+    for j in jobs:
+        if j["params"] in seen:
+            continue
+        seen.add(j["params"])
+        cmd, _ = command(a, "unused", j)
+        cmd = cmd[:cmd.index("-q")] + ["--check"]
+        r = subprocess.run(cmd, capture_output=True, text=True)
+        if r.returncode != 0:
+            what = f" with {j['params']}" if j["params"] else ""
+            said = [l for l in r.stderr.splitlines() if l.startswith("alley-sim: ")]
+            problem = said[0] if said else f"alley-sim --check exit {r.returncode}"
+            raise UsageError(f"{a.scenario}{what}: {problem.removeprefix('alley-sim: ')} "
+                             f"(the scenario keys: docs/scenarios.md)")
 
 
 def command(a, out, job):
@@ -118,7 +186,7 @@ def command(a, out, job):
            "--run", str(job["run"])]
     if job["level"] != "scenario":
         cmd += ["--level", job["level"]]
-    for p in job["params"].split():
+    for p in job["sets"]:
         cmd += ["--set", p]
     if a.native:
         cmd.append("--native")
@@ -130,7 +198,7 @@ def command(a, out, job):
 def write_plan(a, out, jobs):
     os.makedirs(os.path.join(out, "runs"), exist_ok=True)
     with open(os.path.join(out, PLAN), "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=["job", "level", "seed", "run", "params", "command"])
+        w = csv.DictWriter(f, fieldnames=["job", "level", "seed", "run", "params", "command"], extrasaction="ignore")
         w.writeheader()
         for j in jobs:
             cmd, run_dir = command(a, out, j)
@@ -151,9 +219,7 @@ def run_local(a, out, jobs):
         if a.resume and os.path.exists(os.path.join(run_dir, "summary.json")):
             continue
         todo.append((j, cmd, run_dir))
-    n, done, failed, stuck = len(todo), 0, 0, 0
-    tty = sys.stderr.isatty()
-    t0 = time.time()
+    n, failed, stuck = len(todo), 0, 0
     sim_s = 0.0
 
     def one(item):
@@ -164,12 +230,12 @@ def run_local(a, out, jobs):
 
     if n < len(jobs):
         print(f"alley sweep: {len(jobs) - n} of {len(jobs)} jobs already done (--resume)", file=sys.stderr)
+    progress = Progress("alley sweep", n, "jobs", quiet=a.quiet)
     with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as pool:
         for j, rc, run_dir in _as_done(pool, one, todo):
-            done += 1
             if rc not in (0, NOT_FINISHED):
                 failed += 1
-                print(f"\nalley sweep: job {j['job']} failed ({rc}): see {run_dir}.txt", file=sys.stderr)
+                progress.print(f"alley sweep: job {j['job']} failed ({rc}): see {run_dir}.txt", file=sys.stderr)
             else:
                 stuck += rc == NOT_FINISHED
                 try:
@@ -177,18 +243,11 @@ def run_local(a, out, jobs):
                         sim_s += json.load(f)["simulated_s"]
                 except (OSError, ValueError, KeyError):
                     pass
-            wall = time.time() - t0
-            eta = wall / done * (n - done)
-            line = (f"alley sweep: {done}/{n} jobs, {failed} failed, {stuck} not finished, {wall:.0f} s, ETA {eta:.0f} s, "
-                    f"{sim_s / wall if wall > 0 else 0:.0f} simulated s per wall s ({a.jobs} at a time)")
-            if tty:
-                print(f"\r{line}   ", end="", file=sys.stderr, flush=True)
-            elif done == n or done % max(1, n // 10) == 0:
-                print(line, file=sys.stderr, flush=True)
-    if n and tty:
-        print(file=sys.stderr)
-    wall = time.time() - t0
-    return failed, wall, sim_s, n
+            wall = progress.elapsed()
+            progress.step(f"{failed} failed, {stuck} not finished",
+                          f"{sim_s / wall if wall > 0 else 0:.0f} simulated s per wall s ({a.jobs} at a time)")
+    progress.finish()
+    return failed, progress.elapsed(), sim_s, n
 
 
 def _as_done(pool, fn, items):
@@ -213,7 +272,7 @@ def per_vehicle_elapsed(trace_path):
 def merge(out, quiet=False):
     path = os.path.join(out, PLAN)
     if not os.path.isfile(path):
-        raise SystemExit(f"alley sweep: {out}: no {PLAN} (not a sweep directory)")
+        raise UsageError(f"{out}: no {PLAN} (not a sweep directory)")
     with open(path, newline="") as f:
         jobs = list(csv.DictReader(f))
     rows, missing = [], []
@@ -280,18 +339,30 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--sim", help="alley-sim binary (./alley sweep passes it)")
     ap.add_argument("--scenario", help="scenario TOML")
-    ap.add_argument("--seeds", default="1-10", help="seeds: 1-20 or 1,4,9 (default 1-10)")
-    ap.add_argument("--runs", default="0", help="the model's run indices per seed (default 0)")
-    ap.add_argument("--levels", help="RANDOM,RANDOM-C,NOCOMM,TYPES,STATE (default: as the scenario says)")
+    ap.add_argument("--sweep", metavar="FILE",
+                    help="a TOML file whose [sweep] table gives the grid (replaces the scenario's [sweep] key by key)")
+    ap.add_argument("--seeds", help="seeds: 1-20 or 1,4,9 (default: [sweep] seeds, else 1-10)")
+    ap.add_argument("--runs", help="the model's run indices per seed (default: [sweep] runs, else 0)")
+    ap.add_argument("--levels", help="RANDOM,RANDOM-C,NOCOMM,TYPES,STATE (default: [sweep] levels, else the scenario's)")
     ap.add_argument("--set", action="append", metavar="KEY=V1,V2",
-                    help="a scenario key and its values (repeatable: the grid is their product), e.g. game.k=2,5,10")
+                    help="a scenario key and its values (repeatable: the grid is their product), e.g. game.k=2,5,10; "
+                         "replaces the [sweep] table's list of the same key, else extends the grid")
     ap.add_argument("--native", action="store_true", help="every node native (the host build of the firmware)")
     ap.add_argument("-o", "--out", help="sweep directory (default runs/sweep-TIME)")
     ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1, help="jobs at a time (default: cores)")
     ap.add_argument("--resume", action="store_true", help="skip jobs whose summary.json exists")
     ap.add_argument("--emit-jobs", action="store_true", help="write the plan, print one command per job, run none")
     ap.add_argument("--merge", metavar="DIR", help="merge the finished jobs of a sweep directory")
+    ap.add_argument("--quiet", action="store_true", help="no progress line on stderr")
     a = ap.parse_args()
+    try:
+        return sweep(ap, a)
+    except UsageError as e:
+        print(f"alley sweep: {e}", file=sys.stderr)
+        return 2
+
+
+def sweep(ap, a):
     if a.merge:
         return 1 if merge(a.merge) else 0
     if not a.sim or not a.scenario:
@@ -302,6 +373,7 @@ def main():
         ap.error("--jobs must be at least 1")
     out = a.out or os.path.join("runs", time.strftime("sweep-%Y%m%d-%H%M%S"))
     jobs = plan(a)
+    check_grid(a, jobs)
     write_plan(a, out, jobs)
     if a.emit_jobs:
         for j in jobs:
