@@ -88,6 +88,18 @@ add_test(NAME sweep.local-and-parallel
                  ${CMAKE_SOURCE_DIR}/tools/sweep/alley_sweep.py ${CMAKE_SOURCE_DIR}/scenarios/1v1.toml
                  ${CMAKE_CURRENT_BINARY_DIR}/sweep-test)
 set_tests_properties(sweep.local-and-parallel PROPERTIES LABELS integration TIMEOUT 300)
+# The [sweep] table (scenario or --sweep FILE) plans the flags' jobs; bad entries exit 2 naming
+# the file and the key; alley-sim --check reads the grid.
+add_test(NAME sweep.table
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_table_test.sh $<TARGET_FILE:alley-sim>
+                 ${CMAKE_SOURCE_DIR}/tools/sweep/alley_sweep.py ${CMAKE_SOURCE_DIR}/scenarios/1v1.toml
+                 ${CMAKE_CURRENT_BINARY_DIR}/sweep-table)
+set_tests_properties(sweep.table PROPERTIES LABELS integration TIMEOUT 120)
+# compare and compare-native -j 2 print -j 1's lines, with N/M progress and ETA on stderr.
+add_test(NAME compare.jobs
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_jobs_test.sh $<TARGET_FILE:alley-sim>
+                 $<TARGET_FILE:alley-model> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/compare-jobs)
+set_tests_properties(compare.jobs PROPERTIES LABELS integration TIMEOUT 300)
 
 # Per-node images and EEPROM: the test-bed from the Intel HEX images as from the ELFs, byte for
 # byte; --eeprom as HEX, raw and ELF; --dump-eeprom booted back; bad images and ids exit 2.
