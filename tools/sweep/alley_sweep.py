@@ -177,7 +177,8 @@ def check_grid(a, jobs):
             what = f" with {j['params']}" if j["params"] else ""
             said = [l for l in r.stderr.splitlines() if l.startswith("alley-sim: ")]
             problem = said[0] if said else f"alley-sim --check exit {r.returncode}"
-            raise UsageError(f"{a.scenario}{what}: {problem.removeprefix('alley-sim: ')} "
+            problem = problem.removeprefix("alley-sim: ").removeprefix(os.path.abspath(a.scenario) + ": ")
+            raise UsageError(f"{a.scenario}{what}: {problem} "
                              f"(the scenario keys: docs/scenarios.md)")
 
 
