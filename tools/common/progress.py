@@ -18,6 +18,8 @@ class Progress:
         self._lock = threading.Lock()
         self._shown = False   # a progress line is on the terminal, not yet ended by a newline
         self._last = ""
+        if self.tty and not quiet and total:
+            self._draw(self.line())   # 0/M: the first job may take a while
 
     def elapsed(self):
         return time.monotonic() - self.t0
