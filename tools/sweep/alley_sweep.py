@@ -142,15 +142,16 @@ def plan(a):
     if not os.path.isfile(a.scenario):
         raise UsageError(f"{a.scenario}: no such scenario file")
     spec = sweep_spec(a)
+
+    def where(key):   # for a message: the flag (or its default), or the [sweep] table's file
+        source = spec["from"].get(key, "flags")
+        return f"--{key}" if source == "flags" else f"{source}: sweep.{key}"
     levels = spec["levels"]
     for l in levels:
         if l and l not in LEVELS:
-            where = "--levels" if spec["from"].get("levels") == "flags" else f"{spec['from'].get('levels')}: sweep.levels"
-            raise UsageError(f"{where}: '{l}' is not one of {', '.join(LEVELS)}")
-    seeds = int_list(spec["seeds"], "--seeds" if spec["from"].get("seeds") in (None, "flags")
-                     else f"{spec['from']['seeds']}: sweep.seeds")
-    runs = int_list(spec["runs"], "--runs" if spec["from"].get("runs") in (None, "flags")
-                    else f"{spec['from']['runs']}: sweep.runs")
+            raise UsageError(f"{where('levels')}: '{l}' is not one of {', '.join(LEVELS)}")
+    seeds = int_list(spec["seeds"], where("seeds"))
+    runs = int_list(spec["runs"], where("runs"))
     jobs = []
     for combo in itertools.product(*[[(k, v) for v in vals] for k, vals in spec["grid"]]):
         for level in levels:
@@ -173,13 +174,15 @@ def check_grid(a, jobs):
         cmd, _ = command(a, "unused", j)
         cmd = cmd[:cmd.index("-q")] + ["--check"]
         r = subprocess.run(cmd, capture_output=True, text=True)
-        if r.returncode != 0:
-            what = f" with {j['params']}" if j["params"] else ""
-            said = [l for l in r.stderr.splitlines() if l.startswith("alley-sim: ")]
-            problem = said[0] if said else f"alley-sim --check exit {r.returncode}"
-            problem = problem.removeprefix("alley-sim: ").removeprefix(os.path.abspath(a.scenario) + ": ")
-            raise UsageError(f"{a.scenario}{what}: {problem} "
-                             f"(the scenario keys: docs/scenarios.md)")
+        if r.returncode == 0:
+            continue
+        what = f" with {j['params']}" if j["params"] else ""
+        said = [l for l in r.stderr.splitlines() if l.startswith("alley-sim: ")]
+        problem = said[0] if said else f"alley-sim --check exit {r.returncode}"
+        problem = problem.removeprefix("alley-sim: ").removeprefix(os.path.abspath(a.scenario) + ": ")
+        if r.returncode != 2:   # not the input: alley-sim could not check it
+            raise SystemExit(f"alley sweep: {a.scenario}{what}: alley-sim --check failed ({r.returncode}): {problem}")
+        raise UsageError(f"{a.scenario}{what}: {problem} (the scenario keys: docs/scenarios.md)")
 
 
 def command(a, out, job):
