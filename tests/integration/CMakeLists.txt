@@ -95,6 +95,9 @@ add_test(NAME sweep.table
                  ${CMAKE_SOURCE_DIR}/tools/sweep/alley_sweep.py ${CMAKE_SOURCE_DIR}/scenarios/1v1.toml
                  ${CMAKE_CURRENT_BINARY_DIR}/sweep-table)
 set_tests_properties(sweep.table PROPERTIES LABELS integration TIMEOUT 120)
+# The progress line they share (tools/common/progress.py): terminal, log, ETA, --quiet, threads.
+add_test(NAME tools.progress COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/progress_test.py ${CMAKE_SOURCE_DIR})
+set_tests_properties(tools.progress PROPERTIES LABELS check)
 # compare and compare-native -j 2 print -j 1's lines, with N/M progress and ETA on stderr.
 add_test(NAME compare.jobs
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_jobs_test.sh $<TARGET_FILE:alley-sim>
