@@ -61,6 +61,18 @@ if(ALLEY_FUZZ)
 endif()
 
 # --- host ---------------------------------------------------------------------
+# --version of the C++ programs: build/generated/alley_version.hpp (version and git revision),
+# re-made at every build by cmake/version.cmake and written only when it changes.
+set(ALLEY_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/alley_version.hpp)
+add_custom_target(alley-version ALL
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
+          -DOUTPUT=${ALLEY_VERSION_HEADER} -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${ALLEY_VERSION_HEADER} VERBATIM)
+# alley_versioned(TARGET): TARGET's sources may include "alley_version.hpp".
+function(alley_versioned target)
+  target_include_directories(${target} PRIVATE ${CMAKE_BINARY_DIR}/generated)
+  add_dependencies(${target} alley-version)
+endfunction()
 add_subdirectory(hal)
 set(ALLEY_HOST_BUILD ON)
 add_subdirectory(firmware)

@@ -22,3 +22,6 @@ add_executable(alley-plot alley_plot_main.cpp)
 target_link_libraries(alley-plot PRIVATE alley_report alley_cli_common)
 
 set_target_properties(alley-sim alley-programmer alley-plot PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${ALLEY_CLI_DIR})
+foreach(program alley-sim alley-programmer alley-plot)
+  alley_versioned(${program})
+endforeach()

@@ -9,12 +9,14 @@
 #include <sstream>
 
 #include "cli/cli_common.hpp"
+#include "cli/version_flag.hpp"
 #include "report/space_time.hpp"
 
 int main(int argc, char** argv) {
     CLI::App cli{"alley-plot: the space-time diagram (SVG) of a trace from alley-model --trace or alley-sim's trace.csv",
                  "alley-plot"};
     cli.footer(cli::exit_status_footer());
+    cli::add_version_flag(cli);
     std::string trace_path, out_path, title;
     cli.add_option("trace", trace_path, "trace CSV (docs/trace-format.md)")->required();
     cli.add_option("-o,--out", out_path, "SVG file to write (default: the trace's name with .svg)");

@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "cli/cli_common.hpp"
+#include "cli/version_flag.hpp"
 #include "core/node_config.hpp"
 #include "fleet/simulation.hpp"
 #include "programmer/stk500_boot.hpp"
@@ -186,6 +187,7 @@ int main(int argc, char** argv) {
     cli.footer(cli::exit_status_footer("  3  the flash is erased, or the booted robot stopped or crashed\n"));
     Options o;
     add_options(cli, o);
+    cli::add_version_flag(cli);
     if (const int rc = cli::parse(cli, argc, argv); rc >= 0) return rc;
     std::setvbuf(stdout, nullptr, _IOLBF, 0);
 

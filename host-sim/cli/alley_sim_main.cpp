@@ -22,6 +22,7 @@
 #include "cli/alley_sim_checks.hpp"
 #include "cli/alley_sim_options.hpp"
 #include "cli/cli_common.hpp"
+#include "cli/version_flag.hpp"
 #include "core/node_config.hpp"
 #include "debug/node_debug.hpp"
 #include "debug/uart_pty.hpp"
@@ -426,6 +427,7 @@ int main(int argc, char** argv) {
         "     slot cap (stderr names the robots); plain nodes: a node stopped or crashed before the end\n"));
     SimOptions o;
     cli::add_sim_options(cli, o, ALLEY_FIRMWARE_DIR);
+    cli::add_version_flag(cli);
     if (const int rc = cli::parse(cli, argc, argv); rc >= 0) return rc;
     try {
         return run(cli, o);

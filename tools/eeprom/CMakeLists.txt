@@ -7,3 +7,4 @@ target_link_libraries(alley_eeprom_image PUBLIC alley_fw_host alley_image alley_
 
 add_executable(alley-eeprom main.cpp)
 target_link_libraries(alley-eeprom PRIVATE alley_eeprom_image CLI11::CLI11)
+alley_versioned(alley-eeprom)

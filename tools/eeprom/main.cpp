@@ -10,6 +10,7 @@
 #include <iostream>
 #include <optional>
 
+#include "alley_version.hpp"
 #include "eeprom_fields.hpp"
 #include "eeprom_image.hpp"
 #include "fleet.hpp"
@@ -208,6 +209,7 @@ int main(int argc, char** argv) {
     CLI::App cli{"alley-eeprom: the EEPROM blocks a node boots from (node block 0x0020, experiment block 0x0040, "
                  "key block 0x0300: its presence only, never the key)"};
     cli.footer(kExitStatus);
+    cli.set_version_flag("--version", ALLEY_VERSION_LINE("alley-eeprom"), "print the version and git revision, and exit");
     cli.require_subcommand(1);
     Options o;
     CLI::App *make, *dump, *diff, *fleet;

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "cli/cli_common.hpp"
+#include "cli/version_flag.hpp"
 #include "monte_carlo.hpp"
 
 namespace {
@@ -267,6 +268,7 @@ int main(int argc, char** argv) {
     try {   // nothing escapes main: a throw anywhere, option set-up included, is a message and exit 1
         CLI::App app{"alley-model: Monte Carlo runs of the narrow-alley game (docs/game-model.md)", "alley-model"};
         app.footer(cli::exit_status_footer());
+        cli::add_version_flag(app);
         Options o;
         add_options(app, o);
         try {
