@@ -18,6 +18,7 @@ import re
 import subprocess
 import sys
 import tempfile
+import version  # noqa: E402  (tools/version.py: --version)
 
 
 def five_v_five():
@@ -47,6 +48,7 @@ def main():
     ap.add_argument("build")
     ap.add_argument("--duration", type=float, default=60.0, help="simulated seconds per run (default 60)")
     ap.add_argument("--no-sweep", action="store_true", help="skip the sweep throughput")
+    version.add_argument(ap, "alley bench robots")
     a = ap.parse_args()
     sim = os.path.join(a.build, "host-sim", "alley-sim")
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))

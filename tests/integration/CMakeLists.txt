@@ -108,6 +108,19 @@ endforeach()
 add_test(NAME alley.help-runs-nothing COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/alley_help_test.sh
          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/alley-help)
 set_tests_properties(alley.help-runs-nothing PROPERTIES LABELS "integration;cli" TIMEOUT 600)
+# ./alley sim with the user's --scenario and --out, the build's progress on stderr, the bash completion.
+add_test(NAME alley.sim-arguments-progress-completion COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/alley_wrapper_test.sh
+         ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} $<TARGET_FILE:alley-sim> ${CMAKE_CURRENT_BINARY_DIR}/alley-wrapper)
+set_tests_properties(alley.sim-arguments-progress-completion PROPERTIES LABELS "integration;cli" TIMEOUT 300)
+# --version of every program, tool and command: the project VERSION and the git revision.
+add_test(NAME alley.version COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/alley_version_test.sh
+         ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/alley-version)
+set_tests_properties(alley.version PROPERTIES LABELS "integration;cli" TIMEOUT 300)
+# Set-up in one dpkg-query, installing exactly the missing packages; a build tree of another
+# checkout configured afresh or refused (stand-in cmake and apt-get: no host code runs).
+add_test(NAME alley.setup-and-build-tree COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/alley_tree_test.sh
+         ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/alley-tree)
+set_tests_properties(alley.setup-and-build-tree PROPERTIES LABELS "check;cli" TIMEOUT 120)
 
 # Fault injection (issue 15): each [[fault]] kind / --fault in a scenario run, seen to happen as
 # specified in the node logs, positions and summary.json; under simavr and natively.

@@ -17,6 +17,8 @@ import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import alley_stat  # noqa: E402
+sys.path.append(os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir))
+import version  # noqa: E402  (tools/version.py: --version)
 
 LEVELS = ["RANDOM", "RANDOM-C", "NOCOMM", "TYPES", "STATE"]
 # RANDOM is left out of --stat by default: its runs last ~750 slots (50 min simulated) each.
@@ -92,6 +94,7 @@ def main():
     st.add_argument("--report-only", action="store_true",
                     help="make the report again from the runs already in --work (no simulation)")
     st.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    version.add_argument(ap, "alley compare")
     a = ap.parse_args()
     if not a.scenario:
         ap.error("give at least one --scenario")

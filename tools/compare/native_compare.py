@@ -15,6 +15,8 @@ import subprocess
 import sys
 import tempfile
 import tomllib
+sys.path.append(os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir))
+import version  # noqa: E402  (tools/version.py: --version)
 
 LEVELS = ["RANDOM", "RANDOM-C", "NOCOMM", "TYPES", "STATE"]
 
@@ -135,6 +137,7 @@ def main():
     ap.add_argument("--slots", type=int, default=0, help="compare the first N game slots only (default: to the end)")
     ap.add_argument("--work", help="keep the runs in this directory (default: a temporary one)")
     ap.add_argument("--quiet-diff", action="store_true", help="no log excerpts on a difference")
+    version.add_argument(ap, "alley compare-native")
     a = ap.parse_args()
     work = a.work or tempfile.mkdtemp(prefix="alley-native-")
     os.makedirs(work, exist_ok=True)

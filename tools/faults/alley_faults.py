@@ -52,6 +52,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, HERE)
 import faults_report  # noqa: E402
+sys.path.append(os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir))
+import version  # noqa: E402  (tools/version.py: --version)
 
 LEVELS = ["RANDOM", "RANDOM-C", "NOCOMM", "TYPES", "STATE"]
 NOT_FINISHED = 3   # alley-sim: a robot did not escape (time limit or slot cap): a result
@@ -212,6 +214,7 @@ def options():
 
 def main():
     ap = options()
+    version.add_argument(ap, "alley faults")
     a = ap.parse_args()
     try:
         if not a.sim:

@@ -16,6 +16,8 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+sys.path.append(os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir))
+import version  # noqa: E402  (tools/version.py: --version)
 
 PAPER_REDUCTIONS = {"nocomm": 37.8, "types": 54.0, "state": 62.4}
 POLICIES = ["random", "random-c", "nocomm", "types", "state", "central"]
@@ -262,6 +264,7 @@ def main():
     ap.add_argument("--figures", required=True)
     ap.add_argument("--doc-template", required=True)
     ap.add_argument("--doc", required=True)
+    version.add_argument(ap, "alley figures")
     a = ap.parse_args()
     os.makedirs(a.figures, exist_ok=True)
     v = {}

@@ -23,6 +23,8 @@ import batch  # noqa: E402
 import fleet  # noqa: E402
 import fuse_steps  # noqa: E402
 import ports  # noqa: E402
+sys.path.append(os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir))
+import version  # noqa: E402  (tools/version.py: --version)
 
 EXIT_STATUS = """Exit status: 0 every node flashed (or verified); 1 a node failed, or a runtime failure;
 2 usage error or bad input (scenario, roster, image: the message names file, line and field);
@@ -103,6 +105,7 @@ def parse_args(argv):
     ap.add_argument("--avrdude", default=os.environ.get("ALLEY_AVRDUDE", "avrdude"))
     ap.add_argument("--work-dir", default=os.path.join(build, "flash"), help="EEPROM images, read-backs, manifest")
     ap.add_argument("-v", "--verbose", action="store_true", help="show avrdude's commands and output")
+    version.add_argument(ap, "alley flash")
     args = ap.parse_args(argv)
     if (args.lfuse or args.hfuse or args.efuse) and not args.fuses:
         ap.error("--lfuse/--hfuse/--efuse need --fuses")

@@ -10,6 +10,8 @@ import argparse
 import json
 import os
 import sys
+sys.path.append(os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir))
+import version  # noqa: E402  (tools/version.py: --version)
 
 # USB-serial chips seen on programmers and on the MicaZ's boards (the MIB520 is an FTDI FT2232).
 KNOWN = {"0403:6001": "FTDI FT232R", "0403:6010": "FTDI FT2232 (e.g. Crossbow MIB520)", "0403:6015": "FTDI FT230X",
@@ -87,6 +89,7 @@ def main(argv=None):
     ap.add_argument("--json", action="store_true", help="print a JSON list")
     ap.add_argument("--root", default=os.environ.get("ALLEY_PORTS_ROOT", "/"),
                     help="read sys/ and dev/ under this directory instead of / (for tests)")
+    version.add_argument(ap, "alley ports")
     args = ap.parse_args(argv)
     ports = list_ports(args.root)
     print(json.dumps(ports, indent=2) if args.json else serial_ports_text(ports))

@@ -22,6 +22,8 @@ import select
 import sys
 import termios
 import time
+sys.path.append(os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir))
+import version  # noqa: E402  (tools/version.py: --version)
 
 BAUDS = {9600: termios.B9600, 19200: termios.B19200, 38400: termios.B38400, 57600: termios.B57600,
          115200: termios.B115200, 230400: termios.B230400}
@@ -67,6 +69,7 @@ def main(argv=None):
                                     "with --duration, exit 1 if it never comes")
     ap.add_argument("--send", action="append", default=[], help="send this line to the robot at start (repeatable)")
     ap.add_argument("--log", help="also append the timestamped lines to this file")
+    version.add_argument(ap, "alley monitor")
     args = ap.parse_args(argv)
     until = re.compile(args.until) if args.until else None
 

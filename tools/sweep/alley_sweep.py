@@ -30,6 +30,8 @@ import shlex
 import subprocess
 import sys
 import time
+sys.path.append(os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir))
+import version  # noqa: E402  (tools/version.py: --version)
 
 LEVELS = ["RANDOM", "RANDOM-C", "NOCOMM", "TYPES", "STATE"]
 PLAN = "jobs.csv"
@@ -291,6 +293,7 @@ def main():
     ap.add_argument("--resume", action="store_true", help="skip jobs whose summary.json exists")
     ap.add_argument("--emit-jobs", action="store_true", help="write the plan, print one command per job, run none")
     ap.add_argument("--merge", metavar="DIR", help="merge the finished jobs of a sweep directory")
+    version.add_argument(ap, "alley sweep")
     a = ap.parse_args()
     if a.merge:
         return 1 if merge(a.merge) else 0

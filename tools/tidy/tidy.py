@@ -23,6 +23,8 @@ import sys
 import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
+sys.path.append(os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir))
+import version  # noqa: E402  (tools/version.py: --version)
 
 ROOT = Path(__file__).resolve().parents[2]
 FOLDERS = ("host-sim/", "tools/", "hal/", "firmware/")
@@ -38,6 +40,7 @@ def parse_args(argv):
     p.add_argument("--files", default="", metavar="REGEX", help="only translation units whose path matches")
     p.add_argument("--root", default=str(ROOT), help="the source tree the findings are relative to (default: this one)")
     p.add_argument("--clang-tidy", default="clang-tidy", help=argparse.SUPPRESS)
+    version.add_argument(p, "alley tidy")
     args = p.parse_args(argv)
     db = Path(args.build) / "compile_commands.json"
     if not db.is_file():

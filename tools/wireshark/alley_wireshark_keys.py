@@ -21,6 +21,8 @@ import sys
 import tempfile
 import tomllib
 from pathlib import Path
+sys.path.append(os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir))
+import version  # noqa: E402  (tools/version.py: --version)
 
 DEFAULT_PAN = 0xA11E
 DEFAULT_BEACON = 254
@@ -131,6 +133,7 @@ def main():
     ap.add_argument("--profile", default="alley", help="Wireshark configuration profile to write (default: alley)")
     ap.add_argument("--tshark-options", action="store_true",
                     help="print tshark's -o options (with the key) on stdout instead of writing a profile")
+    version.add_argument(ap, "alley wireshark-keys")
     a = ap.parse_args()
     if not 1 <= a.alleys <= 16 or "/" in a.profile or a.profile in ("", ".", ".."):
         ap.error("--alleys takes 1-16 and --profile a profile name (no '/')")
