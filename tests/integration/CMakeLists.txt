@@ -121,6 +121,13 @@ set_tests_properties(alley.version PROPERTIES LABELS "integration;cli" TIMEOUT 3
 add_test(NAME alley.setup-and-build-tree COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/alley_tree_test.sh
          ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/alley-tree)
 set_tests_properties(alley.setup-and-build-tree PROPERTIES LABELS "check;cli" TIMEOUT 120)
+# alley monitor on a pty pair: each line stamped at its arrival while stdout waits; stdin (pipe, file)
+# to the port line by line (Python only).
+foreach(case each_line_is_stamped_at_its_arrival_while_stdout_waits piped_stdin_reaches_the_port_line_by_line
+             stdin_from_a_file)
+  add_test(NAME monitor.pty.${case} COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/monitor_pty_test.py MonitorPty.test_${case})
+  set_tests_properties(monitor.pty.${case} PROPERTIES LABELS "check;cli" TIMEOUT 120)
+endforeach()
 
 # Fault injection (issue 15): each [[fault]] kind / --fault in a scenario run, seen to happen as
 # specified in the node logs, positions and summary.json; under simavr and natively.

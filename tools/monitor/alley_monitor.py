@@ -8,19 +8,23 @@ each line with the wall-clock time and the seconds since the monitor started:
 
   10:31:02.514 +  0.007  alley robot fw 0.1.0 id=3 group=E ...
 
-Lines on stdin - typed, or piped from a script (`printf 'info\n' | ./alley monitor ...`) -
-are sent to the robot (its console: info, radio, probe, reboot, hang); at the end of a piped
-input the monitor goes on printing.
+Lines on stdin - typed, piped from a script (`printf 'info\n' | ./alley monitor ...`) or
+from a file (< cmds.txt) - are sent to the robot line by line as they come (its console: info,
+radio, probe, reboot, hang); at the end of the input the monitor goes on printing. The port is
+read as its bytes come, in a thread of its own, so each line is stamped with the time its first
+byte arrived, even while printing waits (a slow terminal, a full pipe).
 Stdlib only (termios), no pyserial.
 """
 import argparse
 import datetime
 import errno
 import os
+import queue
 import re
 import select
 import sys
 import termios
+import threading
 import time
 sys.path.append(os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir))
 import version  # noqa: E402  (tools/version.py: --version)
@@ -51,15 +55,74 @@ def open_port(path, baud):
     return fd
 
 
-def stdin_readable():
-    """A TTY or a pipe/file with input to come; not a closed or absent stdin."""
+class PortReader(threading.Thread):
+    """Reads the port as bytes come, whatever the printing does (a slow terminal, a full pipe), and
+    queues each line with the time of its first byte: (wall clock, seconds since start, bytes).
+    None at the end: the port closed (a simulation that ended, an adapter unplugged)."""
+
+    def __init__(self, fd, start, port_name):
+        super().__init__(daemon=True)
+        self.fd, self.t0, self.port_name = fd, start, port_name
+        self.lines = queue.Queue()
+
+    def run(self):
+        partial, first = b"", None
+        try:
+            while True:
+                select.select([self.fd], [], [])
+                try:
+                    data = os.read(self.fd, 4096)
+                except BlockingIOError:
+                    continue
+                if not data:
+                    break
+                stamp = (datetime.datetime.now(), time.monotonic() - self.t0)
+                *complete, rest = data.split(b"\n")
+                for piece in complete:
+                    self.lines.put((*(first or stamp), partial + piece))
+                    partial, first = b"", None
+                if rest:
+                    partial, first = partial + rest, first or stamp
+        except OSError as e:
+            if e.errno != errno.EIO:   # EIO: the robot's pty closed, or the adapter unplugged
+                print("alley monitor: %s: %s" % (self.port_name, e.strerror), file=sys.stderr)
+            else:
+                print("alley monitor: %s closed" % self.port_name, file=sys.stderr)
+        self.lines.put(None)
+
+
+def forward_stdin(fd):
+    """Lines on stdin - typed, piped or from a file - to the robot, each as it comes, until EOF.
+    Read unbuffered (os.read): a daemon thread must hold no lock of sys.stdin at exit."""
+    pending = b""
+    while True:
+        try:
+            data = os.read(0, 4096)
+        except OSError:   # no stdin (closed), or not readable
+            return
+        if not data:
+            break
+        *lines, pending = (pending + data).split(b"\n")
+        for line in lines:
+            if not write_all(fd, line + b"\n"):
+                return
+    if pending:
+        write_all(fd, pending)
+
+
+def write_all(fd, data):
     try:
-        return sys.stdin is not None and not sys.stdin.closed and os.fstat(sys.stdin.fileno()) is not None
-    except (OSError, ValueError):
+        while data:
+            data = data[os.write(fd, data):]
+        return True
+    except BlockingIOError:   # the port's buffer full (O_NONBLOCK): wait for room
+        select.select([], [fd], [])
+        return write_all(fd, data)
+    except OSError:
         return False
 
 
-def main(argv=None):
+def parse_args(argv):
     ap = argparse.ArgumentParser(prog="alley monitor", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--port", required=True, help="serial device, e.g. /dev/ttyUSB0, or a simulated robot's pty")
@@ -70,27 +133,20 @@ def main(argv=None):
     ap.add_argument("--send", action="append", default=[], help="send this line to the robot at start (repeatable)")
     ap.add_argument("--log", help="also append the timestamped lines to this file")
     version.add_argument(ap, "alley monitor")
-    args = ap.parse_args(argv)
-    until = re.compile(args.until) if args.until else None
+    return ap.parse_args(argv)
 
+
+def main(argv=None):
+    args = parse_args(argv)
+    until = re.compile(args.until) if args.until else None
     fd = open_port(args.port, args.baud)
     log = open(args.log, "a") if args.log else None
     for line in args.send:
         os.write(fd, (line + "\n").encode())
     start = time.monotonic()
-    partial = b""
-    line_start = None
-    watch_stdin = stdin_readable()
-
-    def emit(raw, t_wall, t_rel):
-        text = raw.decode("ascii", errors="replace").rstrip("\r")
-        out = "%s +%9.3f  %s" % (t_wall.strftime("%H:%M:%S.%f")[:-3], t_rel, text)
-        print(out, flush=True)
-        if log:
-            log.write(out + "\n")
-            log.flush()
-        return bool(until and until.search(text))
-
+    reader = PortReader(fd, start, args.port)
+    reader.start()
+    threading.Thread(target=forward_stdin, args=(fd,), daemon=True).start()
     try:
         while True:
             timeout = None
@@ -98,41 +154,25 @@ def main(argv=None):
                 timeout = args.duration - (time.monotonic() - start)
                 if timeout <= 0:
                     return 1 if until else 0
-            fds = [fd] + ([sys.stdin.fileno()] if watch_stdin else [])
-            ready, _, _ = select.select(fds, [], [], timeout)
-            if watch_stdin and sys.stdin.fileno() in ready:
-                typed = os.read(sys.stdin.fileno(), 4096).decode(errors="replace")
-                if not typed:
-                    watch_stdin = False
-                else:
-                    os.write(fd, typed.encode())
-            if fd not in ready:
-                continue
             try:
-                data = os.read(fd, 4096)
-            except OSError as e:
-                if e.errno == errno.EAGAIN:
-                    continue
-                if e.errno == errno.EIO:  # the robot's pty closed (simulation ended), or the adapter unplugged
-                    print("alley monitor: %s closed" % args.port, file=sys.stderr)
-                    return 1 if until else 0
-                raise
-            if not data:
+                item = reader.lines.get(timeout=timeout)
+            except queue.Empty:
+                continue
+            if item is None:
                 return 1 if until else 0
-            now_wall, now_rel = datetime.datetime.now(), time.monotonic() - start
-            for b in data:
-                if line_start is None:
-                    line_start = (now_wall, now_rel)
-                if b == 0x0A:
-                    if emit(partial, *line_start):
-                        return 0
-                    partial, line_start = b"", None
-                else:
-                    partial += bytes([b])
+            t_wall, t_rel, raw = item
+            text = raw.decode("ascii", errors="replace").rstrip("\r")
+            out = "%s +%9.3f  %s" % (t_wall.strftime("%H:%M:%S.%f")[:-3], t_rel, text)
+            print(out, flush=True)
+            if log:
+                log.write(out + "\n")
+                log.flush()
+            if until and until.search(text):
+                return 0
     except KeyboardInterrupt:
         return 0
-    finally:
-        os.close(fd)
+    except BrokenPipeError:   # the reader of stdout went away (| head)
+        return 0
 
 
 if __name__ == "__main__":
