@@ -25,6 +25,7 @@ expect() {
     n=$((n + 1))
   fi
 }
+# The C++ programs carry the revision they were built at: build first (./alley test does).
 for p in host-sim/alley-sim host-sim/alley-plot host-sim/alley-programmer tools/model/alley-model tools/eeprom/alley-eeprom; do
   expect "${p##*/}" "$build/$p"
 done

@@ -60,6 +60,13 @@ if run_sim s3 3 --scenario="$root/scenarios/1v1.toml" -d 1 "-o$work/s3"; then
   ok
 fi
 
+# Plain nodes (--nodes): no scenario added (alley-sim refuses --nodes with one).
+if run_sim s5 0 -n 2 -d 0.5 -o "$work/s5"; then
+  grep -q '^alley: (plain nodes) on the real firmware' "$work/s5.err" && [[ -s "$work/s5/node-2.log" ]] ||
+    fail "sim -n 2: $(cat "$work/s5.err")"
+  ok
+fi
+
 # A build that fails: exit 1, its log on stderr, the job not run.
 stand_in "$work/broken" 'echo "error: no such header" >&2; false'
 rc=0

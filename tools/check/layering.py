@@ -15,7 +15,10 @@ import sys
 import tomllib
 from pathlib import Path
 sys.path.append(os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir))
-import version  # noqa: E402  (tools/version.py: --version)
+try:
+    import version  # noqa: E402  (tools/version.py: --version)
+except ImportError:   # a tree that has tools/check/ only (the checks' own tests copy such trees)
+    version = None
 
 CPP_EXT = (".c", ".cc", ".cpp", ".cxx", ".h", ".hh", ".hpp", ".inl")
 INCLUDE_RE = re.compile(r'^\s*#\s*include\s*"([^"]+)"')
@@ -304,7 +307,8 @@ def parse_args(doc, argv):
     ap = argparse.ArgumentParser(description=doc.splitlines()[0])
     ap.add_argument("--root", type=Path, help="check this tree (every file) instead of this repository's")
     ap.add_argument("--rules", type=Path, help="rules file (default ROOT/tools/check/layers.toml)")
-    version.add_argument(ap, "alley check")
+    if version:
+        version.add_argument(ap, "alley check")
     args = ap.parse_args(argv)
     root = (args.root or Path(__file__).resolve().parents[2]).resolve()
     return root, args.rules or root / "tools/check/layers.toml", project_files(root, use_git=args.root is None)
