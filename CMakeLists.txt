@@ -67,7 +67,7 @@ set(ALLEY_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/alley_version.hpp)
 add_custom_target(alley-version ALL
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
           -DOUTPUT=${ALLEY_VERSION_HEADER} -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
-  BYPRODUCTS ${ALLEY_VERSION_HEADER} VERBATIM)
+  BYPRODUCTS ${ALLEY_VERSION_HEADER} COMMENT "Version header (git revision) for --version" VERBATIM)
 # alley_versioned(TARGET): TARGET's sources may include "alley_version.hpp".
 function(alley_versioned target)
   target_include_directories(${target} PRIVATE ${CMAKE_BINARY_DIR}/generated)
