@@ -18,6 +18,8 @@ import subprocess
 import sys
 import tempfile
 import tomllib
+sys.path.append(os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir))
+import version  # noqa: E402  (tools/version.py: --version)
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
 from progress import Progress  # noqa: E402
@@ -135,6 +137,7 @@ def main():
     ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1,
                     help="cases at a time (default: the machine's cores)")
     ap.add_argument("--quiet", action="store_true", help="no progress line on stderr")
+    version.add_argument(ap, "alley compare-native")
     a = ap.parse_args()
     if a.jobs < 1:
         ap.error("--jobs must be at least 1")

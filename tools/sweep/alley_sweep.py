@@ -35,6 +35,8 @@ import shlex
 import subprocess
 import sys
 import time
+sys.path.append(os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir))
+import version  # noqa: E402  (tools/version.py: --version)
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -358,6 +360,7 @@ def main():
     ap.add_argument("--emit-jobs", action="store_true", help="write the plan, print one command per job, run none")
     ap.add_argument("--merge", metavar="DIR", help="merge the finished jobs of a sweep directory")
     ap.add_argument("--quiet", action="store_true", help="no progress line on stderr")
+    version.add_argument(ap, "alley sweep")
     a = ap.parse_args()
     try:
         return sweep(ap, a)
