@@ -24,3 +24,18 @@ foreach(case new_findings_fail_and_the_baseline_accepts_them a_second_identical_
   add_test(NAME check.tidy.${case} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tidy_test.py Tidy.test_${case})
   set_tests_properties(check.tidy.${case} PROPERTIES LABELS check TIMEOUT 300)
 endforeach()
+# The docs: tools/check/docs_check.py (./alley check) and the doc-examples runner on planted trees.
+foreach(case DocsCheck.test_clean_docs_pass DocsCheck.test_this_repository_passes
+             DocsCheck.test_each_kind_of_finding_names_file_and_line DocsCheck.test_history_patterns_spare_present_tense
+             DocExamples.test_examples_run_in_a_scratch_copy_with_the_build_linked
+             DocExamples.test_a_failing_command_names_file_line_command_exit_and_stderr
+             DocExamples.test_skipped_blocks_are_listed_with_their_reason_and_timeouts_fail DocExamples.test_usage_errors_exit_2)
+  string(REGEX REPLACE "^([A-Za-z]+)\\.test_" "check.docs.\\1." name ${case})
+  add_test(NAME ${name} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs_test.py ${case})
+  set_tests_properties(${name} PROPERTIES LABELS check TIMEOUT 120)
+endforeach()
+# Every shell example of README.md and docs/**/*.md, run in a scratch copy against this build tree
+# (tools/check/doc_examples.py); blocks marked `doc-test: skip` are listed with their reason.
+add_test(NAME docs.examples COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tools/check/doc_examples.py
+         --build ${CMAKE_BINARY_DIR})
+set_tests_properties(docs.examples PROPERTIES LABELS "check;docs" TIMEOUT 1800)

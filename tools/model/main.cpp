@@ -60,6 +60,9 @@ std::string stat_json(const model::Stat& s) {
 }
 
 int run_trace(const model::Config& c, game::Policy policy, uint32_t run, const std::string& path) {
+    std::error_code ec;   // its folder is made as -o's is (runs/ in a fresh checkout); a failure shows below
+    const auto folder = std::filesystem::path(path).parent_path();
+    if (!folder.empty()) std::filesystem::create_directories(folder, ec);
     std::ofstream f(path);
     if (!f) {
         fmt::print(stderr, "alley-model: cannot write {}\n", path);
