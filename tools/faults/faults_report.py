@@ -98,6 +98,7 @@ PAGE = """# The fleet under faults
 This page is written by `./alley faults` (`tools/faults/alley_faults.py`): do not edit it by hand,
 run the command again. It ran:
 
+<!-- doc-test: skip: the page's own run, {runs} runs (README's ./alley faults --quick runs in the doc test) -->
 ```sh
 {command}
 ```
