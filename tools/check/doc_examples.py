@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Runs the shell examples of README.md and docs/**/*.md, so a documented command cannot rot.
 
-Which blocks run (the convention, also in docs/architecture.md's "Documentation" section):
+Which blocks run (the convention, also in README.md's "Adding a test"):
 - a fenced block tagged `sh`, `bash`, `shell` or `console` is an example to run. If some of its
   lines start with `$ `, only those (and their `\\` continuation lines) are commands and the
   other lines are their output, shown, not compared; otherwise every line is a command.
