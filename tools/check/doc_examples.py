@@ -15,8 +15,9 @@ Which blocks run (the convention, also in README.md's "Adding a test"):
 Each Markdown file's blocks run in order, in one bash each (set -e: the first failing command
 ends the block), in a scratch copy of the checkout made for that file (git ls-files into a
 temporary folder; build/ there holds links to the entries of the build tree, and
-ALLEY_BUILD_DIR points at it, so nothing rebuilds and the checkout's docs/ and runs/ are not
-touched); HOME is a folder of the scratch copy. Background jobs (`cmd &`) are ended with the block.
+ALLEY_BUILD_DIR points at it, ALLEY_COPY_OF at the checkout, so ./alley takes that tree as this
+copy's and nothing rebuilds; the checkout's docs/ and runs/ are not touched); HOME is a folder of
+the scratch copy. Background jobs (`cmd &`) are ended with the block.
 A failure names the file, line, command, exit code and the tail of its stderr.
 
 Usage: doc_examples.py --build DIR [--root DIR] [--timeout S] [FILE.md ...]
@@ -179,7 +180,7 @@ def run_file(root, rel, files, build, default_timeout, log):
     if not any(b.commands or b.write_to for b in blocks):
         return 0, [], []
     scratch = make_scratch(root, files, build)
-    env = dict(os.environ, ALLEY_BUILD_DIR=str(build), HOME=str(scratch / "home"))
+    env = dict(os.environ, ALLEY_BUILD_DIR=str(build), ALLEY_COPY_OF=str(root), HOME=str(scratch / "home"))
     ran, skipped, failures = 0, [], []
     try:
         for block in blocks:
