@@ -312,7 +312,8 @@ class Sizes(CheckCase):
             (root / "hal/a.cpp").write_text(self.function("cpp", "f", 80))
             rc, out, err = self.check(root)
         self.assertEqual(rc, 0, out + err)
-        self.assertRegex(out, r"^sizes: 3 files, \d+ functions; longest file tools/check/\w+\.py \(\d+ lines\), "
+        nfiles = 1 + sum(1 for f in self.files if f.startswith("tools/check/") and f.endswith(".py"))
+        self.assertRegex(out, rf"^sizes: {nfiles} files, \d+ functions; longest file tools/check/\w+\.py \(\d+ lines\), "
                               r"longest function \S+ at \S+:\d+ \(\d+ lines\)\n$")
 
 
