@@ -170,6 +170,10 @@ class DocExamples(PlantedTree):
         rc, _, err = self.examples("docs/absent.md")
         self.assertEqual(rc, 2)
         self.assertIn("docs/absent.md: no such file", err)
+        self.write("README.md", "<!-- doc-test: timeout soon -->\n```sh\ntrue\n```\n")
+        rc, _, err = self.examples()
+        self.assertEqual(rc, 2)
+        self.assertIn("README.md:1: doc-test: timeout takes seconds, not 'soon'", err)
 
 
 if __name__ == "__main__":

@@ -82,6 +82,10 @@ def parse_markdown(root, rel):
         marker, fence = MARKER.match(lines[i]), FENCE.match(lines[i])
         if marker:
             pending[marker.group(1)] = marker.group(2)
+            if marker.group(1) == "timeout" and not re.fullmatch(r"\d+(\.\d+)?", marker.group(2)):
+                print(f"doc_examples: {rel}:{i + 1}: doc-test: timeout takes seconds, not '{marker.group(2)}'",
+                      file=sys.stderr)
+                sys.exit(2)
         elif fence:
             indent, ticks, lang = fence.groups()
             j = i + 1
