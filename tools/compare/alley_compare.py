@@ -22,6 +22,8 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
 import alley_stat  # noqa: E402
 from progress import Progress  # noqa: E402
+sys.path.append(os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir))
+import version  # noqa: E402  (tools/version.py: --version)
 
 LEVELS = ["RANDOM", "RANDOM-C", "NOCOMM", "TYPES", "STATE"]
 # RANDOM is left out of --stat by default: its runs last ~750 slots (50 min simulated) each.
@@ -98,6 +100,7 @@ def main():
                     help="slot cap for both the firmware (run time 4 s a slot) and the model (default: the scenario's)")
     st.add_argument("--report-only", action="store_true",
                     help="make the report again from the runs already in --work (no simulation)")
+    version.add_argument(ap, "alley compare")
     a = ap.parse_args()
     if not a.scenario:
         ap.error("give at least one --scenario")
