@@ -98,7 +98,7 @@ PAGE = """# The fleet under faults
 This page is written by `./alley faults` (`tools/faults/alley_faults.py`): do not edit it by hand,
 run the command again. It ran:
 
-<!-- doc-test: skip: the page's own run, {runs} runs (README's ./alley faults --quick runs in the doc test) -->
+<!-- doc-test: skip: the page's own run, {runs} runs of 12 s to minutes on 2 cores (README's ./alley faults examples run in the doc test) -->
 ```sh
 {command}
 ```
