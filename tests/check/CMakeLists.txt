@@ -29,7 +29,8 @@ foreach(case DocsCheck.test_clean_docs_pass DocsCheck.test_this_repository_passe
              DocsCheck.test_each_kind_of_finding_names_file_and_line DocsCheck.test_history_patterns_spare_present_tense
              DocExamples.test_examples_run_in_a_scratch_copy_with_the_build_linked
              DocExamples.test_a_failing_command_names_file_line_command_exit_and_stderr
-             DocExamples.test_skipped_blocks_are_listed_with_their_reason_and_timeouts_fail DocExamples.test_usage_errors_exit_2)
+             DocExamples.test_skipped_blocks_are_listed_with_their_reason_and_timeouts_fail DocExamples.test_usage_errors_exit_2
+             DocExamples.test_an_example_that_rewrites_a_doc_must_write_what_the_checkout_has)
   string(REGEX REPLACE "^([A-Za-z]+)\\.test_" "check.docs.\\1." name ${case})
   add_test(NAME ${name} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs_test.py ${case})
   set_tests_properties(${name} PROPERTIES LABELS check TIMEOUT 120)

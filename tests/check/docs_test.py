@@ -163,6 +163,16 @@ class DocExamples(PlantedTree):
         self.assertIn("README.md:2: skipped: needs a robot on a serial port", out)
         self.assertIn("README.md:6: timed out after 1 s", err)
 
+    def test_an_example_that_rewrites_a_doc_must_write_what_the_checkout_has(self):
+        self.write("docs/figure.txt", "old figure\n")
+        self.write("README.md", "```sh\necho 'old figure' > docs/figure.txt\n```\n")
+        rc, out, err = self.examples()
+        self.assertEqual(rc, 0, out + err)
+        self.write("README.md", "```sh\necho 'new figure' > docs/figure.txt\n```\n")
+        rc, out, err = self.examples()
+        self.assertEqual(rc, 1, out + err)
+        self.assertIn("README.md: its examples rewrote docs/figure.txt, and it differs from the checkout's", err)
+
     def test_usage_errors_exit_2(self):
         rc, _, err = self.run_tool(EXAMPLES, "--root", self.root, "--build", self.root / "nowhere")
         self.assertEqual(rc, 2)

@@ -18,7 +18,9 @@ temporary folder; build/ there holds links to the entries of the build tree, and
 ALLEY_BUILD_DIR points at it, ALLEY_COPY_OF at the checkout, so ./alley takes that tree as this
 copy's and nothing rebuilds; the checkout's docs/ and runs/ are not touched); HOME is a folder of
 the scratch copy. Background jobs (`cmd &`) are ended with the block.
-A failure names the file, line, command, exit code and the tail of its stderr.
+A failure names the file, line, command, exit code and the tail of its stderr. An example that
+rewrites a file of docs/ (./alley figures: the figures and docs/reproduction.md) must write the
+bytes the checkout holds, so the committed figures are the ones the commands give today.
 
 Usage: doc_examples.py --build DIR [--root DIR] [--timeout S] [FILE.md ...]
 Exit 0: every example ran; 1: an example failed (or timed out); 2: usage error.
@@ -205,9 +207,22 @@ def run_file(root, rel, files, build, default_timeout, log):
             log(f"{rel}:{block.line}: {'FAILED' if failure else 'ok'} ({time.monotonic() - start:.1f} s)")
             if failure:
                 failures.append(failure)
+        failures += rewritten_docs(root, scratch, files, rel)
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
     return ran, skipped, failures
+
+
+def rewritten_docs(root, scratch, files, rel):
+    """An example that writes a page or figure of docs/ (./alley figures) must write what the
+    checkout holds: otherwise the checkout's figures are not today's."""
+    out = []
+    for f in files:
+        if (f == "README.md" or f.startswith("docs/")) and (scratch / f).is_file():
+            if (scratch / f).read_bytes() != (root / f).read_bytes():
+                out.append(f"{rel}: its examples rewrote {f}, and it differs from the checkout's: "
+                           "the checkout's is not today's (run the example in the checkout and commit it)")
+    return out
 
 
 def markdown_files(root):
