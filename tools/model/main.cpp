@@ -16,8 +16,8 @@
 #include <thread>
 
 #include "cli/cli_common.hpp"
-#include "json/json_text.hpp"
 #include "cli/version_flag.hpp"
+#include "json/json_text.hpp"
 #include "monte_carlo.hpp"
 
 namespace {
@@ -130,6 +130,9 @@ sim::Json stat_json(const model::Stat& s) {
 
 int run_trace(const model::Config& c, game::Policy policy, uint32_t run, const std::string& path,
               const std::vector<ListedRobot>& robots) {
+    std::error_code ec;   // its folder is made as -o's is (runs/ in a fresh checkout); a failure shows below
+    const auto folder = std::filesystem::path(path).parent_path();
+    if (!folder.empty()) std::filesystem::create_directories(folder, ec);
     std::ofstream f(path);
     if (!f) {
         fmt::print(stderr, "alley-model: cannot write {}\n", path);
