@@ -64,10 +64,14 @@ endif()
 # --- host ---------------------------------------------------------------------
 # --version of the C++ programs: build/generated/alley_version.hpp (version and git revision),
 # re-made at every build by cmake/version.cmake and written only when it changes.
+# Also made once at configure time, so that a configured tree that was never built (./alley tidy
+# reads compile_commands.json only) has the header its sources include.
 set(ALLEY_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/alley_version.hpp)
+set(ALLEY_VERSION_COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
+    -DOUTPUT=${ALLEY_VERSION_HEADER} -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake)
+execute_process(COMMAND ${ALLEY_VERSION_COMMAND} COMMAND_ERROR_IS_FATAL ANY)
 add_custom_target(alley-version ALL
-  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
-          -DOUTPUT=${ALLEY_VERSION_HEADER} -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
+  COMMAND ${ALLEY_VERSION_COMMAND}
   BYPRODUCTS ${ALLEY_VERSION_HEADER} COMMENT "Version header (git revision) for --version" VERBATIM)
 # alley_versioned(TARGET): TARGET's sources may include "alley_version.hpp".
 function(alley_versioned target)

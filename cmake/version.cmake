@@ -1,6 +1,6 @@
 # The version header of the C++ programs (alley_version.hpp: ALLEY_VERSION "0.1.0", ALLEY_GIT_REVISION
 # "1fab740", "1fab740-dirty" or "unknown", and ALLEY_VERSION_LINE("alley-sim"), what --version
-# prints: "alley-sim 0.1.0 (git 1fab740)"), run at every build by the alley-version target:
+# prints: "alley-sim 0.1.0 (git 1fab740)"), run at configure time and at every build (the alley-version target):
 #   cmake -DSOURCE_DIR=<checkout> -DVERSION=<project VERSION> -DOUTPUT=<header> -P version.cmake
 # The header is written only when its text changes, so a build at the same revision rebuilds
 # nothing. The rule is tools/version.py's (the Python tools' --version).
