@@ -22,7 +22,7 @@ A failure names the file, line, command, exit code and the tail of its stderr. A
 rewrites a file of docs/ (./alley figures: the figures and docs/reproduction.md) must write the
 bytes the checkout holds, so the committed figures are the ones the commands give today.
 
-Usage: doc_examples.py --build DIR [--root DIR] [--timeout S] [FILE.md ...]
+Usage: doc_examples.py --build DIR [--root DIR] [--timeout S] [--keep DIR FILE.md | FILE.md ...]
 Exit 0: every example ran; 1: an example failed (or timed out); 2: usage error.
 """
 import argparse
@@ -118,8 +118,11 @@ def source_files(root):
     return [f for f in out if (root / f).is_file()]
 
 
-def make_scratch(root, files, build):
-    scratch = Path(tempfile.mkdtemp(prefix="alley-doc-examples-"))
+def make_scratch(root, files, build, keep=None):
+    if keep:
+        shutil.rmtree(keep, ignore_errors=True)
+        keep.mkdir(parents=True)
+    scratch = keep or Path(tempfile.mkdtemp(prefix="alley-doc-examples-"))
     for f in files:
         (scratch / f).parent.mkdir(parents=True, exist_ok=True)
         shutil.copy2(root / f, scratch / f, follow_symlinks=False)
@@ -180,12 +183,13 @@ def run_block(block, scratch, env, timeout):
     return head + ("\n  stderr:\n" + stderr if stderr else "")
 
 
-def run_file(root, rel, files, build, default_timeout, log):
-    """Runs one Markdown file's examples in a fresh scratch copy: (ran, skipped, failures)."""
+def run_file(root, rel, files, build, default_timeout, log, keep=None):
+    """Runs one Markdown file's examples in a fresh scratch copy (kept if `keep` names its
+    folder, for a test to look at what the examples made): (ran, skipped, failures)."""
     blocks = parse_markdown(root, rel)
     if not any(b.commands or b.write_to for b in blocks):
         return 0, [], []
-    scratch = make_scratch(root, files, build)
+    scratch = make_scratch(root, files, build, keep)
     env = dict(os.environ, ALLEY_BUILD_DIR=str(build), ALLEY_COPY_OF=str(root), HOME=str(scratch / "home"))
     ran, skipped, failures = 0, [], []
     try:
@@ -209,7 +213,8 @@ def run_file(root, rel, files, build, default_timeout, log):
                 failures.append(failure)
         failures += rewritten_docs(root, scratch, files, rel)
     finally:
-        shutil.rmtree(scratch, ignore_errors=True)
+        if not keep:
+            shutil.rmtree(scratch, ignore_errors=True)
     return ran, skipped, failures
 
 
@@ -236,18 +241,22 @@ def main(argv=None):
     ap.add_argument("--build", required=True, type=Path, help="the configured and built tree (ALLEY_BUILD_DIR)")
     ap.add_argument("--root", type=Path, default=Path(__file__).resolve().parents[2], help="the checkout")
     ap.add_argument("--timeout", type=float, default=120, help="seconds per block (default 120)")
+    ap.add_argument("--keep", type=Path, help="one FILE's scratch copy in this folder (emptied first), kept")
     ap.add_argument("files", nargs="*", help="Markdown files relative to the root (default: README.md, docs/**/*.md)")
     args = ap.parse_args(argv)
     root, build = args.root.resolve(), args.build.resolve()
     if not (build / "host-sim").is_dir():
         ap.error(f"--build {build}: not a built alley tree (no host-sim/); hint: cmake --build build")
+    if args.keep and len(args.files) != 1:
+        ap.error("--keep needs exactly one FILE")
     for f in args.files:
         if not (root / f).is_file():
             ap.error(f"{f}: no such file under {root}")
     files, start = source_files(root), time.monotonic()
     total, skipped, failures = 0, [], []
     for rel in args.files or markdown_files(root):
-        ran, skip, fail = run_file(root, rel, files, build, args.timeout, lambda m: print(m, flush=True))
+        ran, skip, fail = run_file(root, rel, files, build, args.timeout, lambda m: print(m, flush=True),
+                                   args.keep and args.keep.resolve())
         total, skipped, failures = total + ran, skipped + skip, failures + fail
     for s in skipped:
         print(s)
