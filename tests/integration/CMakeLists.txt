@@ -66,6 +66,11 @@ add_test(NAME robots.match-model-3v3-random
 set_tests_properties(robots.match-model-3v3 robots.match-model-3v3-nocomm robots.match-model-3v3-random-c
                      robots.match-model-3v3-random PROPERTIES LABELS integration TIMEOUT 900)
 
+# ./alley compare --matrix: CI keeps 2v2 and 3v1 at NOCOMM and STATE, simavr and native (8 cases).
+add_test(NAME compare.matrix COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_matrix_test.sh
+         $<TARGET_FILE:alley-sim> $<TARGET_FILE:alley-model> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/compare-matrix)
+set_tests_properties(compare.matrix PROPERTIES LABELS integration TIMEOUT 600)
+
 # With noise and loss: ./alley compare --stat runs and reports per level (a few seeds in CI).
 add_test(NAME robots.stat-compare
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stat_compare_test.sh $<TARGET_FILE:alley-sim>

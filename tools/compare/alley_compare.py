@@ -9,6 +9,9 @@ run -j N at a time (default: the machine's cores) with an N/M progress line and 
 (--quiet: none); prints one line per case, in case order, and the first differing row; exits 1
 if any case differs.
 
+With --matrix: the shapes 1v1..5v5 and 2v1..5v1, every level, seeds 1-10, under simavr and
+native (matrix.py), with a table per shape and runner and the share of byte-identical traces.
+
 With --stat (one scenario, with sensor noise and/or radio loss): the firmware's mean elapsed time
 over many seeds against the model's confidence interval, per level (alley_stat.py)."""
 import argparse
@@ -21,6 +24,7 @@ import tempfile
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "common"))
 import alley_stat  # noqa: E402
+import matrix  # noqa: E402
 from progress import Progress  # noqa: E402
 sys.path.append(os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir))
 import version  # noqa: E402  (tools/version.py: --version)
@@ -45,11 +49,11 @@ def scenario_params(path):
                 extra_loss=s.get("radio", {}).get("extra_loss", 0))
 
 
-def run_case(a, scenario, level, seed, work):
+def run_case(a, scenario, level, seed, work, runner="simavr"):
     p = scenario_params(scenario)
-    out = os.path.join(work, f"{os.path.basename(scenario)[:-5]}-{level}-s{seed}")
+    out = os.path.join(work, f"{os.path.basename(scenario)[:-5]}-{level}-s{seed}" + ("-native" if runner == "native" else ""))
     sim = [a.sim, "--scenario", scenario, "--level", level, "--seed", str(seed), "--run", str(a.run), "-q",
-           "--out", out, "--duration", str(4 * (p["cap"] + 4))]
+           "--out", out, "--duration", str(4 * (p["cap"] + 4))] + (["--native"] if runner == "native" else [])
     r = subprocess.run(sim, capture_output=True, text=True)
     # Exit 3: a robot did not escape by the slot cap; the model caps its run there too, so the
     # traces are still compared (a run that ends early would differ from the model's).
@@ -92,6 +96,11 @@ def main():
     ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1,
                     help="cases (with --stat: simulations) at a time (default: the machine's cores)")
     ap.add_argument("--quiet", action="store_true", help="no progress line on stderr")
+    mx = ap.add_argument_group("--matrix: group shapes x levels x seeds x runners")
+    mx.add_argument("--matrix", action="store_true",
+                    help="every shape (1v1..5v5, 2v1..5v1), level and seed (default 1-10), simavr and native")
+    mx.add_argument("--shapes", help=f"comma list of EvW shapes (default {','.join(matrix.SHAPES)})")
+    mx.add_argument("--runners", help="simavr,native (default both)")
     st = ap.add_argument_group("--stat: noise and loss against the model's confidence intervals")
     st.add_argument("--stat", action="store_true", help="firmware means over the seeds against the model's CI")
     st.add_argument("--model-runs", type=int, default=10000, help="the model's Monte Carlo runs per level")
@@ -102,15 +111,17 @@ def main():
                     help="make the report again from the runs already in --work (no simulation)")
     version.add_argument(ap, "alley compare")
     a = ap.parse_args()
-    if not a.scenario:
-        ap.error("give at least one --scenario")
+    if not a.scenario and not a.matrix:
+        ap.error("give at least one --scenario (or --matrix)")
+    if a.matrix and (a.scenario or a.stat):
+        ap.error("--matrix makes its own scenarios: give no --scenario or --stat with it")
     if a.jobs < 1:
         ap.error("--jobs must be at least 1")
     a.work_given = bool(a.work)
     work = a.work or tempfile.mkdtemp(prefix="alley-compare-")
     os.makedirs(work, exist_ok=True)
     try:
-        seeds = alley_stat.parse_seeds(a.seeds or ("1-30" if a.stat else "1,2,3"))
+        seeds = alley_stat.parse_seeds(a.seeds or ("1-30" if a.stat else "1-10" if a.matrix else "1,2,3"))
     except ValueError as e:
         ap.error(f"--seeds: {e}")
     if a.stat:
@@ -131,7 +142,46 @@ def main():
             print(f"alley compare --stat: {e}", file=sys.stderr)
             return 1
     a.levels = a.levels or ",".join(LEVELS)
+    for lv in a.levels.split(","):
+        if lv not in LEVELS:
+            ap.error(f"--levels: unknown level '{lv}' (one of {', '.join(LEVELS)})")
+    if a.matrix:
+        try:
+            cases = matrix.plan(a, seeds, work)
+        except ValueError as e:
+            ap.error(str(e))
+        return matrix_run(a, cases, work)
     return slot_by_slot(a, seeds, work)
+
+
+def run_all(a, cases, work):
+    """Yields (case, ok, msg) in case order, a.jobs cases at a time, with the progress line."""
+    progress = Progress("alley compare", len(cases), "cases", quiet=a.quiet)
+
+    def one(case):
+        try:
+            return run_case(a, *case[:3], work, *case[3:])
+        finally:
+            progress.step(" ".join([os.path.basename(case[0]), case[1], f"seed {case[2]}", *case[3:]]))
+
+    with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as pool:
+        for case, future in zip(cases, [pool.submit(one, c) for c in cases]):
+            ok, msg, _ = future.result()
+            yield case, ok, msg, progress
+    progress.finish()
+
+
+def matrix_run(a, cases, work):
+    results = []
+    for case, ok, msg, progress in run_all(a, cases, work):
+        scen, level, seed, runner = case
+        progress.print(f"{os.path.basename(scen)[:-5]:5} {runner:6} {level:9} seed {seed:>3}: "
+                       f"{'MATCH' if ok else 'DIFFERS'}  {msg}")
+        results.append((case, ok, msg))
+    for line in matrix.report(results):
+        print(line)
+    print(f"(runs in {work})")
+    return 0 if all(ok for _c, ok, _m in results) else 1
 
 
 def slot_by_slot(a, seeds, work):
@@ -144,27 +194,14 @@ def slot_by_slot(a, seeds, work):
             continue
         plan += [(scen, level, int(seed)) for level in a.levels.split(",") for seed in seeds]
     cases = [c for c in plan if not isinstance(c, str)]
-    progress = Progress("alley compare", len(cases), "cases", quiet=a.quiet)
-
-    def one(case):
-        try:
-            return run_case(a, *case, work)
-        finally:
-            progress.step(f"{os.path.basename(case[0])} {case[1]} seed {case[2]}")
-
     skipped = differ = 0
-    with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as pool:
-        futures = iter([pool.submit(one, c) for c in cases])
-        for item in plan:
-            if isinstance(item, str):
-                progress.print(item)
-                skipped += 1
-                continue
-            scen, level, seed = item
-            ok, msg, _ = next(futures).result()
-            progress.print(f"{os.path.basename(scen):14} {level:9} seed {seed:>3}: {'MATCH' if ok else 'DIFFERS'}  {msg}")
-            differ += 0 if ok else 1
-    progress.finish()
+    for item in plan:
+        if isinstance(item, str):
+            print(item)
+            skipped += 1
+    for (scen, level, seed), ok, msg, progress in run_all(a, cases, work):
+        progress.print(f"{os.path.basename(scen):14} {level:9} seed {seed:>3}: {'MATCH' if ok else 'DIFFERS'}  {msg}")
+        differ += 0 if ok else 1
     print(f"{len(cases) - differ}/{len(cases)} cases match the model slot by slot (runs in {work})")
     return 1 if skipped or differ else 0
 
