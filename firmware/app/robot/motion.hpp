@@ -105,7 +105,9 @@ inline void RobotBehavior<Board>::poll(uint32_t now) {
     if (phase_ != Phase::Moving) return;
     if (dir_ == drivers::Direction::Forward) {
         const int32_t gap = gap_now_mm();
-        if (gap < int32_t(Board::kSafetyStopMm)) {
+        // Under the stop distance, and closing: a robot that starts under it behind a mate that
+        // stands off its cell centre follows that mate when it moves on.
+        if (gap < int32_t(Board::kSafetyStopMm) && gap < gap0_mm_ - int32_t(kClosingMarginMm)) {
             const int32_t closed = gap0_mm_ - gap, own = odo_.travelled_um() / 1000;
             closed_mm_ = int16_t(closed);
             own_mm_ = int16_t(own);
