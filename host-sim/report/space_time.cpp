@@ -6,6 +6,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "report/figure_style.hpp"
 #include "report/svg.hpp"
 #include "world/alley_world.hpp"
 
@@ -134,19 +135,19 @@ std::string slot_title(const Trace& t, const std::string& title_in) {
                        meta("east"), meta("west"), t.L, meta("k"), meta("seed"), meta("run"));
 }
 
-Frame slot_frame(const SlotTracks& st) {
-    Frame f{0, double(st.max_slot + 1), st.min_cell - 0.5, st.max_cell + 0.5};
-    f.width = std::clamp(f.left + f.right + 10.0 * (st.max_slot + 1), 760.0, 2600.0);
-    f.height = std::clamp(f.top + f.bottom + 16.0 * (st.max_cell - st.min_cell + 1), 320.0, 1400.0);
-    return f;
+// Slots across by the figure style's width rule (long runs scale, then wrap into rows), cells up.
+svg::Rows slot_rows(const SlotTracks& st) {
+    const Frame m{0, 1, 0, 1};
+    const double row_h = std::clamp(m.top + m.bottom + 16.0 * (st.max_cell - st.min_cell + 1), 320.0, 1400.0);
+    return svg::wrap_rows(0, double(st.max_slot + 1), st.min_cell - 0.5, st.max_cell + 0.5, style::get().slot_px, row_h);
 }
 
 // The alley (cells 0..L-1) shaded, outside it the queues and escaped vehicles; the axes.
-std::string slot_background(const Frame& f, const SlotTracks& st) {
+std::string slot_background(const Frame& f, const SlotTracks& st, double slot_step, const std::string& x_label) {
     const int L = st.L;
     std::string s = svg::alley_band(f, -0.5, L - 0.5);
     const int cell_step = L <= 24 ? 1 : int(svg::nice_step(L, 20));
-    s += svg::axes(f, svg::nice_step(st.max_slot + 1, 16), "time slot", 1,
+    s += svg::axes(f, slot_step, x_label, 1,
                    [&](double y) {
                        const int c = int(std::lround(y));
                        if (c >= 0 && c < L) return c % cell_step == 0 || c == L - 1 ? fmt::format("{}", c) : std::string();
@@ -158,9 +159,10 @@ std::string slot_background(const Frame& f, const SlotTracks& st) {
     return s;
 }
 
-// A robot's step line (a cross in `collisions` at each slot it collided) and its legend entry.
+// A robot's step line (a cross in `collisions` at each slot it collided); its legend entry goes
+// to `legend`.
 std::string slot_track(const Frame& f, const SlotTracks& st, const Track& tr, const std::string& col,
-                       int legend_row, svg::Markers& collisions) {
+                       int legend_row, svg::Markers& collisions, std::string& legend) {
     std::string d;
     for (size_t i = 0; i < tr.rows.size(); ++i) {
         const TraceRow& r = *tr.rows[i];
@@ -175,31 +177,32 @@ std::string slot_track(const Frame& f, const SlotTracks& st, const Track& tr, co
     }
     const TraceRow& last = *tr.rows.back();
     if (last.x < st.L) d += fmt::format("H{:.1f}", f.px(st.max_slot + 1));   // still in the alley at the end
-    std::string s = svg::track(tr.group, "robot", tr.robot, col, "1.6", d);
-    s += svg::legend_entry(f, legend_row, col, tr.group == 'W',
-                           fmt::format("robot {} ({})", tr.robot, last.x >= st.L ? fmt::format("{}, t_e {}", tr.group, last.t_e)
-                                                                            : fmt::format("{}, not escaped", tr.group)));
-    return s;
+    legend += svg::legend_entry(f, legend_row, col, tr.group == 'W',
+                                fmt::format("robot {} ({})", tr.robot,
+                                            last.x >= st.L ? fmt::format("{}, t_e {}", tr.group, last.t_e)
+                                                           : fmt::format("{}, not escaped", tr.group)));
+    return svg::track(tr.group, "robot", tr.robot, col, d);
 }
 
 }  // namespace
 
 std::string space_time_svg(const Trace& t, const std::string& title_in) {
     const SlotTracks st = collect_tracks(t);
-    const Frame f = slot_frame(st);
-    std::string s = svg::header(f, slot_title(t, title_in));
-    s += slot_background(f, st);
-    std::map<char, int> in_group, group_size;
-    for (auto& tr : st.tracks) group_size[tr.group]++;
+    const svg::Rows rows = slot_rows(st);
+    const Frame& f = rows.first;
+    std::string s = svg::header(f.width, rows.height(), f.left, slot_title(t, title_in));
+    const double slot_step = svg::nice_step(rows.span, 16);
+    for (int k = 0; k < rows.count; ++k)
+        s += slot_background(rows.row(k), st, slot_step, k + 1 == rows.count ? "time slot" : "");
+    std::map<char, int> in_group;
     int legend_row = 0;
     svg::Markers collisions;
-    for (auto& tr : st.tracks) {
-        const int idx = in_group[tr.group]++;
-        s += slot_track(f, st, tr, svg::colour(tr.group, idx, group_size[tr.group]), legend_row++, collisions);
-    }
-    s += svg::marker_group(collisions);
-    s += svg::legend_entry(f, legend_row++, "white", false, "");
-    s += svg::marker_legend(f, legend_row, "collision", collisions);
+    std::string layer, legend;
+    for (auto& tr : st.tracks)
+        layer += slot_track(f, st, tr, svg::colour(tr.group, in_group[tr.group]++), legend_row++, collisions, legend);
+    s += svg::in_rows(rows, layer + svg::marker_group(collisions));
+    s += legend;
+    s += svg::marker_legend(f, legend_row + 1, "collision", collisions);
     s += "</svg>\n";
     return s;
 }
@@ -241,7 +244,7 @@ double PositionRecorder::t_end() const { return t_.empty() ? 1.0 : std::max(1.0,
 
 // Time across to the last sample; up, the alley with a cell either side and every body
 // position sampled outside it (escaped robots aside), half a cell of margin.
-Frame PositionRecorder::svg_frame() const {
+svg::Rows PositionRecorder::svg_rows() const {
     const auto& p = w_.params();
     const double alley_mm = p.cells * p.cell_mm;
     double lo = -p.cell_mm, hi = alley_mm + p.cell_mm;
@@ -252,56 +255,54 @@ Frame PositionRecorder::svg_frame() const {
                 hi = std::max(hi, double(sm.x_mm));
             }
     const double end = t_end();
-    Frame f{0, end, lo - p.cell_mm / 2, hi + p.cell_mm / 2};
-    f.width = std::clamp(f.left + f.right + 4.0 * end, 760.0, 2600.0);
-    f.height = std::clamp(f.top + f.bottom + 16.0 * (f.y1 - f.y0) / p.cell_mm, 320.0, 1400.0);
-    return f;
+    const Frame m{0, 1, 0, 1};
+    const double row_h = std::clamp(m.top + m.bottom + 16.0 * (hi - lo + p.cell_mm) / p.cell_mm, 320.0, 1400.0);
+    return svg::wrap_rows(0, end, lo - p.cell_mm / 2, hi + p.cell_mm / 2, style::get().second_px, row_h);
 }
 
 // The slot boundaries the assistance node announced (every 5th labelled).
 std::string PositionRecorder::svg_slots(const Frame& f) const {
     const double end = t_end();
-    std::string s = "<g class=\"slots\" stroke=\"#9ecae1\" stroke-width=\"0.6\">\n";
+    const style::Style& st = style::get();
+    std::string s = fmt::format("<g class=\"slots\" stroke=\"{}\" stroke-width=\"0.6\">\n", st.slot_line);
     for (const auto& [slot, ts] : slots_) {
         if (ts > end) continue;
         s += fmt::format("<line class=\"slot\" data-slot=\"{}\" x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\"/>\n",
                          slot, f.px(ts), f.top, f.px(ts), f.top + f.plot_h());
         if (slot % 5 == 0)
-            s += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" fill=\"#3182bd\" stroke=\"none\" font-size=\"9\" "
+            s += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" fill=\"{}\" stroke=\"none\" font-size=\"{:.1f}\" "
                              "text-anchor=\"middle\">{}</text>\n",
-                             f.px(ts), f.top - 3, slot);
+                             f.px(ts), f.top - 3, st.slot_text, st.small_px, slot);
     }
     s += "</g>\n";
     return s;
 }
 
-// The shaded alley, the cell boundaries, the slot boundaries and the axes.
-std::string PositionRecorder::svg_background(const Frame& f) const {
+// The shaded alley, the cell boundaries and the axes of one row.
+std::string PositionRecorder::svg_background(const Frame& f, double t_step, const std::string& x_label) const {
     const auto& p = w_.params();
     const double alley_mm = p.cells * p.cell_mm;
     std::string s = svg::alley_band(f, 0, alley_mm);
-    s += "<g class=\"cells\" stroke=\"#d8d8d8\" stroke-width=\"0.6\">\n";
+    s += fmt::format("<g class=\"cells\" stroke=\"{}\" stroke-width=\"0.6\">\n", style::get().cell_line);
     for (int c = 1; c < p.cells; ++c)
         s += fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\"/>\n", f.left, f.py(c * p.cell_mm),
                          f.left + f.plot_w(), f.py(c * p.cell_mm));
     s += "</g>\n";
-    s += svg_slots(f);
     const double cell_mm = p.cell_mm;
-    s += svg::axes(f, svg::nice_step(t_end(), 16),
-                   "simulated time (s); vertical lines: slot boundaries (game slot numbers above)", cell_mm,
+    s += svg::axes(f, t_step, x_label, cell_mm,
                    [&](double y) {
                        const int c = int(std::lround(y / cell_mm));
                        return c >= 0 && c <= p.cells && (c % 5 == 0 || c == p.cells) ? fmt::format("{:.0f}", y)
                                                                                     : std::string();
                    },
-                   fmt::format("body centre (mm; shaded: the alley, lines: {:.0f} mm cells)", cell_mm));
+                   fmt::format("body centre (mm; lines: {:.0f} mm cells)", cell_mm));
     return s;
 }
 
 // Robot i's track up to the sample it escaped at (a cross in `bumps` at each bumper
-// contact) and its legend entry.
+// contact); its legend entry goes to `legend`.
 std::string PositionRecorder::svg_track(const Frame& f, int i, int row, char g, const std::string& col,
-                                        svg::Markers& bumps) const {
+                                        svg::Markers& bumps, std::string& legend) const {
     const world::Robot& r = w_.robot(i);
     const auto& rs = per_robot_[size_t(i)];
     std::string d;
@@ -323,26 +324,33 @@ std::string PositionRecorder::svg_track(const Frame& f, int i, int row, char g, 
             ++bumps.count;
         }
     }
-    std::string s = svg::track(g, "robot", r.id, col, "1.4", d);
     const bool escaped = end < rs.size() || (!rs.empty() && rs.back().place == uint8_t(world::Place::Escaped));
-    s += svg::legend_entry(f, row, col, g == 'W',
-                           fmt::format("robot {} ({}{})", r.id, g,
-                                       escaped ? fmt::format(", out at {:.0f} s", t_[end - 1]) : ", not out"));
-    return s;
+    legend += svg::legend_entry(f, row, col, g == 'W',
+                                fmt::format("robot {} ({}{})", r.id, g,
+                                            escaped ? fmt::format(", out at {:.0f} s", t_[end - 1]) : ", not out"));
+    return svg::track(g, "robot", r.id, col, d);
 }
 
 std::string PositionRecorder::svg(const std::string& title) const {
-    const Frame f = svg_frame();
-    std::string s = svg::header(f, title);
-    s += svg_background(f);
+    const svg::Rows rows = svg_rows();
+    const Frame& f = rows.first;
+    std::string s = svg::header(f.width, rows.height(), f.left, title);
+    const double t_step = svg::nice_step(rows.span, 16);
+    for (int k = 0; k < rows.count; ++k)
+        s += svg_background(rows.row(k), t_step,
+                            k + 1 == rows.count
+                                ? "simulated time (s); blue lines: slot boundaries (game slot numbers above)"
+                                : "");
     std::map<char, int> in_group;
     svg::Markers bumps;
+    std::string layer = svg_slots(f), legend;
     int row = 0;
     for (const int i : listing_) {
         const char g = w_.robot(i).heading == world::Heading::East ? 'E' : 'W';
-        s += svg_track(f, i, row++, g, svg::colour(g, in_group[g]++, 0), bumps);
+        layer += svg_track(f, i, row++, g, svg::colour(g, in_group[g]++), bumps, legend);
     }
-    s += svg::marker_group(bumps);
+    s += svg::in_rows(rows, layer + svg::marker_group(bumps));
+    s += legend;
     s += svg::marker_legend(f, w_.size() + 1, "bumper contact", bumps);
     s += "</svg>\n";
     return s;

@@ -3,10 +3,13 @@
 // alley-sim run has them and the bytes depend only on the run):
 //  - the slot diagram, from a trace in docs/trace-format.md (the firmware's trace.csv or
 //    alley-model --trace): slots across, cells up, one step line per robot (E solid blue,
-//    W dashed red), a cross at every slot with a collision, queues outside the shaded alley;
+//    W dashed red: the figure style's, figure_style.hpp), a cross at every slot with a
+//    collision, queues outside the shaded alley;
 //  - the physical diagram, from the world's body positions sampled while the run goes
 //    (PositionRecorder): simulated seconds across, millimetres along the alley up, the
 //    slot boundaries the assistance node announced, a cross at every bumper contact.
+// A long run's time axis scales, then wraps into rows, so no diagram grows past the style's
+// maximum width (svg::wrap_rows).
 // Both name robots by their scenario id and list them in the trace's (the scenario's) order;
 // they carry their series as <path class="track E|W" data-robot=ID> and markers as
 // <path class="collision"|"bump" data-robot=ID ...>, so tests and scripts can read them back.
@@ -25,6 +28,7 @@ namespace sim {
 namespace svg {
 struct Frame;
 struct Markers;
+struct Rows;
 }  // namespace svg
 
 class TraceError : public std::runtime_error {
@@ -72,12 +76,12 @@ private:
     };
     // The pieces of svg():
     double t_end() const;   // the time axis' end (s)
-    svg::Frame svg_frame() const;
-    std::string svg_background(const svg::Frame& f) const;
+    svg::Rows svg_rows() const;
+    std::string svg_background(const svg::Frame& f, double t_step, const std::string& x_label) const;
     std::string svg_slots(const svg::Frame& f) const;
     // Robot i (world index) drawn in legend row `row`.
     std::string svg_track(const svg::Frame& f, int i, int row, char group, const std::string& colour,
-                          svg::Markers& bumps) const;
+                          svg::Markers& bumps, std::string& legend) const;
     const world::AlleyWorld& w_;
     std::vector<int> listing_;   // world indices in listing order
     double interval_s_, next_s_ = 0;

@@ -212,6 +212,14 @@ add_test(NAME faults.quick-matrix COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault
          $<TARGET_FILE:alley-sim> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/faults-quick)
 set_tests_properties(faults.quick-matrix PROPERTIES LABELS integration TIMEOUT 600 SKIP_RETURN_CODE 77)
 
+# One figure style: alley-plot's SVG and make_figures' matplotlib figures take E's and W's
+# colours and the font from host-sim/report/figure_style.json; no colour literals in the figure
+# scripts; a PNG is the same bytes twice and within the width rule (Debian's python3-matplotlib).
+add_test(NAME figures.one-style
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/figure_style_test.py --plot $<TARGET_FILE:alley-plot>
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/figure-style)
+set_tests_properties(figures.one-style PROPERTIES LABELS integration TIMEOUT 60)
+
 # Issue 15: floods and state messages under loss (native runs, tools/radio_bench.py). The line
 # of 30 at 20 % loss per link delivers >= 99 % of the slot messages (seeds 1-10); STATE at 30 %
 # loss stays within 10 % of its lossless mean elapsed time on the test-bed and on 3v3 (30 seeds).

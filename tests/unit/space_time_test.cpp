@@ -4,6 +4,9 @@
 
 #include <string>
 
+#include <fmt/format.h>
+
+#include "report/figure_style.hpp"
 #include "report/space_time.hpp"
 #include "world/alley_world.hpp"
 
@@ -119,4 +122,60 @@ TEST(SpaceTime, PositionDiagramHasEveryRobotSlotLinesAndBumps) {
     const std::string csv = rec.csv();
     EXPECT_EQ(csv.rfind("t_s,robot,x_mm,place,bump\n0.001,9,", 0), 0u) << csv.substr(0, 80);
     EXPECT_NE(csv.find("\n0.001,5,"), std::string::npos) << "robots by their ids, W's first";
+}
+
+namespace {
+
+// 1 vs 1 in L = 5 for `slots` slots: both wait in their queues, E escapes at the end.
+std::string long_trace(int slots) {
+    std::string t = "# alley trace v2: policy=random L=5 k=10 D=2 tau=15 w=10 east=1 west=1 seed=1 run=0 run_seed=1 cap=900\n"
+                    "slot,robot,group,x,action,collision,t_e\n";
+    for (int s = 0; s < slots; ++s) {
+        const bool last = s + 1 == slots;
+        t += fmt::format("{},1,E,{},0,{},{}\n", s, last ? 5 : -1, s % 50 == 7 ? 1 : 0, s);
+        t += fmt::format("{},2,W,-1,0,{},{}\n", s, s % 50 == 7 ? 1 : 0, s);
+    }
+    return t;
+}
+
+double svg_width(const std::string& svg) {
+    const size_t at = svg.find("<svg ");
+    const size_t w = svg.find("width=\"", at);
+    return std::stod(svg.substr(w + 7));
+}
+
+}  // namespace
+
+TEST(SpaceTime, LongRunsWrapIntoRowsWithinTheMaximumWidth) {
+    const double max_px = sim::style::get().max_width_px;
+    ASSERT_GT(max_px, 0);
+    const std::string short_run = sim::space_time_svg(sim::parse_trace(long_trace(40), "short.csv"));
+    EXPECT_LE(svg_width(short_run), max_px);
+    EXPECT_EQ(count(short_run, "class=\"row\""), 0u) << "a short run is one plot";
+    for (int slots : {150, 600, 2000}) {
+        const std::string svg = sim::space_time_svg(sim::parse_trace(long_trace(slots), "long.csv"));
+        EXPECT_LE(svg_width(svg), max_px) << slots << " slots";
+        EXPECT_EQ(count(svg, "class=\"track E\" data-robot=\"1\""), 1u) << "each track drawn once, shown in every row";
+        EXPECT_EQ(count(svg, "class=\"collision\""), size_t(2 * ((slots - 8) / 50 + 1)));
+        // At least the style's lowest density (px per slot) in every row: rows = ceil(slots * lo / room).
+        const size_t rows = count(svg, "class=\"row\"");
+        if (slots == 150) {
+            EXPECT_EQ(rows, 0u) << "150 slots scale into one row";
+        } else {
+            EXPECT_GE(rows, 2u) << slots << " slots wrap";
+        }
+        EXPECT_EQ(count(svg, ">time slot</text>"), 1u) << "one x label, under the last row";
+    }
+}
+
+TEST(SpaceTime, ColoursFontAndSizesAreTheFigureStyles) {
+    const sim::style::Style& st = sim::style::get();
+    EXPECT_EQ(st.east_shades.at(0), st.east) << "a group's first robot has the group's colour";
+    EXPECT_EQ(st.west_shades.at(0), st.west);
+    EXPECT_NE(st.east, st.west);
+    const std::string svg = sim::space_time_svg(sim::parse_trace(kTrace, "t.csv"));
+    EXPECT_NE(svg.find("class=\"track E\" data-robot=\"7\" fill=\"none\" stroke=\"" + st.east + "\""), std::string::npos);
+    EXPECT_NE(svg.find("class=\"track W\" data-robot=\"3\" fill=\"none\" stroke=\"" + st.west + "\""), std::string::npos);
+    EXPECT_NE(svg.find("font-family=\"" + st.font_family + "\""), std::string::npos);
+    EXPECT_DOUBLE_EQ(sim::style::px(72), st.dpi) << "a point is 1/72 inch, a pixel 1/dpi";
 }

@@ -2,6 +2,7 @@
 summary.json, the means per fault and level beside the fault-free runs', the Markdown page
 and its figure (matplotlib, Agg: no display needed)."""
 import os
+import sys
 
 ROW_FIELDS = ["fault", "spec", "level", "seed", "exit", "robots", "escaped", "elapsed_sum", "collisions",
               "slots_lost", "frames", "resets"]
@@ -68,29 +69,32 @@ def table(c, faults, levels):
 
 def figure(path, c, faults, levels):
     """Two panels per fault and level: robots escaped (%), mean elapsed time against fault-free."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "common"))
+    import figure_style as style   # tools/common/figure_style.py: the one figure style
+    plt = style.use()
     names = ["none"] + [n for n, _ in faults]
-    fig, axes = plt.subplots(1, 2, figsize=(max(7.0, 1.1 * len(names) + 3), 4.2))
+    fig, axes = plt.subplots(1, 2, figsize=(min(style.MAX_WIDTH_IN, max(7.0, 1.1 * len(names) + 3)),
+                                            style.HEIGHT_IN + 0.2))
     width = 0.8 / max(1, len(levels))
     for j, level in enumerate(levels):
         xs = [i + (j - (len(levels) - 1) / 2) * width for i in range(len(names))]
-        axes[0].bar(xs, [c[(n, level)]["escaped_pct"] for n in names], width, label=level)
+        colour = style.LEVEL.get(level.lower(), style.SERIES[j % len(style.SERIES)])
+        axes[0].bar(xs, [c[(n, level)]["escaped_pct"] for n in names], width, label=level, color=colour)
         base = c[("none", level)]["elapsed"]
         axes[1].bar(xs, [c[(n, level)]["elapsed"] / base if base == base and base else float("nan")
-                         for n in names], width, label=level)
+                         for n in names], width, label=level, color=colour)
     axes[0].set_ylabel("robots escaped (%)")
     axes[0].set_ylim(0, 105)
     axes[1].set_ylabel("mean elapsed time / fault-free")
-    axes[1].axhline(1.0, color="grey", linewidth=0.8)
+    axes[1].axhline(1.0, color=style.NEUTRAL["reference"], linewidth=style.LINE["axis"])
     for ax in axes:
         ax.set_xticks(range(len(names)))
-        ax.set_xticklabels(names, rotation=40, ha="right", fontsize=8)
-        ax.legend(fontsize=8)
+        ax.set_xticklabels(names, rotation=40, ha="right")
+        ax.grid(axis="y")
+        ax.set_axisbelow(True)
+    axes[1].legend(title="level", loc="upper left", bbox_to_anchor=(1.01, 1.0))
     fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
+    style.save(fig, path)
 
 
 PAGE = """# The fleet under faults

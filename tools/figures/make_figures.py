@@ -3,7 +3,8 @@
 `./alley figures` (runs/figures/*/summary.json and the trace CSVs).
 
 Every number written here is read from the result files; the paper's numbers are the only
-constants. Debian's python3-matplotlib, Agg backend (no display needed)."""
+constants. Debian's python3-matplotlib, Agg backend (no display needed), drawn in the one figure
+style (tools/common/figure_style.py: colours, markers, fonts and sizes)."""
 import argparse
 import csv
 import json
@@ -12,12 +13,12 @@ import os
 import re
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
 sys.path.append(os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir))
+sys.path.append(os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "common"))
 import version  # noqa: E402  (tools/version.py: --version)
+import figure_style as style  # noqa: E402  (tools/common/figure_style.py)
+
+plt = style.use()
 
 PAPER_REDUCTIONS = {"nocomm": 37.8, "types": 54.0, "state": 62.4}
 POLICIES = ["random", "random-c", "nocomm", "types", "state", "central"]
@@ -91,19 +92,24 @@ def fig5(results, out, v):
         f.write("# Fig. 5: mean elapsed time per vehicle, one vs one\n\n" + table)
     v["fig5_table"] = table
 
-    fig, ax = plt.subplots(1, 2, figsize=(10, 4))
+    fig5_plot(by, params_line(d), os.path.join(out, "fig5.png"))
+
+
+def fig5_plot(by, params, path):
+    fig, ax = plt.subplots(1, 2, figsize=style.figsize(2))
     for i, (sub, pols) in enumerate([(ax[0], POLICIES), (ax[1], POLICIES[1:])]):
         means = [by[p]["mean_elapsed"]["mean"] for p in pols]
         cis = [by[p]["mean_elapsed"]["ci95"] for p in pols]
-        sub.bar([LABEL[p] for p in pols], means, yerr=cis, capsize=4,
-                color=["#999999", "#bbbbbb", "#d62728", "#1f77b4", "#2ca02c", "#000000"][i:])
+        sub.bar([LABEL[p] for p in pols], means, yerr=cis, capsize=4, color=[style.LEVEL[p] for p in pols],
+                error_kw={"ecolor": style.NEUTRAL["axis"], "elinewidth": style.LINE["axis"]})
         sub.set_ylabel("mean elapsed time per vehicle (slots)")
         sub.tick_params(axis="x", labelrotation=30)
         sub.set_title("all policies" if i == 0 else "without RANDOM (scale)")
-    fig.suptitle("Fig. 5 reproduced: " + params_line(d), fontsize=8)
+        sub.grid(axis="y")
+        sub.set_axisbelow(True)
+    fig.suptitle("Fig. 5 reproduced: " + params, fontsize=style.FONT["small"])
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "fig5.png"), dpi=110)
-    plt.close(fig)
+    style.save(fig, path)
 
 
 def fig6(results, out, v):
@@ -144,36 +150,42 @@ def fig6(results, out, v):
             ve = [poa[(shape, n, p, 'e')] for n in ns]
             v[f"poae_{shape}_{p}_max"] = f"{max(ve):.2f}"
 
-    fig, ax = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
-    colors = {"nocomm": "#d62728", "types": "#1f77b4", "state": "#2ca02c"}
-    for sub, shape, title in ((ax[0], "nvn", "n vs n"), (ax[1], "nv1", "n vs 1")):
+    title = ("Fig. 6 reproduced: " + params_line(data["nvn"][0]).split(", 1 vs 1")[0] +
+             f", {data['nvn'][0]['params']['runs']} runs per point")
+    fig6_plot(ns, poa, title, os.path.join(out, "fig6.png"))
+
+
+def fig6_plot(ns, poa, title, path):
+    """PoA against n, n vs n and n vs 1: makespan filled markers, mean elapsed hollow and dotted."""
+    fig, ax = plt.subplots(1, 2, figsize=style.figsize(2), sharey=True)
+    for sub, shape, name in ((ax[0], "nvn", "n vs n"), (ax[1], "nv1", "n vs 1")):
         for p in GAME:
-            sub.plot(ns, [poa[(shape, n, p)] for n in ns], "o-", color=colors[p], label=f"{LABEL[p]} (makespan)")
-            sub.plot(ns, [poa[(shape, n, p, 'e')] for n in ns], "s--", color=colors[p], alpha=0.6,
-                     label=f"{LABEL[p]} (mean elapsed)")
-        sub.axhline(1, color="black", lw=0.8)
+            sub.plot(ns, [poa[(shape, n, p)] for n in ns], **style.level_style(p), label=f"{LABEL[p]} (makespan)")
+            sub.plot(ns, [poa[(shape, n, p, 'e')] for n in ns], color=style.LEVEL[p], marker=style.LEVEL_MARKER[p],
+                     markerfacecolor="white", linestyle=":", label=f"{LABEL[p]} (mean elapsed)")
+        sub.axhline(1, color=style.NEUTRAL["reference"], lw=style.LINE["axis"])
         sub.set_xlabel("group size n")
         sub.set_xticks(ns)
-        sub.set_title(title)
-        sub.grid(alpha=0.3)
+        sub.set_title(name)
+        sub.grid()
     ax[0].set_ylabel("price of anarchy (policy / CENTRAL)")
-    ax[1].legend(fontsize=7)
-    fig.suptitle("Fig. 6 reproduced: " + params_line(data["nvn"][0]).split(", 1 vs 1")[0] +
-                 f", {data['nvn'][0]['params']['runs']} runs per point", fontsize=8)
+    handles, labels = ax[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="upper center", bbox_to_anchor=(0.5, 0.0), ncol=3)
+    fig.suptitle(title, fontsize=style.FONT["small"])
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "fig6.png"), dpi=110)
-    plt.close(fig)
+    style.save(fig, path)
+
+
+SENS_SWEEPS = [("tau", ["1L", "1.5L", "2L", "3L", "4L"], "3L"), ("w", ["1L", "2L", "4L"], "2L"),
+               ("k", ["2", "5", "10", "20"], "10")]   # (parameter, values, the default)
 
 
 def sensitivity(results, out, v):
-    sweeps = [("tau", ["1L", "1.5L", "2L", "3L", "4L"]), ("w", ["1L", "2L", "4L"]), ("k", ["2", "5", "10", "20"])]
     rows = ["| parameter | value | " + " | ".join(f"{LABEL[p]} vs RANDOM" for p in GAME) + " | " +
             " | ".join(f"{LABEL[p]} vs RANDOM-C" for p in GAME) + " | runs at the cap (RANDOM, others) |",
             "|---|---|" + "---|" * (2 * len(GAME) + 1)]
-    fig, ax = plt.subplots(1, 3, figsize=(13, 4), sharey=True)
-    colors = {"nocomm": "#d62728", "types": "#1f77b4", "state": "#2ca02c"}
-    for sub, (name, values) in zip(ax, sweeps):
-        series = {(p, b): [] for p in GAME for b in ("random", "random-c")}
+    curves = {}   # (parameter, policy, baseline) -> reductions in % over the parameter's values
+    for name, values, _ in SENS_SWEEPS:
         for val in values:
             d = load(results, f"sens-{name}-{val}")
             by = d["by"]
@@ -181,40 +193,62 @@ def sensitivity(results, out, v):
             for p in GAME:
                 r1, _ = reduction(by[p], by["random"])
                 r2, _ = reduction(by[p], by["random-c"])
-                series[(p, "random")].append(r1)
-                series[(p, "random-c")].append(r2)
+                curves.setdefault((name, p, "random"), []).append(r1)
+                curves.setdefault((name, p, "random-c"), []).append(r2)
                 c1.append(f"{r1:.1f} %")
                 c2.append(f"{r2:.1f} %")
+                v[f"sens_{name}_{val}_{p}_randomc"] = f"{r2:.1f} %"
             others = sum(by[p]["deadlocks"] for p in by if p != "random")
             shown = {"tau": d["params"]["tau"], "w": d["params"]["w"], "k": d["params"]["k"]}[name]
             rows.append(f"| {name} | {val} ({shown}) | " + " | ".join(c1) + " | " + " | ".join(c2) +
                         f" | {by['random']['deadlocks']}, {others} |")
-            for p in GAME:
-                v[f"sens_{name}_{val}_{p}_randomc"] = f"{series[(p, 'random-c')][-1]:.1f} %"
             v[f"sens_{name}_{val}_others_deadlocks"] = str(others)
-        xs = list(range(len(values)))
-        for p in GAME:
-            sub.plot(xs, series[(p, "random-c")], "o-", color=colors[p], label=f"{LABEL[p]} vs RANDOM-C")
-            sub.plot(xs, series[(p, "random")], "s--", color=colors[p], alpha=0.5, label=f"{LABEL[p]} vs RANDOM")
-        for p, r in PAPER_REDUCTIONS.items():
-            sub.axhline(r, color=colors[p], lw=0.6, ls=":")
-        sub.set_xticks(xs)
-        sub.set_xticklabels(values)
-        sub.set_xlabel(name)
-        sub.grid(alpha=0.3)
-    ax[0].set_ylabel("reduction of mean elapsed time (%)")
-    ax[2].legend(fontsize=6)
     d0 = load(results, "sens-k-10")
-    fig.suptitle("Sensitivity (one parameter varied, others at the defaults; dotted: the paper's 37.8/54.0/62.4 %), "
-                 f"{d0['params']['runs']} runs per point, seed {d0['params']['seed']}", fontsize=8)
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "sensitivity.png"), dpi=110)
-    plt.close(fig)
+    sensitivity_plot(curves, f"{d0['params']['runs']} runs per point, seed {d0['params']['seed']}",
+                     os.path.join(out, "sensitivity.png"))
     table = "\n".join(rows) + "\n\nParameters: 1 vs 1, defaults L=20, k=10, D=2, tau=3L, w=2L; " + \
         f"{d0['params']['runs']} runs per policy, seed {d0['params']['seed']}, cap {d0['params']['cap']}.\n"
     with open(os.path.join(out, "sensitivity.md"), "w") as f:
         f.write("# Sensitivity of the reductions\n\n" + table)
     v["sens_table"] = table
+
+
+def sensitivity_plot(curves, runs, path):
+    """One row per baseline, one panel per parameter; the levels a little apart along x so equal
+    values stay visible; the paper's value a labelled star at the default (shaded)."""
+    fig, ax = plt.subplots(2, 3, figsize=style.figsize(3, 6.4), sharey="row",
+                           gridspec_kw={"width_ratios": [len(vals) + 1 for _, vals, _ in SENS_SWEEPS]})
+    for r, base in enumerate(("random-c", "random")):
+        for c, (name, values, default) in enumerate(SENS_SWEEPS):
+            sub, xs = ax[r][c], range(len(values))
+            at = values.index(default)
+            sub.axvspan(at - 0.4, at + 0.4, color=style.NEUTRAL["alley"], zorder=0)
+            for i, p in enumerate(GAME):
+                dodge = (i - 1) * 0.09
+                sub.plot([x + dodge for x in xs], curves[(name, p, base)], **style.level_style(p), label=LABEL[p])
+                paper = PAPER_REDUCTIONS[p]   # at the right edge of the default's band, clear of the series
+                sub.plot([at + 0.28], [paper], marker="*", markersize=11, color=style.LEVEL[p],
+                         markeredgecolor=style.NEUTRAL["reference"], linestyle="none")
+                sub.annotate(f"{paper:.1f}", (at + 0.28, paper), xytext=(7, -3), textcoords="offset points",
+                             fontsize=style.FONT["small"], color=style.LEVEL[p])
+            sub.set_xticks(list(xs))
+            sub.set_xticklabels(values)
+            sub.set_xlim(-0.5, len(values) - 0.5)
+            sub.grid(axis="y")
+            if r == 1:
+                sub.set_xlabel(f"{name} (shaded: the default, {default})")
+            if c == 0:
+                sub.set_ylabel(f"reduction vs {LABEL[base]} (%)")
+            sub.set_title(f"{name}, against {LABEL[base]}")
+    handles, labels = ax[0][0].get_legend_handles_labels()
+    handles.append(plt.Line2D([], [], marker="*", markersize=11, color=style.NEUTRAL["alley"],
+                              markeredgecolor=style.NEUTRAL["reference"], linestyle="none"))
+    labels.append("the paper's value (at the defaults, against its random baseline), in the level's colour")
+    fig.legend(handles, labels, loc="upper center", bbox_to_anchor=(0.5, 0.0), ncol=4)
+    fig.suptitle("Sensitivity of the reduction of mean elapsed time: one parameter varied, the others at the "
+                 f"defaults (1 vs 1, {runs})")
+    fig.tight_layout()
+    style.save(fig, path)
 
 
 def spacetime(trace_path, png_path):
@@ -228,34 +262,41 @@ def spacetime(trace_path, png_path):
         rid, g, x = int(r["robot"]), r["group"], int(r["x"])
         # cell, with queued robots stacked outside their entrance
         cell = x if g == "E" else L - 1 - x
-        tracks.setdefault(rid, {"g": g, "t": [], "c": [], "col": []})   # in the trace's order
+        tracks.setdefault(rid, {"g": g, "t": [], "c": [], "col": [], "te": []})   # in the trace's order
         tr = tracks[rid]
         tr["t"].append(int(r["slot"]))
         tr["c"].append(cell)
         tr["col"].append(int(r["collision"]))
-    fig, ax = plt.subplots(figsize=(10, 4.5))
-    east = [i for i, t in tracks.items() if t["g"] == "E"]
-    west = [i for i, t in tracks.items() if t["g"] == "W"]
+        tr["te"].append(int(r["t_e"]))
+    fig, ax = plt.subplots(figsize=style.figsize(2, 4.5))
+    in_group = {"E": 0, "W": 0}
     for rid, tr in tracks.items():
-        group = east if tr["g"] == "E" else west
-        shade = 0.45 + 0.5 * group.index(rid) / max(1, len(group) - 1) if len(group) > 1 else 0.8
-        color = plt.cm.Blues(shade) if tr["g"] == "E" else plt.cm.Reds(shade)
-        ax.step(tr["t"], tr["c"], where="post", color=color, lw=1.2, alpha=0.85,
-                label=f"robot {rid} ({'east' if tr['g'] == 'E' else 'west'}bound)")
+        g = tr["g"]
+        escaped = tr["c"][-1] == (L if g == "E" else -1)
+        ax.step(tr["t"], tr["c"], where="post", color=style.group_colour(g, in_group[g]),
+                linestyle="-" if g == "E" else style.WEST_DASH,
+                label=f"robot {rid} ({g}, {'t_e ' + str(tr['te'][-1]) if escaped else 'not escaped'})")
+        in_group[g] += 1
         ct = [t for t, c in zip(tr["t"], tr["col"]) if c]
         cc = [c for c, k in zip(tr["c"], tr["col"]) if k]
-        ax.plot(ct, cc, "x", color="black", ms=7)
-    ax.axhspan(-0.5, L - 0.5, color="#f0f0f0", zorder=0)
+        ax.plot(ct, cc, "x", color=style.NEUTRAL["marker"], ms=7, zorder=3)
+    ax.plot([], [], "x", color=style.NEUTRAL["marker"], ms=7, linestyle="none",
+            label=f"collision ({sum(sum(1 for k in t['col'] if k) for t in tracks.values())})")
+    ax.axhspan(-0.5, L - 0.5, color=style.NEUTRAL["alley"], zorder=0)
     ax.set_ylim(min(-1.5, min(min(t["c"]) for t in tracks.values()) - 0.5),
                 max(L + 0.5, max(max(t["c"]) for t in tracks.values()) + 0.5))
+    ax.set_xlim(0, max(max(t["t"]) for t in tracks.values()) + 1)
+    cells = [c for c in range(L) if c % 5 == 0 or c == L - 1]   # as the SVG diagrams: the queues named
+    ax.set_yticks([-1] + cells + [L])
+    ax.set_yticklabels(["E queue, W out"] + [str(c) for c in cells] + ["W queue, E out"])
+    ax.spines[["top", "right"]].set_visible(True)
     ax.set_xlabel("time slot")
-    ax.set_ylabel("cell (shaded: the alley; outside: the queues)")
+    ax.set_ylabel("cell (shaded: the alley)")
     ax.set_title(f"space-time diagram: {meta['policy']} {meta['east']} vs {meta['west']}, L={L}, k={meta['k']}, "
-                 f"seed={meta['seed']} run={meta['run']} (x = collision)", fontsize=9)
-    ax.legend(fontsize=7, loc="upper right")
+                 f"seed={meta['seed']} run={meta['run']} (x = collision)", loc="left")
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0))
     fig.tight_layout()
-    fig.savefig(png_path, dpi=110)
-    plt.close(fig)
+    style.save(fig, png_path)
 
 
 def main():
