@@ -136,6 +136,7 @@ int run_scenario(const SimOptions& o, const sim::Scenario& scenario, std::option
     ao.blank_eeprom = o.blank;
     ao.overrides = o.overrides;
     ao.dump_eeprom_dir = o.dump_eeprom_dir;
+    ao.pcap_tap = o.pcap_tap;
     for (const auto& a : o.uart_args) {   // checked in run()
         const UartInput u = parse_uart_input(a, o.duration);
         ao.uart_input.push_back({u.id, u.at, u.text});
@@ -217,6 +218,7 @@ std::unique_ptr<sim::RadioWorld> make_radio(const SimOptions& o, sim::Simulation
     rs.positions = o.radio_layout == "line" ? sim::RadioWorld::line(setups.size(), o.spacing)
                                             : sim::RadioWorld::grid(setups.size(), o.spacing);
     rs.pcap_path = o.pcap_path;
+    rs.pcap_tap = o.pcap_tap;
     for (const auto& a : o.link_loss_args) {
         unsigned long from = 0, to = 0;
         double p = -1;
@@ -391,6 +393,8 @@ int run(const CLI::App& cli, SimOptions& o) {
         for (const auto& a : sim::side_by_side(scenario, o.alley_copies))
             for (const auto& r : a.robots) robot_ids.push_back(r.id);
         cli::check_scenario_options(cli, o, robot_ids);
+        if (o.pcap_tap && o.out_dir.empty())
+            throw CLI::ValidationError("--pcap-tap", "sets the format of DIR/radio.pcap: give -o DIR");
         add_cli_faults(o, scenario);
         std::vector<uint16_t> uart_ids, node_ids{scenario.beacon_id};
         for (const auto& r : scenario.robots) node_ids.push_back(r.id);
@@ -419,6 +423,8 @@ int run(const CLI::App& cli, SimOptions& o) {
         uart_ids.push_back(uart_inputs.back().id);
     }
     cli::check_plain_ids(o, uart_ids);
+    if (o.pcap_tap && o.pcap_path.empty())
+        throw CLI::ValidationError("--pcap-tap", "sets the format of the capture: give --pcap FILE");
     prepare_out_dir(o.out_dir);
     std::vector<sim::NodeSetup> setups = plain_setups(o, level, uart_inputs);
     sim::apply_overrides(setups, o.overrides);

@@ -96,6 +96,9 @@ void add_attach_and_radio_options(CLI::App& cli, SimOptions& o) {
         ->check(CLI::IsMember({"none", "line", "grid"}));
     cli.add_option("--spacing", o.spacing, "radio: metres between neighbours")->check(positive_number());
     cli.add_option("--pcap", o.pcap_path, "radio: write every frame on air to this pcap file (LINKTYPE 195)");
+    cli.add_flag("--pcap-tap", o.pcap_tap,
+                 "radio: write the capture (--pcap FILE, or a scenario's DIR/radio.pcap) as IEEE 802.15.4 TAP "
+                 "(LINKTYPE 283): each frame with its channel and the RSS and LQI at the middle of the nodes");
     cli.add_option("--extra-loss", o.extra_loss, "radio: probability that a receiver misses a frame, every link")
         ->check(finite_number(0.0, 1.0));
     cli.add_option("--link-loss", o.link_loss_args, "radio: loss on one directed link, FROM_ID:TO_ID:P");

@@ -51,6 +51,7 @@ struct SimOptions {
     double spacing = 30.0, extra_loss = 0.0;
     bool extra_loss_given = false;   // a scenario run: --extra-loss replaces radio.extra_loss
     std::string pcap_path;
+    bool pcap_tap = false;           // the capture as LINKTYPE 283: channel, RSS and LQI per frame
     std::vector<std::string> link_loss_args;
     sim::MediumParams medium_params;
 };

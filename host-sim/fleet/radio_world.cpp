@@ -30,7 +30,7 @@ RadioWorld::RadioWorld(Simulation& simulation, const RadioSetup& setup)
     }
     if (!setup.pcap_path.empty()) {
         std::string err;
-        if (!medium_->open_pcap(setup.pcap_path, err))
+        if (!medium_->open_pcap(setup.pcap_path, err, setup.pcap_tap))
             throw OutputError(fmt::format("radio: cannot write capture '{}': {}", setup.pcap_path, err));
     }
 }

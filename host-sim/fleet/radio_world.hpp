@@ -23,6 +23,7 @@ struct RadioSetup {
     MediumParams medium;
     std::vector<Position> positions;                     // per node, in simulation order
     std::string pcap_path;                               // empty: no capture
+    bool pcap_tap = false;                               // LINKTYPE 283 (channel, RSS, LQI), else 195
     std::vector<std::tuple<int, int, double>> link_loss;  // (from index, to index, probability)
 };
 

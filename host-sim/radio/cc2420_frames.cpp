@@ -161,7 +161,7 @@ void Cc2420Model::rx_frame_end(uint64_t frame, uint64_t t) {
         return;
     }
     if (regs_[MDMCTRL0] & MDMCTRL0_AUTOCRC && m.size() >= 2) {
-        const double corr = std::clamp(50.0 + r.sinr_db * 3.0, 50.0, 110.0);   // correlation grows with SINR
+        const double corr = Medium::correlation(r.sinr_db);   // correlation grows with SINR
         m[m.size() - 2] = uint8_t(int8_t(std::clamp(std::round(r.rssi_dbm - kRssiOffset), -128.0, 127.0)));
         m[m.size() - 1] = uint8_t((crc_ok ? kFooterCrcOk : 0) | (uint8_t(corr) & 0x7F));
     }

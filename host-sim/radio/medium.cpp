@@ -6,6 +6,7 @@
 #include <iterator>
 #include <cmath>
 
+#include "radio/capture_tap.hpp"
 #include "radio/cc2420_model.hpp"
 #include "drivers/cc2420_definitions.hpp"
 
@@ -43,6 +44,7 @@ double pa_level_dbm(uint8_t level) {
 struct Medium::Pcap {
     pcap_t* handle = nullptr;
     pcap_dumper_t* dumper = nullptr;
+    bool tap = false;
     ~Pcap() {
         if (dumper) pcap_dump_close(dumper);
         if (handle) pcap_close(handle);
@@ -69,9 +71,10 @@ uint8_t Medium::channel_of(size_t node) const {
     return nodes_[node].radio ? nodes_[node].radio->channel() : nodes_[node].antenna_channel;
 }
 
-bool Medium::open_pcap(const std::string& path, std::string& error) {
+bool Medium::open_pcap(const std::string& path, std::string& error, bool tap) {
     auto pc = std::make_unique<Pcap>();
-    pc->handle = pcap_open_dead(DLT_IEEE802_15_4_WITHFCS, 256);   // LINKTYPE 195
+    pc->tap = tap;
+    pc->handle = tap ? pcap_open_dead(kLinktypeIeee802154Tap, 512) : pcap_open_dead(DLT_IEEE802_15_4_WITHFCS, 256);
     if (!pc->handle) {
         error = "pcap_open_dead failed";
         return false;
@@ -339,18 +342,57 @@ void Medium::collect(uint64_t t) {
     for (auto& [start, id] : due) {
         Frame& f = frames_.at(id);
         f.captured = true;
-        if (pcap_ && !f.bytes.empty()) {
-            pcap_pkthdr h{};
-            h.ts.tv_sec = long(start / 1000000000ull);
-            h.ts.tv_usec = long((start % 1000000000ull) / 1000);
-            h.caplen = h.len = uint32_t(f.bytes.size());
-            pcap_dump(reinterpret_cast<u_char*>(pcap_->dumper), &h, f.bytes.data());
-        }
+        if (pcap_ && !f.bytes.empty()) capture(f);
     }
     constexpr uint64_t kKeepNs = 20000000;   // longer than any frame and any overlap check
     for (auto it = frames_.begin(); it != frames_.end();)
         it = (it->second.captured && it->second.end + kKeepNs < t) ? frames_.erase(it) : std::next(it);
 }
+
+// The TAP capture's receiver: the mean of the radios' positions (a sniffer in the middle of the
+// fleet), the same rules as a CC2420's footer: RSS the power during the frame (the frame, every
+// frame overlapping it on its channel, noise), LQI the correlation value from the SINR.
+Position Medium::sniffer_position() const {
+    Position mid;
+    int n = 0;
+    for (const Node& node : nodes_) {
+        if (!node.radio) continue;
+        mid.x += node.pos.x;
+        mid.y += node.pos.y;
+        ++n;
+    }
+    if (n) mid = Position{mid.x / n, mid.y / n};
+    return mid;
+}
+
+void Medium::capture(const Frame& f) {
+    std::vector<uint8_t> tap;
+    const std::vector<uint8_t>* record = &f.bytes;
+    if (pcap_->tap) {
+        const Position at = sniffer_position();
+        const auto power_mw = [&](const Frame& g) {
+            const Position from = nodes_[size_t(g.src)].pos;
+            const double d = std::max(0.1, std::hypot(from.x - at.x, from.y - at.y));
+            return mw(g.tx_dbm - (p_.ref_loss_db + 10.0 * p_.path_loss_exponent * std::log10(d)));
+        };
+        double others = mw(p_.noise_dbm);
+        for (auto it = on_air_from(f.start); it != frames_.end(); ++it) {
+            const Frame& g = it->second;
+            if (&g != &f && g.channel == f.channel && g.end > f.start && g.start < f.end) others += power_mw(g);
+        }
+        const double signal = power_mw(f);
+        const double sinr_db = dbm(signal) - dbm(others);
+        tap = tap_record(f.bytes, TapInfo{f.channel, float(dbm(signal + others)), uint8_t(correlation(sinr_db))});
+        record = &tap;
+    }
+    pcap_pkthdr h{};
+    h.ts.tv_sec = long(f.start / 1000000000ull);
+    h.ts.tv_usec = long((f.start % 1000000000ull) / 1000);
+    h.caplen = h.len = uint32_t(record->size());
+    pcap_dump(reinterpret_cast<u_char*>(pcap_->dumper), &h, record->data());
+}
+
+double Medium::correlation(double sinr_db) { return std::clamp(50.0 + sinr_db * 3.0, 50.0, 110.0); }
 
 void Medium::flush() {
     collect(UINT64_MAX);

@@ -18,7 +18,9 @@
 // learns of a frame before it starts: delivery is exact.
 //
 // Capture: every frame on the air goes to a pcap file (LINKTYPE 195,
-// IEEE802_15_4_WITHFCS) with its simulated start time.
+// IEEE802_15_4_WITHFCS) with its simulated start time, or (tap) as LINKTYPE 283,
+// IEEE802_15_4_TAP, each frame with its channel and the RSS and LQI a receiver
+// in the middle of the nodes measures (capture_tap.hpp).
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -81,7 +83,8 @@ public:
     // Probability that `to` misses frames from `from` (on top of extra_loss).
     void set_link_loss(int from, int to, double p) { link_loss_[{from, to}] = p; }
     void add_loss_window(const LossWindow& w) { windows_.push_back(w); }
-    bool open_pcap(const std::string& path, std::string& error);
+    // tap: LINKTYPE 283 with channel, RSS and LQI per frame, else LINKTYPE 195 (the MPDU alone).
+    bool open_pcap(const std::string& path, std::string& error, bool tap = false);
 
     // From a model: a frame whose air time (preamble) starts at air_start_ns.
     uint64_t transmit(int node, uint64_t air_start_ns, std::vector<uint8_t> mpdu, double tx_dbm, uint8_t channel);
@@ -142,6 +145,8 @@ public:
     // IEEE 802.15.4-2006 annex E: O-QPSK with DSSS, BER from SINR (linear).
     static double oqpsk_ber(double sinr_linear);
     static double packet_error_rate(double sinr_db, size_t bytes);
+    // The CC2420's correlation value (its footer's LQI) for a frame at this SINR: 50..110.
+    static double correlation(double sinr_db);
 
 private:
     struct Frame {
@@ -170,6 +175,8 @@ private:
     std::map<uint64_t, Frame>::const_iterator on_air_from(uint64_t t) const;
     double link_loss(int from, int to) const;
     void decide_window_losses(uint64_t id, Frame& f);
+    void capture(const Frame& f);
+    Position sniffer_position() const;
 
     MediumParams p_;
     std::vector<Node> nodes_;

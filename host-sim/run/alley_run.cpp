@@ -88,6 +88,7 @@ void make_output_dirs(const AlleyRunOptions& o, std::vector<Alley>& alleys, Radi
     if (o.out_dir.empty()) return;
     fs::create_directories(o.out_dir);
     rs.pcap_path = (fs::path(o.out_dir) / "radio.pcap").string();
+    rs.pcap_tap = o.pcap_tap;
     for (size_t k = 0; k < alleys.size(); ++k) {
         alleys[k].out = alleys.size() == 1 ? fs::path(o.out_dir) : fs::path(o.out_dir) / fmt::format("alley-{}", k);
         fs::create_directories(alleys[k].out);

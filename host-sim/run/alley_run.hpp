@@ -34,6 +34,7 @@ struct AlleyRunOptions {
     std::string runner;                       // "simavr" or "native" for every node; empty: as the scenario says
     NodeOverrides overrides;                  // by node id: another image, a whole EEPROM (replaces both blocks)
     std::string dump_eeprom_dir;              // non-empty: each node's EEPROM at boot as DIR/node-ID.eeprom.hex
+    bool pcap_tap = false;                    // radio.pcap as LINKTYPE 283 (channel, RSS, LQI per frame)
     // As alley-sim's plain nodes have them (--uart, --corrupt-eeprom, --extra-loss, --link-loss):
     struct UartInput {
         uint16_t id;
