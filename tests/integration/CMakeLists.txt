@@ -26,6 +26,18 @@ add_test(NAME alley-sim.radio-pcap COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/radi
          $<TARGET_FILE:alley-sim> ${CMAKE_CURRENT_BINARY_DIR}/radio-pcap-test)
 set_tests_properties(alley-sim.radio-pcap PROPERTIES LABELS integration SKIP_RETURN_CODE 77)
 
+# Wireshark knows alley (tools/wireshark/alley.lua): a test-bed capture decoded, every data frame
+# alley and none LwMesh, fields as uart.log says, secured frames after decryption; the --pcap-tap
+# capture's channel, RSS and LQI; ./alley setup --wireshark. dissector and setup test the Lua and
+# the script (nosan: alley-sim's part is tested elsewhere); tap tests the C++ TAP writer.
+foreach(case dissector tap setup)
+  add_test(NAME wireshark.${case}
+           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/wireshark_test.py --sim $<TARGET_FILE:alley-sim>
+                   --root ${CMAKE_SOURCE_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/wireshark-test ${case})
+  set_tests_properties(wireshark.${case} PROPERTIES LABELS integration SKIP_RETURN_CODE 77 TIMEOUT 120)
+endforeach()
+set_tests_properties(wireshark.dissector wireshark.setup PROPERTIES LABELS "integration;nosan")
+
 # The key test of issue 6: the robot firmware in the simulated alley (ideal radio, noise-free
 # sensors) matches alley-model's trace slot by slot at every level: one against one, and the
 # test-bed (2 E vs 1 W, a queue). RANDOM runs are long collision-heavy ones (122-464 slots).
