@@ -8,7 +8,8 @@ dissector: a test-bed run (testbed-3) whose nodes have booted many times (boot c
   sent, and the fields agree with the run's uart.log: each origin's epoch, each slot message the
   beacon logged (`flood tx slot=N seq=S`: origin, seq, slot, hops left 32) and each flood message
   a node logged as received (`flood rx o=O s=S h=H`: a frame from another node with that origin,
-  seq and hops left 33 - H). Then a secured run (the demo key): with the key table
+  seq and hops left 33 - H). With the PAN preference set elsewhere the heuristic alone takes every
+  frame, before LwMesh's. Then a secured run (the demo key): with the key table
   (alley_wireshark_keys.py) every frame decrypts and decodes as alley; without it none does.
 tap: `alley-sim --pcap-tap` on a line of four: tshark shows wpan-tap with FCS type 16-bit, channel
   26 page 0, an LQI and an RSS per frame, the RSS the log-distance path loss from the sender to the
@@ -152,9 +153,14 @@ def case_dissector(args, work):
         fail(f"{len(alley)} of {len(data)} data frames alley, {len(lwm)} LwMesh, {len(expert)} with expert "
              f"info; first: {bad[0]}")
     tx, rx = check_uart_fields(alley, list(uart(out / "uart.log")))
+    # The PAN preference elsewhere: the heuristic alone still takes every frame before LwMesh's.
+    heur = fields(pcap, ["frame.protocols"], "-X", f"lua_script:{lua}", "-o", "alley.pan_id:1")
+    if any(f["frame.protocols"] != "wpan:alley" for f in heur):
+        fail(f"by the heuristic: {sorted({f['frame.protocols'] for f in heur})}")
     print(f"dissector: {len(frames)} frames ({len(data)} data, {len(frames) - len(data)} other), "
           f"{len(alley)} decoded as alley ({100 * len(alley) // len(data)} %), 0 as LwMesh "
-          f"({lwm_without} without the dissector); {tx} slot tx and {rx} flood rx lines of uart.log found")
+          f"({lwm_without} without the dissector), also by the heuristic alone; {tx} slot tx and {rx} flood rx "
+          f"lines of uart.log found")
     secured(args, work, lua)
 
 

@@ -108,7 +108,7 @@ local function dissect_header(tvb, t)
     t:add(f.epoch, tvb(6, 1))
 end
 
-function alley.dissector(tvb, pinfo, tree)
+local function dissect(tvb, pinfo, tree)
     if not looks_like_alley(tvb) then return 0 end
     local msg_type = bit.band(tvb(1, 1):uint(), 0x7F)
     local leaving = bit.band(tvb(1, 1):uint(), kLeaving) ~= 0
@@ -133,6 +133,7 @@ function alley.dissector(tvb, pinfo, tree)
     pinfo.cols.info = what .. " " .. head
     return tvb:len()
 end
+alley.dissector = dissect
 
 -- The PAN ID table: tried before every heuristic dissector on "wpan".
 local panid_table = DissectorTable.get("wpan.panid")
@@ -150,7 +151,7 @@ local function heuristic(tvb, pinfo, tree)
     if not looks_like_alley(tvb) then return false end
     local n = tvb:len() - kHeaderSize
     if not body_length_ok(bit.band(tvb(1, 1):uint(), 0x7F), n) then return false end
-    alley.dissector(tvb, pinfo, tree)
+    dissect(tvb, pinfo, tree)   -- the function: alley.dissector reads back as a handle (a layer more)
     return true
 end
 alley:register_heuristic("wpan", heuristic)
