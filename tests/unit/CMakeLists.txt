@@ -31,6 +31,7 @@ add_executable(alley-unit-tests
   boot_record_test.cpp
   cc2420_driver_test.cpp
   cc2420_model_test.cpp
+  capture_tap_test.cpp
   attacker_test.cpp
   cc2420_ack_test.cpp
   cc2420_features_test.cpp
