@@ -16,7 +16,8 @@ tap: `alley-sim --pcap-tap` on a line of four: tshark shows wpan-tap with FCS ty
   middle of the line for every frame nothing overlapped (LQI 110), and the dissector decodes every
   frame as alley.
 setup: `./alley setup --wireshark` with a fresh HOME puts alley.lua into ~/.config/wireshark/plugins
-  (twice: the same file), says so, and tshark started with that HOME decodes alley without -X.
+  (twice: the same file), says so, and tshark started with that HOME decodes alley without -X (and
+  with -X as well, without a Lua error: the script loaded twice steps aside).
 
 usage: wireshark_test.py --sim ALLEY_SIM --root CHECKOUT --work DIR CASE
 """
@@ -232,7 +233,13 @@ def case_setup(args, work):
     protocols = tshark(pcap, "-T", "fields", "-e", "frame.protocols", env=env).split()
     if not protocols or any(not p.endswith(":alley") for p in protocols):
         fail(f"tshark with the installed plugin: {sorted(set(protocols))}")
-    print(f"setup: {plugin} installed twice (the same file); tshark decodes {len(protocols)} frames as alley")
+    # Installed and given with -X as well: the installed one decodes, no Lua error.
+    lua = Path(args.root) / "tools/wireshark/alley.lua"
+    p = run(["tshark", "-r", pcap, "-X", f"lua_script:{lua}", "-T", "fields", "-e", "frame.protocols"], env=env)
+    if "Lua" in p.stderr or p.stdout.split() != protocols:
+        fail(f"tshark with the installed plugin and -X: {p.stderr[-500:]} {sorted(set(p.stdout.split()))}")
+    print(f"setup: {plugin} installed twice (the same file); tshark decodes {len(protocols)} frames as alley, "
+          f"with -X lua_script as well")
 
 
 def main():

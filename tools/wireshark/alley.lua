@@ -15,6 +15,9 @@
 -- or `./alley setup --wireshark`, which copies this file into Wireshark's
 -- personal plugin folder.
 
+-- Loaded twice (installed, and again with -X lua_script): the first one decodes.
+if Dissector.get("alley") then return end
+
 local alley = Proto("alley", "Alley robots' network message")
 
 local kVersion = 2
