@@ -1,11 +1,11 @@
 #!/usr/bin/env python3
 """Wireshark knows alley (tools/wireshark/alley.lua, docs/radio.md "Reading a capture in Wireshark").
 
-dissector: a test-bed run (testbed-3) whose nodes have booted many times (boot counts 255, 16, 64,
-  34 in their EEPROM: epochs 0, 17, 65, 35, which LwMesh's heuristic takes for its endpoint byte);
-  without the dissector tshark shows its frames as LwMesh; with only `-X lua_script:alley.lua`
-  every data frame decodes as alley, none as LwMesh, none malformed, the frames are all the radios
-  sent, and the fields agree with the run's uart.log: each origin's epoch, each slot message the
+dissector: the test-bed run (testbed-3): every frame alley; then one whose nodes have booted many
+  times (boot counts 255, 16, 64, 34 in their EEPROM: epochs 0, 17, 65, 35, which LwMesh's
+  heuristic takes for its endpoint byte): without the dissector tshark shows its frames as LwMesh;
+  with only `-X lua_script:alley.lua` every data frame decodes as alley, none as LwMesh, none
+  malformed, the robots' frames are all their radios sent, and the fields agree with the run's uart.log: each origin's epoch, each slot message the
   beacon logged (`flood tx slot=N seq=S`: origin, seq, slot, hops left 32) and each flood message
   a node logged as received (`flood rx o=O s=S h=H`: a frame from another node with that origin,
   seq and hops left 33 - H). With the PAN preference set elsewhere the heuristic alone takes every
@@ -92,7 +92,7 @@ def booted_testbed(args, work):
     """testbed-3 with stored boot counts: its capture, uart.log and summary.json."""
     scenario = Path(args.root) / "scenarios/testbed-3.toml"
     dump = work / "eeprom"
-    run([args.sim, "--scenario", scenario, "-q", "-d", "1", "-o", work / "dump", "--dump-eeprom", dump], ok=(0, 3))
+    run([args.sim, "--scenario", scenario, "-q", "-o", work / "plain", "--dump-eeprom", dump])
     eeprom = []
     for node, count in BOOT_COUNTS.items():
         add_boot_record(dump / f"node-{node}.eeprom.hex", count)
@@ -154,6 +154,10 @@ def case_dissector(args, work):
         fail(f"{len(alley)} of {len(data)} data frames alley, {len(lwm)} LwMesh, {len(expert)} with expert "
              f"info; first: {bad[0]}")
     tx, rx = check_uart_fields(alley, list(uart(out / "uart.log")))
+    # The same run as `alley-sim --scenario scenarios/testbed-3.toml` gives it (every epoch 1).
+    fresh = fields(work / "plain/radio.pcap", ["frame.protocols"], "-X", f"lua_script:{lua}")
+    if not fresh or any(f["frame.protocols"] != "wpan:alley" for f in fresh):
+        fail(f"the plain test-bed run: {sorted({f['frame.protocols'] for f in fresh})}")
     # The PAN preference elsewhere: the heuristic alone still takes every frame before LwMesh's.
     heur = fields(pcap, ["frame.protocols"], "-X", f"lua_script:{lua}", "-o", "alley.pan_id:1")
     if any(f["frame.protocols"] != "wpan:alley" for f in heur):
@@ -161,7 +165,7 @@ def case_dissector(args, work):
     print(f"dissector: {len(frames)} frames ({len(data)} data, {len(frames) - len(data)} other), "
           f"{len(alley)} decoded as alley ({100 * len(alley) // len(data)} %), 0 as LwMesh "
           f"({lwm_without} without the dissector), also by the heuristic alone; {tx} slot tx and {rx} flood rx "
-          f"lines of uart.log found")
+          f"lines of uart.log found; the plain run (epoch 1): {len(fresh)} of {len(fresh)} frames alley")
     secured(args, work, lua)
 
 
