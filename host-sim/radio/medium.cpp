@@ -89,7 +89,11 @@ bool Medium::open_pcap(const std::string& path, std::string& error, bool tap) {
 }
 
 double Medium::rx_power_dbm(int from, int to, double tx_dbm) const {
-    const Position a = nodes_[size_t(from)].pos, b = nodes_[size_t(to)].pos;
+    return rx_power_at(from, nodes_[size_t(to)].pos, tx_dbm);
+}
+
+double Medium::rx_power_at(int from, Position b, double tx_dbm) const {
+    const Position a = nodes_[size_t(from)].pos;
     const double d = std::max(0.1, std::hypot(a.x - b.x, a.y - b.y));
     return tx_dbm - (p_.ref_loss_db + 10.0 * p_.path_loss_exponent * std::log10(d));
 }
@@ -370,11 +374,7 @@ void Medium::capture(const Frame& f) {
     const std::vector<uint8_t>* record = &f.bytes;
     if (pcap_->tap) {
         const Position at = sniffer_position();
-        const auto power_mw = [&](const Frame& g) {
-            const Position from = nodes_[size_t(g.src)].pos;
-            const double d = std::max(0.1, std::hypot(from.x - at.x, from.y - at.y));
-            return mw(g.tx_dbm - (p_.ref_loss_db + 10.0 * p_.path_loss_exponent * std::log10(d)));
-        };
+        const auto power_mw = [&](const Frame& g) { return mw(rx_power_at(g.src, at, g.tx_dbm)); };
         double others = mw(p_.noise_dbm);
         for (auto it = on_air_from(f.start); it != frames_.end(); ++it) {
             const Frame& g = it->second;

@@ -119,6 +119,7 @@ public:
     double energy_dbm(int node, uint64_t t_ns, uint64_t* steady_until = nullptr) const;
     uint64_t version() const { return version_; }
     double rx_power_dbm(int from, int to, double tx_dbm) const;
+    double rx_power_at(int from, Position at, double tx_dbm) const;   // at a place (at least 0.1 m away)
     // The RSSI reading's fluctuation (uniform +-1.5 dB), seeded: the firmware's entropy source.
     double rssi_noise_db(int node, uint64_t t_ns) const { return 3.0 * draw(t_ns, node, 3) - 1.5; }
     // At the SFD: does `node` lock on the frame? At the end: did it survive (and with bit errors?).
