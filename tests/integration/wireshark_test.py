@@ -13,7 +13,7 @@ dissector: the test-bed run (testbed-3): every frame alley; then one whose nodes
   (alley_wireshark_keys.py) every frame decrypts and decodes as alley; without it none does.
 tap: `alley-sim --pcap-tap` on a line of four: tshark shows wpan-tap with FCS type 16-bit, channel
   26 page 0, an LQI and an RSS per frame, the RSS the log-distance path loss from the sender to the
-  middle of the line for every frame nothing overlapped (LQI 110), and the dissector decodes every
+  middle of the line for every frame at LQI 110 (SINR 20 dB or more), and the dissector decodes every
   frame as alley.
 setup: `./alley setup --wireshark` with a fresh HOME puts alley.lua into ~/.config/wireshark/plugins
   (twice: the same file), says so, and tshark started with that HOME decodes alley without -X (and
@@ -209,7 +209,7 @@ def case_tap(args, work):
             fail(f"frame {n}: FCS type, channel, page, FCS ok {f}")
         if not f["wpan-tap.rss"] or not 50 <= int(f["wpan-tap.lqi"]) <= 110:
             fail(f"frame {n}: RSS '{f['wpan-tap.rss']}' LQI '{f['wpan-tap.lqi']}'")
-        if f["wpan-tap.lqi"] == "110":   # nothing overlapped it: its own power (0 dBm sent)
+        if f["wpan-tap.lqi"] == "110":   # SINR >= 20 dB: the RSS is its own power (0 dBm sent) to 0.05 dB
             d = max(0.1, abs(ids.index(int(f["wpan.src16"], 16)) * spacing - middle))
             want = -(40.0 + 30.0 * math.log10(d))
             if abs(float(f["wpan-tap.rss"]) - want) > 0.05:
