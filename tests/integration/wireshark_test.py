@@ -17,7 +17,8 @@ tap: `alley-sim --pcap-tap` on a line of four: tshark shows wpan-tap with FCS ty
   frame as alley.
 setup: `./alley setup --wireshark` with a fresh HOME puts alley.lua into ~/.config/wireshark/plugins
   (twice: the same file), says so, and tshark started with that HOME decodes alley without -X (and
-  with -X as well, without a Lua error: the script loaded twice steps aside).
+  with -X as well, without a Lua error: the script loaded twice steps aside); with
+  WIRESHARK_CONFIG_DIR set, into its plugins folder.
 
 usage: wireshark_test.py --sim ALLEY_SIM --root CHECKOUT --work DIR CASE
 """
@@ -237,6 +238,12 @@ def case_setup(args, work):
     protocols = tshark(pcap, "-T", "fields", "-e", "frame.protocols", env=env).split()
     if not protocols or any(not p.endswith(":alley") for p in protocols):
         fail(f"tshark with the installed plugin: {sorted(set(protocols))}")
+    # WIRESHARK_CONFIG_DIR, when set, is Wireshark's personal configuration: the plugin goes there.
+    conf_env = dict(env, WIRESHARK_CONFIG_DIR=str(work / "wireshark-conf"))
+    run([alley, "setup", "--wireshark"], env=conf_env)
+    in_conf = tshark(pcap, "-T", "fields", "-e", "frame.protocols", env=conf_env).split()
+    if not (work / "wireshark-conf/plugins/alley.lua").is_file() or in_conf != protocols:
+        fail(f"with WIRESHARK_CONFIG_DIR: {sorted(set(in_conf))}")
     # Installed and given with -X as well: the installed one decodes, no Lua error.
     lua = Path(args.root) / "tools/wireshark/alley.lua"
     p = run(["tshark", "-r", pcap, "-X", f"lua_script:{lua}", "-T", "fields", "-e", "frame.protocols"], env=env)
