@@ -217,8 +217,8 @@ def case_tap(args, work):
                 fail(f"frame {n} from {f['wpan.src16']}: RSS {f['wpan-tap.rss']} dBm, path loss says {want:.2f}")
             checked += 1
     rss = sorted({round(float(f["wpan-tap.rss"]), 1) for f in frames})
-    print(f"tap: {len(frames)} frames, all wpan-tap channel 26 with RSS and LQI, all alley; RSS of {checked} "
-          f"clear frames as the path loss to the middle predicts; RSS values {rss} dBm")
+    print(f"tap: {len(frames)} frames, all wpan-tap channel 26 with RSS and LQI, all alley; RSS of the {checked} "
+          f"frames at LQI 110 as the path loss to the middle predicts; RSS values {rss} dBm")
 
 
 def case_setup(args, work):
