@@ -21,6 +21,13 @@ add_test(NAME json.escaping
                  --firmware-dir ${ALLEY_FIRMWARE_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/json-escaping)
 set_tests_properties(json.escaping PROPERTIES LABELS integration TIMEOUT 120)
 
+# alley-model's results bit for bit by seed: runs.csv and traces of many configurations hashed
+# against model_golden.json (made by an earlier build), on 1 and on 3 threads.
+add_test(NAME model.golden
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/model_golden_test.py $<TARGET_FILE:alley-model>
+                 ${CMAKE_CURRENT_BINARY_DIR}/model-golden)
+set_tests_properties(model.golden PROPERTIES LABELS integration TIMEOUT 300)
+
 # The radio capture read by tshark: every FCS correct, nothing malformed.
 add_test(NAME alley-sim.radio-pcap COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/radio_pcap_test.sh
          $<TARGET_FILE:alley-sim> ${CMAKE_CURRENT_BINARY_DIR}/radio-pcap-test)
