@@ -300,7 +300,7 @@ uint16_t World::step_many(uint16_t max_slots) {
         look(view);
         const uint16_t n = free_flow_slots(view, uint16_t(max_slots - advanced));
         if (n == 0) {
-            step();
+            play(view);
             ++advanced;
             continue;
         }
@@ -338,9 +338,14 @@ uint16_t World::step_many(uint16_t max_slots) {
 
 bool World::step() {
     if (done()) return false;
-    ++slot_;
     SlotView view;
     look(view);
+    play(view);
+    return true;
+}
+
+void World::play(const SlotView& view) {
+    ++slot_;
     Action act[kMaxVehicles];
     VehicleType types[kMaxVehicles];
     for (uint8_t i = 0; i < n_; ++i) {
@@ -362,12 +367,11 @@ bool World::step() {
                     next = i;
             if (next == kNone) break;
             decided[next] = true;
-            act[next] = decide(p_, observe(next, view, act, types), v_[next].memory, v_[next].rng);
+            act[next] = decide_(p_, observe(next, view, act, types), v_[next].memory, v_[next].rng);
         }
     }
     resolve(act);
     for (uint8_t i = 0; i < n_; ++i) rec_[i].sensed_d = view.d[i];
-    return true;
 }
 
 void World::resolve(const Action* actions) {

@@ -40,6 +40,11 @@ public:
     // One slot. Returns false when the run was already over (all escaped).
     bool step();
 
+    // The decisions are decide()'s, or (set here; null: decide again) another function's that
+    // makes the same decisions with the same draws, e.g. the Monte Carlo runner's faster build.
+    using Decider = Action (*)(const Params&, const Observation&, Memory&, Pcg32&);
+    void set_decider(Decider d) { decide_ = d ? d : &decide; }
+
     // Up to max_slots slots, the same outcome as calling step() that often (or until done),
     // but free-flow stretches (nobody senses anything, everybody moves +1: no decision
     // and no interaction possible) are advanced in one go. record() is then meaningless.
@@ -80,6 +85,8 @@ private:
         uint8_t count[2], min_id[2];
     };
     void look(SlotView& s) const;
+    // One slot from the view of its start (step() once look() is done).
+    void play(const SlotView& view);
     // Slots of free flow from now (0 if this slot is not free flow), at most max_slots.
     uint16_t free_flow_slots(const SlotView& s, uint16_t max_slots) const;
     Observation observe(uint8_t i, const SlotView& s, const Action* decided, const VehicleType* types) const;
@@ -95,6 +102,7 @@ private:
     uint8_t remaining_ = 0;
     uint16_t slot_ = 0;
     uint32_t collision_events_ = 0;
+    Decider decide_ = &decide;
 };
 
 }  // namespace game

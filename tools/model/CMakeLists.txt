@@ -1,6 +1,6 @@
 # tools/model: alley-model, the Monte Carlo runner of the game model, and the decision's AVR bench; may include firmware, hal, host-sim.
 # alley-model: the Monte Carlo runner of the game model (firmware/game, host build).
-add_library(alley_model STATIC monte_carlo.cpp)
+add_library(alley_model STATIC monte_carlo.cpp memo_decision.cpp)
 target_include_directories(alley_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(alley_model PUBLIC alley_fw_host Threads::Threads)
 target_compile_options(alley_model PRIVATE -O2)

@@ -1,5 +1,7 @@
 #include "monte_carlo.hpp"
 
+#include "memo_decision.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -42,6 +44,7 @@ RunResult run_one(const Config& c, game::Policy policy, uint32_t run,
     r.run = run;
     r.run_seed = run_seed(c.seed, run);
     game::World w;
+    w.set_decider(&game::memo_decide);  // decide()'s decisions, its solutions memoized
     if (!w.reset(p, c.east, c.west, r.run_seed)) return r;
     if (trace) {
         trace(w);
