@@ -1,9 +1,10 @@
 // decide() for the Monte Carlo runner: firmware/game/decision.cpp compiled a second time, with
-// the stage game's equilibria (pure_equilibria, first_mixed_equilibrium) looked up in a memo
-// instead of solved again each slot. The same source, so the same decisions and the same draws,
+// the stage game (build_stage_game) and its equilibria (pure_equilibria, first_mixed_equilibrium)
+// looked up in a memo instead of built and solved again each slot. The same source, so the same decisions and the same draws,
 // and no second copy of the rules to keep in step; the robot image keeps the plain build.
-// The solutions are a function of the game alone (its payoffs and available actions), so a
-// game met before gets its stored solution: in a one-vs-one run most games repeat.
+// A game is a function of the params, both players' views and the available actions, its
+// solutions of the game alone, so a game met before is taken from the memo: in a one-vs-one
+// run most games repeat.
 #include "memo_decision.hpp"
 
 #include <cstring>
@@ -14,7 +15,8 @@
 namespace game {
 namespace {
 
-// A per-thread direct-mapped table of stage games and their solutions.
+// A per-thread direct-mapped table of stage games, by what build_stage_game() makes them from
+// (the params, both views, the available actions), with their solutions.
 class SolutionMemo {
 public:
     struct Solution {
@@ -23,36 +25,77 @@ public:
         MixedEquilibrium mixed;
     };
 
-    const Solution& of(const StageGame& g) {
-        Entry& e = table_[hash(g) & (kEntries - 1)];
-        if (!e.used || std::memcmp(&e.game, &g, sizeof g) != 0) {
+    // The game (build_stage_game's) and its solution, remembered as the last one looked up.
+    const StageGame& game(const Params& p, const View& i, const View& j, uint8_t rows, uint8_t cols) {
+        if (!same_params(p)) clear(p);
+        Key key;
+        std::memset(&key, 0, sizeof key);  // padding included: keys are compared bytewise
+        key.i = i;
+        key.j = j;
+        key.rows = rows;
+        key.cols = cols;
+        Entry& e = table_[hash(key) & (kEntries - 1)];
+        if (!e.used || std::memcmp(&e.key, &key, sizeof key) != 0) {
             e.used = true;
-            e.game = g;
-            e.solution.pure = pure_equilibria(g);
-            e.solution.has_mixed = first_mixed_equilibrium(g, e.solution.mixed);
+            e.key = key;
+            e.game = build_stage_game(p, i, j, rows, cols);
+            e.solution.pure = pure_equilibria(e.game);
+            e.solution.has_mixed = first_mixed_equilibrium(e.game, e.solution.mixed);
         }
-        return e.solution;
+        last_ = &e;
+        return e.game;
+    }
+
+    // The solution of g: the last game's (decision.cpp solves the game it just built), else solved.
+    Solution solution(const StageGame& g) const {
+        if (last_ && std::memcmp(&last_->game, &g, sizeof g) == 0) return last_->solution;
+        Solution s;
+        s.pure = pure_equilibria(g);
+        s.has_mixed = first_mixed_equilibrium(g, s.mixed);
+        return s;
     }
 
 private:
     static constexpr uint32_t kEntries = 1u << 12;
     static_assert(sizeof(StageGame) == 38, "StageGame has no padding: games are compared bytewise");
 
+    struct Key {
+        View i, j;
+        uint8_t rows, cols;
+    };
     struct Entry {
         bool used = false;
+        Key key;
         StageGame game;
         Solution solution;
     };
 
-    static uint32_t hash(const StageGame& g) {
-        uint64_t w[5] = {0, 0, 0, 0, 0};
-        std::memcpy(w, &g, sizeof g);
-        uint64_t h = 0;
-        for (const uint64_t x : w) h = (h ^ x) * 0x9E3779B97F4A7C15ULL, h ^= h >> 29;
+    static uint32_t hash(const Key& k) {
+        uint64_t w[3] = {0, 0, 0};
+        static_assert(sizeof(Key) <= sizeof w, "key size");
+        std::memcpy(w, &k, sizeof k);
+        uint64_t h = w[0] * 0x9E3779B97F4A7C15ULL;
+        h = (h ^ (h >> 29) ^ w[1]) * 0xBF58476D1CE4E5B9ULL;
+        h = (h ^ (h >> 31) ^ w[2]) * 0x94D049BB133111EBULL;
         return uint32_t(h >> 32);
     }
 
+    bool same_params(const Params& p) const {
+        return has_params_ && p.L == params_.L && p.k == params_.k && p.D == params_.D && p.tau2 == params_.tau2 &&
+               p.w2 == params_.w2 && p.policy == params_.policy;
+    }
+
+    void clear(const Params& p) {
+        for (Entry& e : table_) e.used = false;
+        params_ = p;
+        has_params_ = true;
+        last_ = nullptr;
+    }
+
     Entry table_[kEntries];
+    Params params_;
+    bool has_params_ = false;
+    const Entry* last_ = nullptr;
 };
 
 SolutionMemo& memo() {
@@ -60,10 +103,14 @@ SolutionMemo& memo() {
     return m;
 }
 
-uint16_t memo_pure_equilibria(const StageGame& g) { return memo().of(g).pure; }
+StageGame memo_build_stage_game(const Params& p, const View& i, const View& j, uint8_t rows, uint8_t cols) {
+    return memo().game(p, i, j, rows, cols);
+}
+
+uint16_t memo_pure_equilibria(const StageGame& g) { return memo().solution(g).pure; }
 
 bool memo_first_mixed_equilibrium(const StageGame& g, MixedEquilibrium& out) {
-    const SolutionMemo::Solution& s = memo().of(g);
+    const SolutionMemo::Solution s = memo().solution(g);
     if (s.has_mixed) out = s.mixed;
     return s.has_mixed;
 }
@@ -77,12 +124,14 @@ VehicleType memo_own_type(const Params& p, const Observation& o);
 
 }  // namespace game
 
+#define build_stage_game memo_build_stage_game
 #define pure_equilibria memo_pure_equilibria
 #define first_mixed_equilibrium memo_first_mixed_equilibrium
 #define select_action memo_select_action
 #define own_type memo_own_type
 #define decide memo_decide
 #include "game/decision.cpp"  // NOLINT(bugprone-suspicious-include): the point of this file
+#undef build_stage_game
 #undef pure_equilibria
 #undef first_mixed_equilibrium
 #undef select_action
