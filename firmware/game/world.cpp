@@ -26,7 +26,7 @@ struct Moves {
 
 // Every vehicle's move from the actions (rec: the world's slot records, started here).
 void plan_moves(const World& w, const Action* actions, SlotRecord* rec, Moves& m) {
-    for (int16_t c = 0; c < w.params().L; ++c) m.occupant[c] = World::kNone;
+    for (uint8_t& cell : m.occupant) cell = World::kNone;  // all kMaxL: a fixed size the compiler inlines
     for (uint8_t i = 0; i < w.size(); ++i) {
         const Vehicle& v = w.vehicle(i);
         rec[i] = SlotRecord{!v.escaped, w.acting(v), kWait, 0, 0, false};
@@ -357,16 +357,17 @@ void World::play(const SlotView& view) {
         for (uint8_t i = 0; i < n_; ++i)
             if (acting(v_[i])) types[i] = own_type(p_, observe(i, view, act, types));
     // Decisions front to back within each group, so a mate's decision is known behind it.
-    bool decided[kMaxVehicles] = {};
+    uint32_t decided = 0;  // bit i: vehicle i has decided
+    static_assert(kMaxVehicles <= 32, "one bit per vehicle");
     for (uint8_t g = 0; g < 2; ++g) {
         for (;;) {
             uint8_t next = kNone;
             for (uint8_t i = 0; i < n_; ++i)
-                if (!decided[i] && uint8_t(v_[i].group) == g && acting(v_[i]) &&
+                if (!(decided & (uint32_t(1) << i)) && uint8_t(v_[i].group) == g && acting(v_[i]) &&
                     (next == kNone || v_[i].x > v_[next].x))
                     next = i;
             if (next == kNone) break;
-            decided[next] = true;
+            decided |= uint32_t(1) << next;
             act[next] = decide_(p_, observe(next, view, act, types), v_[next].memory, v_[next].rng);
         }
     }
