@@ -296,7 +296,7 @@ uint16_t World::free_flow_slots(const SlotView& s, uint16_t max_slots) const {
 uint16_t World::step_many(uint16_t max_slots) {
     uint16_t advanced = 0;
     while (advanced < max_slots && !done()) {
-        SlotView view;
+        SlotView view{};  // zeroed (a few stores): clang-tidy's analyzer does not see look() fill it for play()
         look(view);
         const uint16_t n = free_flow_slots(view, uint16_t(max_slots - advanced));
         if (n == 0) {
@@ -338,7 +338,7 @@ uint16_t World::step_many(uint16_t max_slots) {
 
 bool World::step() {
     if (done()) return false;
-    SlotView view;
+    SlotView view{};
     look(view);
     play(view);
     return true;

@@ -28,14 +28,9 @@ public:
     // The game (build_stage_game's) and its solution, remembered as the last one looked up.
     const StageGame& game(const Params& p, const View& i, const View& j, uint8_t rows, uint8_t cols) {
         if (!same_params(p)) clear(p);
-        Key key;
-        std::memset(&key, 0, sizeof key);  // padding included: keys are compared bytewise
-        key.i = i;
-        key.j = j;
-        key.rows = rows;
-        key.cols = cols;
+        const Key key = key_of(i, j, rows, cols);
         Entry& e = table_[hash(key) & (kEntries - 1)];
-        if (!e.used || std::memcmp(&e.key, &key, sizeof key) != 0) {
+        if (!e.used || !(e.key == key)) {
             e.used = true;
             e.key = key;
             e.game = build_stage_game(p, i, j, rows, cols);
@@ -59,10 +54,18 @@ private:
     static constexpr uint32_t kEntries = 1u << 12;
     static_assert(sizeof(StageGame) == 38, "StageGame has no padding: games are compared bytewise");
 
+    // The inputs packed into words: compared and hashed without padding bytes.
     struct Key {
-        View i, j;
-        uint8_t rows, cols;
+        uint64_t i, j;
+        uint16_t actions;
+        bool operator==(const Key& o) const { return i == o.i && j == o.j && actions == o.actions; }
     };
+    static uint64_t word(const View& v) {
+        return uint64_t(uint32_t(v.t_e)) | uint64_t(uint16_t(v.x)) << 32 | uint64_t(uint16_t(v.x_opp_rear)) << 48;
+    }
+    static Key key_of(const View& i, const View& j, uint8_t rows, uint8_t cols) {
+        return Key{word(i), word(j), uint16_t(rows | cols << 8)};
+    }
     struct Entry {
         bool used = false;
         Key key;
@@ -71,12 +74,9 @@ private:
     };
 
     static uint32_t hash(const Key& k) {
-        uint64_t w[3] = {0, 0, 0};
-        static_assert(sizeof(Key) <= sizeof w, "key size");
-        std::memcpy(w, &k, sizeof k);
-        uint64_t h = w[0] * 0x9E3779B97F4A7C15ULL;
-        h = (h ^ (h >> 29) ^ w[1]) * 0xBF58476D1CE4E5B9ULL;
-        h = (h ^ (h >> 31) ^ w[2]) * 0x94D049BB133111EBULL;
+        uint64_t h = k.i * 0x9E3779B97F4A7C15ULL;
+        h = (h ^ (h >> 29) ^ k.j) * 0xBF58476D1CE4E5B9ULL;
+        h = (h ^ (h >> 31) ^ k.actions) * 0x94D049BB133111EBULL;
         return uint32_t(h >> 32);
     }
 
