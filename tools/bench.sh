@@ -58,21 +58,8 @@ for spec in "3 600" "30 300" "100 120"; do
   "$build/host-sim/alley-sim" --native --nodes "$1" --duration "$2" --quiet --speed 2>&1 | sed 's/^speed: //'
 done
 
-# The Monte Carlo runner (issue 20: >= 1e6 one-vs-one NOCOMM runs/s on one core): one thread
-# pinned to each core in turn (the cores can differ), then one thread per core.
-echo "== game model: one-vs-one NOCOMM Monte Carlo runs per second (alley-model --bench), per core and all cores"
-model="$build/tools/model/alley-model"
-cores="$(nproc)"
-for core in $(seq 0 $((cores - 1))); do
-  if command -v taskset >/dev/null; then
-    taskset -c "$core" "$model" --bench --runs 2000000 --policy nocomm -j 1 | sed -n "s/^  /  core $core: /p"
-  else
-    "$model" --bench --runs 2000000 --policy nocomm -j 1 | sed -n 's/^  /  unpinned: /p'
-  fi
-done
-"$model" --bench --runs "$((2000000 * cores))" --policy nocomm -j "$cores" | sed -n '/threads:/s/^  /  all cores: /p'
-echo "== game model: one-vs-one runs per second of the other policies (1 thread and all)"
-"$model" --bench --runs 200000 --policy random-c,types,state,central
+# The Monte Carlo runner: 1v1 NOCOMM runs/s pinned to each core, on all cores, other policies.
+"$(dirname "$0")/model/model_bench.sh" "$build"
 
 echo "== game decision on the ATmega128 under simavr (alley-game-avr-bench)"
 "$build/tools/model/alley-game-avr-bench" "$fw/alley-game-bench.elf"

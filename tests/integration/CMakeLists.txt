@@ -28,6 +28,11 @@ add_test(NAME model.golden
                  ${CMAKE_CURRENT_BINARY_DIR}/model-golden)
 set_tests_properties(model.golden PROPERTIES LABELS integration TIMEOUT 300)
 
+# ./alley bench model: the Monte Carlo runner's runs/s, pinned to each core, on all cores.
+add_test(NAME model.bench
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/model_bench_test.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(model.bench PROPERTIES LABELS integration TIMEOUT 120)
+
 # The radio capture read by tshark: every FCS correct, nothing malformed.
 add_test(NAME alley-sim.radio-pcap COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/radio_pcap_test.sh
          $<TARGET_FILE:alley-sim> ${CMAKE_CURRENT_BINARY_DIR}/radio-pcap-test)
