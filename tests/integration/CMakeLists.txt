@@ -338,3 +338,13 @@ set_tests_properties(security.tshark-decrypt PROPERTIES LABELS "integration;secu
 add_test(NAME debug.listen-loopback
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/listen_loopback_test.py ${CMAKE_BINARY_DIR})
 set_tests_properties(debug.listen-loopback PROPERTIES LABELS "debug;integration;security" TIMEOUT 120)
+
+# The long simavr re-runs of code paths that shorter tests also take (3v3 where 1v1 and the
+# test-bed run the same code, the attacks' 3v3 copies, the matrix, -j and sweep-table runs, the
+# model's 35 golden configurations): ./alley test runs them; the sanitizer run leaves them out
+# (label long), to keep CI within its time.
+set_property(TEST robots.match-model-3v3 robots.match-model-3v3-nocomm robots.match-model-3v3-random-c
+             robots.match-model-3v3-random native.match-simavr-3v3 compare.jobs compare.matrix sweep.table
+             model.golden attack.forge-3v3 attack.replay-3v3 attack.modify-3v3 attack.secure-forge-3v3
+             attack.secure-replay-3v3 attack.secure-modify-3v3 attack.jam-3v3 attack.secure-jam-3v3
+             APPEND PROPERTY LABELS long)
