@@ -259,6 +259,7 @@ bool Cc2420Model::mux_signal(uint8_t select, bool normal) const {
 
 void Cc2420Model::update_pins() {
     bool level[size_t(Pin::kCount)] = {};
+    bool cca_busy = false;
     const uint16_t io = regs_[IOCFG0];
     if (powered()) {
         const size_t thr = io & IOCFG0_FIFOP_THR_MASK;
@@ -271,6 +272,7 @@ void Cc2420Model::update_pins() {
                            (rx_overflow_ || untouched > 0 || (thr > 0 && rxfifo_.size() >= thr && !rx_frames_.empty()));
         const bool sfd = locked_frame_ != 0 || fsm_ == Fsm::Tx;
         const bool cca = fsm_ == Fsm::Rx && cca_clear();
+        cca_busy = fsm_ == Fsm::Rx && rssi_valid() && !cca;
         const uint16_t io1 = regs_[IOCFG1];
         level[size_t(Pin::Fifo)] = fifo != bool(io & IOCFG0_FIFO_POLARITY);
         level[size_t(Pin::Fifop)] = fifop != bool(io & IOCFG0_FIFOP_POLARITY);
@@ -278,10 +280,28 @@ void Cc2420Model::update_pins() {
             mux_signal(uint8_t((io1 >> IOCFG1_SFDMUX_SHIFT) & 0x1F), sfd) != bool(io & IOCFG0_SFD_POLARITY);
         level[size_t(Pin::Cca)] = mux_signal(uint8_t(io1 & IOCFG1_CCAMUX_MASK), cca) != bool(io & IOCFG0_CCA_POLARITY);
     }
+    if (medium_ && medium_->logging()) log_state(cca_busy);
     for (size_t i = 0; i < size_t(Pin::kCount); ++i) {
         if (level[i] == pins_[i]) continue;
         pins_[i] = level[i];
         if (env_.set_pin) env_.set_pin(Pin(i), level[i]);
+    }
+}
+
+}  // namespace sim
+
+namespace sim {
+
+// The RF and CCA state for the radio event log, when it changed.
+void Cc2420Model::log_state(bool cca_busy) {
+    const bool on = rf_on();
+    if (on != logged_rf_on_) {
+        logged_rf_on_ = on;
+        medium_->log(RadioEvent{now(), node_, on ? RadioEvent::RadioOn : RadioEvent::RadioOff});
+    }
+    if (cca_busy != logged_cca_busy_) {
+        logged_cca_busy_ = cca_busy;
+        medium_->log(RadioEvent{now(), node_, cca_busy ? RadioEvent::CcaBusy : RadioEvent::CcaClear});
     }
 }
 

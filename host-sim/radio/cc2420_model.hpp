@@ -141,6 +141,8 @@ private:
     uint8_t rx_pop();
     void flush_rx();
     void update_pins();
+    void log_state(bool cca_busy);   // to the medium's radio event log
+    bool logged_rf_on_ = false, logged_cca_busy_ = false;
     uint16_t ram16(uint16_t a) const { return uint16_t(ram_[a] | (ram_[a + 1] << 8)); }
     void rx_fifo_write(uint8_t b);   // a byte written to the RXFIFO register over SPI
     // A byte into the RX FIFO, and into its RAM (0x080-0x0FF, circular) where RAM reads see it.

@@ -26,6 +26,12 @@ uint64_t splitmix(uint64_t x) {
 }
 }  // namespace
 
+const char* radio_event_name(RadioEvent::Kind k) {
+    static const char* const kNames[] = {"tx", "energy", "rx_ok", "rx_bad", "rx_collision",
+                                         "rx_lost", "cca_busy", "cca_clear", "radio_on", "radio_off"};
+    return kNames[size_t(k)];
+}
+
 double pa_level_dbm(uint8_t level) {
     // Datasheet table 9: PA_LEVEL -> output power.
     static const struct { int level; double dbm; } kTable[] = {{3, -25}, {7, -15}, {11, -10}, {15, -7},
@@ -121,6 +127,9 @@ uint64_t Medium::announce(Frame f) {
     ++nodes_[size_t(node)].counters.frames_sent;
     f.told.assign(nodes_.size(), false);
     if (!windows_.empty()) decide_window_losses(id, f);
+    if (log_)
+        log_(RadioEvent{f.start, node, f.bytes.empty() ? RadioEvent::Energy : RadioEvent::Tx, id, -1,
+                        double(f.bytes.size())});
     for (size_t i = 0; i < nodes_.size(); ++i)
         if (int(i) != node && nodes_[i].radio && nodes_[i].radio->channel() == f.channel) post(id, f, int(i), 0);
     frames_.emplace(id, std::move(f));
@@ -267,10 +276,12 @@ bool Medium::try_lock(uint64_t frame, int node, uint64_t t) {
             others += mw(rx_power_dbm(g->second.src, node, g->second.tx_dbm));
     if (p - dbm(others) < p_.capture_db) {
         ++n.counters.collisions;
+        log(RadioEvent{t, node, RadioEvent::RxCollision, frame, f.src, p});
         return false;
     }
     if ((!f.lost.empty() && f.lost[size_t(node)]) || draw(frame, node, 1) < link_loss(f.src, node)) {
         ++n.counters.link_losses;
+        log(RadioEvent{t, node, RadioEvent::RxLost, frame, f.src, p});
         return false;
     }
     ++n.counters.locked;
@@ -301,6 +312,7 @@ Medium::Reception Medium::finish(uint64_t frame, int node) {
     Node& n = nodes_[size_t(node)];
     if (f.truncated) {
         ++n.counters.collisions;
+        log(RadioEvent{f.end, node, RadioEvent::RxCollision, frame, f.src, rx_power_dbm(f.src, node, f.tx_dbm)});
         return r;
     }
     const double p = mw(rx_power_dbm(f.src, node, f.tx_dbm));
@@ -309,6 +321,7 @@ Medium::Reception Medium::finish(uint64_t frame, int node) {
     r.rssi_dbm = dbm(p + i + mw(p_.noise_dbm));
     if (r.sinr_db < p_.capture_db) {
         ++n.counters.collisions;
+        log(RadioEvent{f.end, node, RadioEvent::RxCollision, frame, f.src, r.rssi_dbm});
         return r;
     }
     r.ok = true;
@@ -316,6 +329,7 @@ Medium::Reception Medium::finish(uint64_t frame, int node) {
     r.bit_errors = draw(frame, node, 2) < per;
     if (r.bit_errors) ++n.counters.bit_errors;
     else ++n.counters.delivered;
+    log(RadioEvent{f.end, node, r.bit_errors ? RadioEvent::RxBad : RadioEvent::RxOk, frame, f.src, r.rssi_dbm});
     return r;
 }
 

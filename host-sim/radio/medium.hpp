@@ -20,6 +20,7 @@
 // Capture: every frame on the air goes to a pcap file (LINKTYPE 195,
 // IEEE802_15_4_WITHFCS) with its simulated start time.
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -63,6 +64,21 @@ struct MediumCounters {
              link_losses = 0, busy_receiver = 0;
 };
 
+// One thing that happened on air or in a radio, for a run's radio event log (radio.csv): a frame
+// or energy put on air (value: MPDU bytes), a receiver's fate of a frame it was listening for
+// (peer: the sender; value: the received power, dBm), CCA going busy or clear, the RF going on
+// or off (receiving, calibrating or sending against idle or powered down).
+struct RadioEvent {
+    enum Kind : uint8_t { Tx, Energy, RxOk, RxBad, RxCollision, RxLost, CcaBusy, CcaClear, RadioOn, RadioOff };
+    uint64_t t_ns;
+    int node;   // medium index
+    Kind kind;
+    uint64_t frame = 0;   // the medium's frame id (0: none)
+    int peer = -1;
+    double value = 0;
+};
+const char* radio_event_name(RadioEvent::Kind k);
+
 class Medium {
 public:
     enum AirEvent : int { kAirStart = 1, kAirSync = 2, kAirEnd = 3 };
@@ -82,6 +98,12 @@ public:
     void set_link_loss(int from, int to, double p) { link_loss_[{from, to}] = p; }
     void add_loss_window(const LossWindow& w) { windows_.push_back(w); }
     bool open_pcap(const std::string& path, std::string& error);
+    // The radio event log (off by default); the models report their CCA and RF state through it.
+    void set_log(std::function<void(const RadioEvent&)> log) { log_ = std::move(log); }
+    bool logging() const { return bool(log_); }
+    void log(const RadioEvent& e) const {
+        if (log_) log_(e);
+    }
 
     // From a model: a frame whose air time (preamble) starts at air_start_ns.
     uint64_t transmit(int node, uint64_t air_start_ns, std::vector<uint8_t> mpdu, double tx_dbm, uint8_t channel);
@@ -181,6 +203,7 @@ private:
     uint64_t version_ = 0;   // changes whenever the frames on air do (energy_dbm's caches)
     struct Pcap;
     std::unique_ptr<Pcap> pcap_;
+    std::function<void(const RadioEvent&)> log_;
 };
 
 double pa_level_dbm(uint8_t pa_level);   // CC2420 datasheet table 9, interpolated

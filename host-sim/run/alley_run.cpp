@@ -20,6 +20,7 @@
 #include "run/alley.hpp"
 #include "run/led_records.hpp"
 #include "run/node_tables.hpp"
+#include "run/radio_log.hpp"
 #include "run/radio_on.hpp"
 
 namespace fs = std::filesystem;
@@ -259,6 +260,13 @@ std::vector<AlleyRunResult> run_alleys(const std::vector<Scenario>& scenarios, c
     make_output_dirs(o, alleys, rs);
     const std::vector<fs::path> dirs = node_dirs(o, alleys, setups.size());
     RadioWorld radio(simulation, rs);
+    std::unique_ptr<RadioLog> radio_log;   // radio.csv beside radio.pcap
+    if (!o.out_dir.empty()) {
+        std::vector<uint16_t> ids;
+        for (const NodeSetup& s : setups) ids.push_back(s.node_id);
+        radio_log = std::make_unique<RadioLog>(fs::path(o.out_dir) / "radio.csv", ids);
+        radio_log->attach(radio.medium());
+    }
     for (auto& a : alleys) {
         a.binding = std::make_unique<world::WorldBinding>(*a.world);
         a.positions = std::make_unique<PositionRecorder>(*a.world, a.world_index);   // in scenario order
@@ -289,6 +297,10 @@ std::vector<AlleyRunResult> run_alleys(const std::vector<Scenario>& scenarios, c
     radio_on.count_all();
     if (o.progress) std::fprintf(stderr, "\n");
     radio.flush();
+    if (radio_log) {
+        radio.medium().set_log(nullptr);
+        radio_log->close();
+    }
     std::vector<AlleyRunResult> results;
     write_leds(o, alleys, dirs, simulation, setups);
     for (auto& a : alleys) {
