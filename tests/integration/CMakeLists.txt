@@ -301,3 +301,10 @@ set_tests_properties(security.tshark-decrypt PROPERTIES LABELS "integration;secu
 add_test(NAME debug.listen-loopback
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/listen_loopback_test.py ${CMAKE_BINARY_DIR})
 set_tests_properties(debug.listen-loopback PROPERTIES LABELS "debug;integration;security" TIMEOUT 120)
+
+# alley-view in a real browser (headless Chromium): a fresh test-bed run's view.html loads from
+# file:// without a console error, every panel drawn, the slider moves the bodies, a clicked frame
+# shows its decoded fields; bad run directories exit 2 naming the file.
+add_test(NAME view.chromium COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view_chromium_test.sh
+         $<TARGET_FILE:alley-sim> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/view-chromium)
+set_tests_properties(view.chromium PROPERTIES LABELS "integration;nosan" TIMEOUT 120 SKIP_RETURN_CODE 77)
