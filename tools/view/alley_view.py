@@ -32,7 +32,7 @@ import version  # noqa: E402  (tools/version.py: --version)
 def node_rows(summary, uart):
     """The page's rows: the robots in scenario order, the assistance node, any other node seen."""
     rows = [{"id": r["id"], "kind": "robot", "group": r.get("group", "?"), "level": r.get("level", "?"),
-             "escape_slot": r.get("escape_slot"), "elapsed": r.get("elapsed"), "collisions": r.get("collisions"),
+             "escaped": bool(r.get("escaped")), "escape_slot": r.get("escape_slot"), "elapsed": r.get("elapsed"), "collisions": r.get("collisions"),
              "cpu_awake": r.get("cpu_awake"), "radio_on": r.get("radio_on"), "runner": r.get("runner")}
             for r in summary["robots"]]
     beacon = summary.get("assistance", {}).get("id")

@@ -220,14 +220,12 @@ function coveredBy(iv, t) {
   return full + Math.max(0, Math.min(t, iv.b[i - 1]) - iv.a[i - 1]);
 }
 
-// The game slot record a robot had logged by time t (uart.log's "slot N x= d= a= res= te=").
-function recordAt(r, t) {
-  let best = null;
-  for (let s = Math.floor(t / M.slot_s) - M.offset + 1; s >= 0 && s > Math.floor(t / M.slot_s) - M.offset - 3; s--) {
-    const rec = r.slots[s];
-    if (rec && rec[5] <= t) { best = [s, rec]; break; }
-  }
-  return best;
+// The game slot record a robot had logged by time t (uart.log's "slot N x= d= a= res= te="): the
+// last one before t (an escaped robot keeps its last).
+const RECORDS = D.rows.map(r => Object.entries(r.slots || {}).map(([s, rec]) => [+s, rec]).sort((a, b) => a[1][5] - b[1][5]));
+function recordAt(k, t) {
+  const list = RECORDS[k], i = lowerBound(list.length, j => list[j][1][5], t + 1e-9) - 1;
+  return i >= 0 ? list[i] : null;
 }
 
 function cell(text, cls) { const td = document.createElement("td"); td.textContent = text; if (cls) td.className = cls; return td; }
@@ -235,16 +233,16 @@ function cell(text, cls) { const td = document.createElement("td"); td.textConte
 function robotTable() {
   const t = view.cursor * M.slot_s, tab = document.getElementById("robots");
   const head = ["robot", "group", "level", "game slot", "x", "sensed d", "decision", "result", "t_e",
-    "escaped", "radio on so far", "CPU awake (run)", "note"];
+    "escaped", "radio on to the cursor", "CPU awake (run)", "note"];
   tab.textContent = "";
   const tr = document.createElement("tr");
   head.forEach((h, i) => { const th = document.createElement("th"); th.textContent = h; if (i === 2 || i === 12) th.className = "text"; tr.appendChild(th); });
   tab.appendChild(tr);
   for (const k of ROBOTS) {
-    const r = D.rows[k], rec = recordAt(r, t), row = document.createElement("tr");
+    const r = D.rows[k], rec = recordAt(k, t), row = document.createElement("tr");
     const [s, [x, d, a, res, te]] = rec || [null, [null, null, null, null, null]];
     const degraded = s !== null && r.degraded[s];
-    const escaped = r.escape_slot !== null && r.escape_slot !== undefined && s !== null && s >= r.escape_slot;
+    const escaped = r.escaped && s !== null && s >= r.escape_slot;
     const on = t > 0 ? coveredBy(ON[k], t) / t : 0;
     row.append(cell(r.id), cell(r.group, r.group), cell(degraded ? degraded.split(" ")[0] : r.level, "text"),
       cell(s ?? "-"), cell(x ?? "-"), cell(d ?? "-"), cell(a === null ? "-" : (a > 0 ? "+" : "") + a), cell(res ?? "-"),
