@@ -308,3 +308,9 @@ set_tests_properties(debug.listen-loopback PROPERTIES LABELS "debug;integration;
 add_test(NAME view.chromium COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view_chromium_test.sh
          $<TARGET_FILE:alley-sim> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/view-chromium)
 set_tests_properties(view.chromium PROPERTIES LABELS "integration;nosan" TIMEOUT 120 SKIP_RETURN_CODE 77)
+
+# radio.csv, the run's radio event log, against summary.json's radio counters and radio.pcap.
+add_test(NAME alley-sim.radio-log
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/radio_log_test.py $<TARGET_FILE:alley-sim>
+                 ${CMAKE_SOURCE_DIR}/scenarios/testbed-3-noisy.toml ${CMAKE_CURRENT_BINARY_DIR}/radio-log)
+set_tests_properties(alley-sim.radio-log PROPERTIES LABELS integration TIMEOUT 120)
