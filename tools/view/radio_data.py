@@ -139,7 +139,7 @@ def radio_view(run_dir, node_index, t_end):
         by_id[fid] = len(frames)
         names = "|".join(k for k, _ in fields)
         key = keys.setdefault(names, len(keys))
-        # [start us, duration us, sender row, summary, field-name list, field values, received-ok bit mask,
+        # [start us, duration us, sender row, kind, field-name list, field values, received-ok bit mask (hex),
         #  their RSSI in bit order, [[row, code, dBm] of the others]]
         frames.append([round(t * 1e6), round((end - t) * 1e6), node_index.get(node, -1), summary, key, [v for _, v in fields],
                        0, [], []])
@@ -156,6 +156,7 @@ def radio_view(run_dir, node_index, t_end):
     cca = _intervals(state, "cca_busy", "cca_clear", t_end, 20)
     tx = {}
     for f in frames:
+        f[6] = format(f[6], "x")   # hex: any number of rows (a JS number holds 53 bits)
         f[7] = [v for _, v in sorted(f[7])]
         _add(tx.setdefault(f[2], []), f[0] * 1e-6, (f[0] + f[1]) * 1e-6, 0)
     field_names = [k.split("|") for k in sorted(keys, key=keys.get)]

@@ -28,6 +28,11 @@ function intervals(obj) {
 const ON = intervals(D.on), CCA = intervals(D.cca), TX = intervals(D.tx);
 const FRAMES_BY_ROW = D.rows.map(() => []);
 D.frames.forEach((f, i) => { if (FRAMES_BY_ROW[f[2]]) FRAMES_BY_ROW[f[2]].push(i); });
+// Row k's bit of a frame's received-ok mask (hex, any length).
+function receivedBy(f, k) {
+  const d = f[6].length - 1 - (k >> 2);
+  return d >= 0 && ((parseInt(f[6][d], 16) >> (k & 3)) & 1) === 1;
+}
 const ROBOTS = D.rows.map((r, k) => k).filter(k => D.rows[k].kind === "robot");
 
 // The first index i with arr[i] >= v (arr sorted), by key(i).
@@ -180,7 +185,7 @@ function drawRadioOverlay() {
     g.strokeStyle = COLORS.sel; g.lineWidth = 2;
     g.strokeRect(x - 3, f[2] * ROW_H + 1, Math.max(6, xOf((f[0] + f[1]) * 1e-6 / M.slot_s, w) - x + 6), ROW_H - 6);
     g.fillStyle = COLORS.sel;
-    for (let k = 0; k < D.rows.length; k++) if (f[6] & (2 ** k)) g.fillRect(x - 1, k * ROW_H + 7, 3, 4);
+    for (let k = 0; k < D.rows.length; k++) if (receivedBy(f, k)) g.fillRect(x - 1, k * ROW_H + 7, 3, 4);
     g.lineWidth = 1;
   }
   cursorLine(g, w, c.clientHeight - 18);
@@ -266,7 +271,7 @@ function showFrame(i) {
   box.appendChild(tab);
   const rx = document.createElement("div"), ok = [];
   let q = 0;
-  D.rows.forEach((r, k) => { if (f[6] & (2 ** k)) ok.push(`${r.id} (${f[7][q++]} dBm)`); });
+  D.rows.forEach((r, k) => { if (receivedBy(f, k)) ok.push(`${r.id} (${f[7][q++]} dBm)`); });
   rx.innerHTML = `<p class="rx-ok">received by ${ok.length}: ${ok.join(", ") || "nobody"}</p>` +
     f[8].map(([k, code, dbm]) => `<p class="rx-bad">${D.rows[k] ? D.rows[k].id : "?"}: ${RX_NAMES[code]} (${dbm} dBm)</p>`).join("");
   box.appendChild(rx);
