@@ -32,7 +32,9 @@ void RadioLog::write(const RadioEvent& e) {
     switch (e.kind) {
     case RadioEvent::Tx:
     case RadioEvent::Energy:
-        fmt::print(file_, "{:.6f},{},{},{},,{:.0f}\n", double(e.t_ns) * 1e-9, name(e.node), kind, frame, e.value);
+        // to the ns: the pcap holds the frames in (start, id) order, and readers join them by it
+        fmt::print(file_, "{}.{:09d},{},{},{},,{:.0f}\n", e.t_ns / 1000000000u, e.t_ns % 1000000000u, name(e.node),
+                   kind, frame, e.value);
         break;
     case RadioEvent::RxOk:
     case RadioEvent::RxBad:

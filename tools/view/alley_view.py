@@ -55,6 +55,7 @@ def collect(run_dir):
     t_end = float(summary.get("simulated_s", 0)) or max((line[0] for n in uart.values() for line in n["lines"]),
                                                          default=0.0)
     radio = radio_data.radio_view(run_dir, index, t_end)
+    rows += [{"id": name, "kind": "attacker"} for name in radio.pop("extra_nodes")]
     leds = run_data.read_leds(run_dir)
     for r in rows:
         u = uart.get(r["id"], {"lines": [], "slots": {}, "degraded": {}, "chatty": 0})

@@ -124,8 +124,14 @@ def _deltas(iv):
 
 def radio_view(run_dir, node_index, t_end):
     """The frames (decoded, with their sender and receivers) and the per-node RF-on, CCA-busy and
-    TX intervals, for the page; node_index maps a node id (string) to its row."""
+    TX intervals, for the page; node_index maps a node id (string) to its row (nodes it lacks are
+    added, and listed as extra_nodes)."""
     rows = read_radio_csv(f"{run_dir}/radio.csv")
+    extra = []   # nodes only the radio knows (an attacker's antenna: a0, a1, ...): rows after the others
+    for r in rows:
+        if r[1] not in node_index:
+            node_index[r[1]] = len(node_index)
+            extra.append(r[1])
     pcap = read_pcap(f"{run_dir}/radio.pcap")
     txs = [r for r in rows if r[2] == "tx"]
     if len(txs) != len(pcap):
@@ -160,6 +166,6 @@ def radio_view(run_dir, node_index, t_end):
         f[7] = [v for _, v in sorted(f[7])]
         _add(tx.setdefault(f[2], []), f[0] * 1e-6, (f[0] + f[1]) * 1e-6, 0)
     field_names = [k.split("|") for k in sorted(keys, key=keys.get)]
-    return {"frames": frames, "field_names": field_names,
+    return {"frames": frames, "field_names": field_names, "extra_nodes": extra,
             "on": {k: _deltas(v) for k, v in on.items()}, "cca": {k: _deltas(v) for k, v in cca.items()},
             "tx": {k: _deltas(v) for k, v in tx.items()}}

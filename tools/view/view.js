@@ -146,7 +146,9 @@ function drawIntervals(g, w, iv, y, hgt, color) {
   if (runA >= 0) g.fillRect(runA, y, runB - runA, hgt);
 }
 
-function rowLabel(r) { return r.kind === "robot" ? `${r.id} ${r.group}` : r.kind === "assistance" ? `${r.id} AN` : String(r.id); }
+function rowLabel(r) {
+  return r.kind === "robot" ? `${r.id} ${r.group}` : r.kind === "assistance" ? `${r.id} AN` : r.kind === "attacker" ? `${r.id} atk` : String(r.id);
+}
 
 // The radio panel's static part (redrawn when the time window changes), into an offscreen canvas.
 let radioImage = null;
