@@ -9,6 +9,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <memory>
 
@@ -118,7 +119,7 @@ struct RunClock {
 // Runs second by second until every alley is done (each runs on for its last escape report and
 // radio-off), the slot cap stopped it, or the longest time limit; progress on stderr.
 RunClock run_to_the_end(Simulation& simulation, std::vector<Alley>& alleys, const AlleyRunOptions& o,
-                        const bool& stop) {
+                        const bool& stop, const std::function<void(double)>& each_second) {
     double limit = 0;
     size_t total_robots = 0;
     for (const auto& a : alleys) {
@@ -132,6 +133,7 @@ RunClock run_to_the_end(Simulation& simulation, std::vector<Alley>& alleys, cons
     while (t < limit && !stop) {
         t = std::min(limit, t + 1.0);
         simulation.run(t);
+        each_second(t);
         bool finished = true;
         int escaped = 0, slot = 0;
         for (auto& a : alleys) {
@@ -153,6 +155,28 @@ RunClock run_to_the_end(Simulation& simulation, std::vector<Alley>& alleys, cons
     c.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     c.cpu_s = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
     return c;
+}
+
+// cpu.csv beside radio.csv: each robot's CPU-awake fraction since its boot, every simulated second.
+struct FileCloser {
+    void operator()(std::FILE* f) const { std::fclose(f); }
+};
+std::unique_ptr<std::FILE, FileCloser> cpu_awake_log(const AlleyRunOptions& o) {
+    if (o.out_dir.empty()) return nullptr;
+    const fs::path path = fs::path(o.out_dir) / "cpu.csv";
+    std::unique_ptr<std::FILE, FileCloser> f(std::fopen(path.string().c_str(), "w"));
+    if (!f) throw OutputError(fmt::format("cannot write '{}'", path.string()));
+    std::fputs("t_s,node,cpu_awake\n", f.get());
+    return f;
+}
+
+void write_cpu_awake(std::FILE* f, double t, const std::vector<Alley>& alleys, Simulation& simulation) {
+    for (const auto& a : alleys)
+        for (size_t i = 0; i < a.n_robots; ++i) {
+            auto& n = simulation.base(a.first + i);
+            const double ran = double(n.global_cycle() - n.boot_cycle());
+            fmt::print(f, "{:.0f},{},{:.5f}\n", t, a.sc->robots[i].id, ran > 0 ? 1.0 - double(n.sleep_cycles()) / ran : 0.0);
+        }
 }
 
 // The alley's result from its nodes once the run is over.
@@ -285,6 +309,7 @@ std::vector<AlleyRunResult> run_alleys(const std::vector<Scenario>& scenarios, c
         radio_on.on_quantum(now_s, simulation.ran_last_quantum(), radio);
     };
     UartLogs logs = uart_logs(o, dirs, setups);
+    auto cpu_log = cpu_awake_log(o);
     bool stop = false;
     simulation.on_line = [&](const LogLine& l) {
         const std::string text = simulation.format_line(l);
@@ -293,7 +318,11 @@ std::vector<AlleyRunResult> run_alleys(const std::vector<Scenario>& scenarios, c
         if (auto it = owners.find(l.node_id); it != owners.end())
             on_alley_line(alleys[it->second.first], l, o, it->second.second, stop);
     };
-    const RunClock clock = run_to_the_end(simulation, alleys, o, stop);
+    const RunClock clock = run_to_the_end(simulation, alleys, o, stop, [&](double t) {
+        if (cpu_log) write_cpu_awake(cpu_log.get(), t, alleys, simulation);
+    });
+    if (cpu_log && std::fclose(cpu_log.release()) != 0)
+        throw OutputError(fmt::format("cannot write '{}'", (fs::path(o.out_dir) / "cpu.csv").string()));
     radio_on.count_all();
     if (o.progress) std::fprintf(stderr, "\n");
     radio.flush();

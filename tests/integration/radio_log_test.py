@@ -3,7 +3,8 @@
 other records, on the noisy test-bed (lossy radio: collisions, losses): per robot its tx lines are
 its CC2420's tx_frames, its rx_collision / rx_lost / rx_bad lines the medium's collisions /
 link_losses / bit_errors of summary.json; the tx lines are radio.pcap's frames; RF on/off and CCA
-busy/clear alternate per node; every reception names a frame that was sent, by its sender.
+busy/clear alternate per node; every reception names a frame that was sent, by its sender; and
+cpu.csv's last sample of each robot is summary.json's cpu_awake.
 Usage: radio_log_test.py ALLEY-SIM SCENARIO WORK-DIR"""
 import collections
 import csv
@@ -54,6 +55,11 @@ def main():
                 if state.get((r["node"], on)) == r["event"]:
                     fail(f"node {r['node']}: two {r['event']} in a row at {r['t_s']}")
                 state[(r["node"], on)] = r["event"]
+    with open(os.path.join(run, "cpu.csv"), newline="") as f:   # the CPU-awake samples end at summary.json's
+        last = {r["node"]: float(r["cpu_awake"]) for r in csv.DictReader(f)}
+    for robot in summary["robots"]:
+        if abs(last.get(str(robot["id"]), -1) - robot["cpu_awake"]) > 6e-5:
+            fail(f"robot {robot['id']}: cpu.csv ends at {last.get(str(robot['id']))}, summary.json {robot['cpu_awake']}")
     kinds = collections.Counter(r["event"] for r in rows)
     if kinds["rx_ok"] == 0 or kinds["rx_collision"] + kinds["rx_lost"] == 0:
         fail(f"the noisy run has no receptions or no losses: {dict(kinds)}")

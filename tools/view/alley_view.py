@@ -9,8 +9,8 @@ to move the cursor, play/pause): the space-time diagram (cells against slots, on
 x = collision); the bodies in the alley at the cursor; a row per node with its radio (RF on, CCA
 busy, frames sent: click one for its decoded fields and who received it), LED changes and UART
 lines; per robot at the cursor: its information level, sensed distance, decision, elapsed time,
-CPU awake and radio on. It reads summary.json, trace.csv, positions.csv, uart.log, radio.csv,
-radio.pcap and any node-ID.leds.csv (docs/view.md).
+CPU awake and radio on up to the cursor. It reads summary.json, trace.csv, positions.csv,
+uart.log, radio.csv, radio.pcap, cpu.csv and any node-ID.leds.csv (docs/view.md).
 
 Exit status: 0 written; 1 the page cannot be written; 2 usage or a bad run directory (the file
 and line named)."""
@@ -57,12 +57,13 @@ def collect(run_dir):
     radio = radio_data.radio_view(run_dir, index, t_end)
     rows += [{"id": name, "kind": "attacker"} for name in radio.pop("extra_nodes")]
     leds = run_data.read_leds(run_dir)
+    cpu = run_data.read_cpu(run_dir)
     for r in rows:
         u = uart.get(r["id"], {"lines": [], "slots": {}, "degraded": {}, "chatty": 0})
         r["uart"], r["slots"], r["degraded"], r["chatty"] = u["lines"], u["slots"], u["degraded"], u["chatty"]
         r["leds"] = leds.get(r["id"], [])
         if r["kind"] == "robot":
-            r["trace"], r["pos"] = trace[r["id"]], positions[r["id"]]
+            r["trace"], r["pos"], r["cpu"] = trace[r["id"]], positions[r["id"]], cpu.get(r["id"], [])
     return {"meta": {"name": summary.get("scenario", os.path.basename(run_dir)), "seed": summary.get("seed"),
                      "run": summary.get("run"), "slots": summary.get("slots"), "t_end": t_end,
                      "slot_s": run_data.SLOT_S, "cell_mm": run_data.CELL_MM, "L": int(params.get("L", 20)),

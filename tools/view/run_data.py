@@ -134,3 +134,21 @@ def game_slot_offset(uart, ids):
     starts the game one window after it synced): from the slot records' times."""
     diffs = sorted(int(rec[5] // SLOT_S) - slot for i in ids for slot, rec in uart.get(i, {}).get("slots", {}).items())
     return diffs[len(diffs) // 2] if diffs else 1
+
+
+def read_cpu(run_dir):
+    """{robot id: [[t_s, CPU-awake fraction since boot], ...]} from cpu.csv ({} without one)."""
+    path = os.path.join(run_dir, "cpu.csv")
+    if not os.path.exists(path):
+        return {}
+    out = {}
+    with _open(path) as f:
+        r = csv.reader(f)
+        if next(r, None) != ["t_s", "node", "cpu_awake"]:
+            raise RunDirError(f"{path}:1: header: expected t_s,node,cpu_awake")
+        for n, row in enumerate(r, start=2):
+            try:
+                out.setdefault(int(row[1]), []).append([float(row[0]), float(row[2])])
+            except (ValueError, IndexError):
+                raise RunDirError(f"{path}:{n}: expected t_s,node,cpu_awake")
+    return out

@@ -235,12 +235,21 @@ function recordAt(k, t) {
   return i >= 0 ? list[i] : null;
 }
 
+// The CPU-awake fraction from boot to t (cpu.csv's samples every simulated second); without
+// them, the whole run's from summary.json.
+function cpuAt(r, t) {
+  const c = r.cpu || [];
+  if (!c.length) return r.cpu_awake === undefined ? "-" : (100 * r.cpu_awake).toFixed(2) + " % (run)";
+  const i = lowerBound(c.length, j => c[j][0], t + 1e-9) - 1;
+  return i < 0 ? "-" : (100 * c[i][1]).toFixed(2) + " %";
+}
+
 function cell(text, cls) { const td = document.createElement("td"); td.textContent = text; if (cls) td.className = cls; return td; }
 
 function robotTable() {
   const t = view.cursor * M.slot_s, tab = document.getElementById("robots");
   const head = ["robot", "group", "level", "game slot", "x", "sensed d", "decision", "result", "t_e",
-    "escaped", "radio on to the cursor", "CPU awake (run)", "note"];
+    "escaped", "radio on to the cursor", "CPU awake to the cursor", "note"];
   tab.textContent = "";
   const tr = document.createElement("tr");
   head.forEach((h, i) => { const th = document.createElement("th"); th.textContent = h; if (i === 2 || i === 12) th.className = "text"; tr.appendChild(th); });
@@ -254,7 +263,7 @@ function robotTable() {
     row.append(cell(r.id), cell(r.group, r.group), cell(degraded ? degraded.split(" ")[0] : r.level, "text"),
       cell(s ?? "-"), cell(x ?? "-"), cell(d ?? "-"), cell(a === null ? "-" : (a > 0 ? "+" : "") + a), cell(res ?? "-"),
       cell(te ?? "-"), cell(escaped ? `slot ${r.escape_slot}` : "no"), cell((100 * on).toFixed(1) + " %"),
-      cell(r.cpu_awake === undefined ? "-" : (100 * r.cpu_awake).toFixed(2) + " %"),
+      cell(cpuAt(r, t)),
       cell(degraded ? `decided at ${degraded}` : "", "text"));
     tab.appendChild(row);
   }
