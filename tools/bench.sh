@@ -58,8 +58,8 @@ for spec in "3 600" "30 300" "100 120"; do
   "$build/host-sim/alley-sim" --native --nodes "$1" --duration "$2" --quiet --speed 2>&1 | sed 's/^speed: //'
 done
 
-echo "== game model: one-vs-one Monte Carlo runs per second (alley-model --bench)"
-"$build/tools/model/alley-model" --bench --runs 200000 --policy random-c,nocomm,types,state,central
+# The Monte Carlo runner: 1v1 NOCOMM runs/s pinned to each core, on all cores, other policies.
+"$(dirname "$0")/model/model_bench.sh" "$build"
 
 echo "== game decision on the ATmega128 under simavr (alley-game-avr-bench)"
 "$build/tools/model/alley-game-avr-bench" "$fw/alley-game-bench.elf"

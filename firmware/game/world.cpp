@@ -26,7 +26,7 @@ struct Moves {
 
 // Every vehicle's move from the actions (rec: the world's slot records, started here).
 void plan_moves(const World& w, const Action* actions, SlotRecord* rec, Moves& m) {
-    for (int16_t c = 0; c < w.params().L; ++c) m.occupant[c] = World::kNone;
+    for (uint8_t& cell : m.occupant) cell = World::kNone;  // all kMaxL: a fixed size the compiler inlines
     for (uint8_t i = 0; i < w.size(); ++i) {
         const Vehicle& v = w.vehicle(i);
         rec[i] = SlotRecord{!v.escaped, w.acting(v), kWait, 0, 0, false};
@@ -296,11 +296,11 @@ uint16_t World::free_flow_slots(const SlotView& s, uint16_t max_slots) const {
 uint16_t World::step_many(uint16_t max_slots) {
     uint16_t advanced = 0;
     while (advanced < max_slots && !done()) {
-        SlotView view;
+        SlotView view{};  // zeroed (a few stores): clang-tidy's analyzer does not see look() fill it for play()
         look(view);
         const uint16_t n = free_flow_slots(view, uint16_t(max_slots - advanced));
         if (n == 0) {
-            step();
+            play(view);
             ++advanced;
             continue;
         }
@@ -338,9 +338,14 @@ uint16_t World::step_many(uint16_t max_slots) {
 
 bool World::step() {
     if (done()) return false;
-    ++slot_;
-    SlotView view;
+    SlotView view{};
     look(view);
+    play(view);
+    return true;
+}
+
+void World::play(const SlotView& view) {
+    ++slot_;
     Action act[kMaxVehicles];
     VehicleType types[kMaxVehicles];
     for (uint8_t i = 0; i < n_; ++i) {
@@ -352,22 +357,22 @@ bool World::step() {
         for (uint8_t i = 0; i < n_; ++i)
             if (acting(v_[i])) types[i] = own_type(p_, observe(i, view, act, types));
     // Decisions front to back within each group, so a mate's decision is known behind it.
-    bool decided[kMaxVehicles] = {};
+    uint32_t decided = 0;  // bit i: vehicle i has decided
+    static_assert(kMaxVehicles <= 32, "one bit per vehicle");
     for (uint8_t g = 0; g < 2; ++g) {
         for (;;) {
             uint8_t next = kNone;
             for (uint8_t i = 0; i < n_; ++i)
-                if (!decided[i] && uint8_t(v_[i].group) == g && acting(v_[i]) &&
+                if (!(decided & (uint32_t(1) << i)) && uint8_t(v_[i].group) == g && acting(v_[i]) &&
                     (next == kNone || v_[i].x > v_[next].x))
                     next = i;
             if (next == kNone) break;
-            decided[next] = true;
-            act[next] = decide(p_, observe(next, view, act, types), v_[next].memory, v_[next].rng);
+            decided |= uint32_t(1) << next;
+            act[next] = decide_(p_, observe(next, view, act, types), v_[next].memory, v_[next].rng);
         }
     }
     resolve(act);
     for (uint8_t i = 0; i < n_; ++i) rec_[i].sensed_d = view.d[i];
-    return true;
 }
 
 void World::resolve(const Action* actions) {

@@ -18,7 +18,9 @@
 // learns of a frame before it starts: delivery is exact.
 //
 // Capture: every frame on the air goes to a pcap file (LINKTYPE 195,
-// IEEE802_15_4_WITHFCS) with its simulated start time.
+// IEEE802_15_4_WITHFCS) with its simulated start time, or (tap) as LINKTYPE 283,
+// IEEE802_15_4_TAP, each frame with its channel and the RSS and LQI a receiver
+// in the middle of the nodes measures (capture_tap.hpp).
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -97,7 +99,8 @@ public:
     // Probability that `to` misses frames from `from` (on top of extra_loss).
     void set_link_loss(int from, int to, double p) { link_loss_[{from, to}] = p; }
     void add_loss_window(const LossWindow& w) { windows_.push_back(w); }
-    bool open_pcap(const std::string& path, std::string& error);
+    // tap: LINKTYPE 283 with channel, RSS and LQI per frame, else LINKTYPE 195 (the MPDU alone).
+    bool open_pcap(const std::string& path, std::string& error, bool tap = false);
     // The radio event log (off by default); the models report their CCA and RF state through it.
     void set_log(std::function<void(const RadioEvent&)> log) { log_ = std::move(log); }
     bool logging() const { return bool(log_); }
@@ -138,6 +141,7 @@ public:
     double energy_dbm(int node, uint64_t t_ns, uint64_t* steady_until = nullptr) const;
     uint64_t version() const { return version_; }
     double rx_power_dbm(int from, int to, double tx_dbm) const;
+    double rx_power_at(int from, Position at, double tx_dbm) const;   // at a place (at least 0.1 m away)
     // The RSSI reading's fluctuation (uniform +-1.5 dB), seeded: the firmware's entropy source.
     double rssi_noise_db(int node, uint64_t t_ns) const { return 3.0 * draw(t_ns, node, 3) - 1.5; }
     // At the SFD: does `node` lock on the frame? At the end: did it survive (and with bit errors?).
@@ -164,6 +168,8 @@ public:
     // IEEE 802.15.4-2006 annex E: O-QPSK with DSSS, BER from SINR (linear).
     static double oqpsk_ber(double sinr_linear);
     static double packet_error_rate(double sinr_db, size_t bytes);
+    // The CC2420's correlation value (its footer's LQI) for a frame at this SINR: 50..110.
+    static double correlation(double sinr_db);
 
 private:
     struct Frame {
@@ -192,6 +198,8 @@ private:
     std::map<uint64_t, Frame>::const_iterator on_air_from(uint64_t t) const;
     double link_loss(int from, int to) const;
     void decide_window_losses(uint64_t id, Frame& f);
+    void capture(const Frame& f);
+    Position sniffer_position() const;
 
     MediumParams p_;
     std::vector<Node> nodes_;

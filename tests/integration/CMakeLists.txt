@@ -21,10 +21,34 @@ add_test(NAME json.escaping
                  --firmware-dir ${ALLEY_FIRMWARE_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/json-escaping)
 set_tests_properties(json.escaping PROPERTIES LABELS integration TIMEOUT 120)
 
+# alley-model's results bit for bit by seed: runs.csv and traces of many configurations hashed
+# against model_golden.json (made by an earlier build), on 1 and on 3 threads.
+add_test(NAME model.golden
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/model_golden_test.py $<TARGET_FILE:alley-model>
+                 ${CMAKE_CURRENT_BINARY_DIR}/model-golden)
+set_tests_properties(model.golden PROPERTIES LABELS integration TIMEOUT 300)
+
+# ./alley bench model: the Monte Carlo runner's runs/s, pinned to each core, on all cores.
+add_test(NAME model.bench
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/model_bench_test.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(model.bench PROPERTIES LABELS integration TIMEOUT 120)
+
 # The radio capture read by tshark: every FCS correct, nothing malformed.
 add_test(NAME alley-sim.radio-pcap COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/radio_pcap_test.sh
          $<TARGET_FILE:alley-sim> ${CMAKE_CURRENT_BINARY_DIR}/radio-pcap-test)
 set_tests_properties(alley-sim.radio-pcap PROPERTIES LABELS integration SKIP_RETURN_CODE 77)
+
+# Wireshark knows alley (tools/wireshark/alley.lua): a test-bed capture decoded, every data frame
+# alley and none LwMesh, fields as uart.log says, secured frames after decryption; the --pcap-tap
+# capture's channel, RSS and LQI; ./alley setup --wireshark. dissector and setup test the Lua and
+# the script (nosan: alley-sim's part is tested elsewhere); tap tests the C++ TAP writer.
+foreach(case dissector tap setup)
+  add_test(NAME wireshark.${case}
+           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/wireshark_test.py --sim $<TARGET_FILE:alley-sim>
+                   --root ${CMAKE_SOURCE_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/wireshark-test ${case})
+  set_tests_properties(wireshark.${case} PROPERTIES LABELS integration SKIP_RETURN_CODE 77 TIMEOUT 120)
+endforeach()
+set_tests_properties(wireshark.dissector wireshark.setup PROPERTIES LABELS "integration;nosan")
 
 # The key test of issue 6: the robot firmware in the simulated alley (ideal radio, noise-free
 # sensors) matches alley-model's trace slot by slot at every level: one against one, and the
@@ -65,6 +89,11 @@ add_test(NAME robots.match-model-3v3-random
                  --levels RANDOM --seeds 1 --work ${CMAKE_CURRENT_BINARY_DIR}/robots-compare-3v3-random)
 set_tests_properties(robots.match-model-3v3 robots.match-model-3v3-nocomm robots.match-model-3v3-random-c
                      robots.match-model-3v3-random PROPERTIES LABELS integration TIMEOUT 900)
+
+# ./alley compare --matrix: CI keeps 2v2 and 3v1 at NOCOMM and STATE, simavr and native (8 cases).
+add_test(NAME compare.matrix COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_matrix_test.sh
+         $<TARGET_FILE:alley-sim> $<TARGET_FILE:alley-model> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/compare-matrix)
+set_tests_properties(compare.matrix PROPERTIES LABELS integration TIMEOUT 600)
 
 # With noise and loss: ./alley compare --stat runs and reports per level (a few seeds in CI).
 add_test(NAME robots.stat-compare
@@ -211,6 +240,14 @@ set_tests_properties(size.table-matches-avr-size PROPERTIES LABELS integration)
 add_test(NAME faults.quick-matrix COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/faults_quick_test.sh
          $<TARGET_FILE:alley-sim> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/faults-quick)
 set_tests_properties(faults.quick-matrix PROPERTIES LABELS integration TIMEOUT 600 SKIP_RETURN_CODE 77)
+
+# One figure style: alley-plot's SVG and make_figures' matplotlib figures take E's and W's
+# colours and the font from host-sim/report/figure_style.json; no colour literals in the figure
+# scripts; a PNG is the same bytes twice and within the width rule (Debian's python3-matplotlib).
+add_test(NAME figures.one-style
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/figure_style_test.py --plot $<TARGET_FILE:alley-plot>
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/figure-style)
+set_tests_properties(figures.one-style PROPERTIES LABELS integration TIMEOUT 60)
 
 # Issue 15: floods and state messages under loss (native runs, tools/radio_bench.py). The line
 # of 30 at 20 % loss per link delivers >= 99 % of the slot messages (seeds 1-10); STATE at 30 %
