@@ -339,6 +339,19 @@ add_test(NAME debug.listen-loopback
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/listen_loopback_test.py ${CMAKE_BINARY_DIR})
 set_tests_properties(debug.listen-loopback PROPERTIES LABELS "debug;integration;security" TIMEOUT 120)
 
+# alley-view in a real browser (headless Chromium): a fresh test-bed run's view.html loads from
+# file:// without a console error, every panel drawn, the slider moves the bodies, a clicked frame
+# shows its decoded fields; bad run directories exit 2 naming the file.
+add_test(NAME view.chromium COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view_chromium_test.sh
+         $<TARGET_FILE:alley-sim> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/view-chromium)
+set_tests_properties(view.chromium PROPERTIES LABELS "integration;nosan" TIMEOUT 120 SKIP_RETURN_CODE 77)
+
+# radio.csv, the run's radio event log, against summary.json's radio counters and radio.pcap.
+add_test(NAME alley-sim.radio-log
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/radio_log_test.py $<TARGET_FILE:alley-sim>
+                 ${CMAKE_SOURCE_DIR}/scenarios/testbed-3-noisy.toml ${CMAKE_CURRENT_BINARY_DIR}/radio-log)
+set_tests_properties(alley-sim.radio-log PROPERTIES LABELS integration TIMEOUT 120)
+
 # The long simavr re-runs of code paths that shorter tests also take (3v3 where 1v1 and the
 # test-bed run the same code, the attacks' 3v3 copies, the matrix, -j and sweep-table runs, the
 # model's 35 golden configurations): ./alley test runs them; the sanitizer run leaves them out
