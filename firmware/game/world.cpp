@@ -114,7 +114,7 @@ uint8_t apply_moves(World& w, const Moves& m, SlotRecord* rec) {
     for (uint8_t i = 0; i < w.size(); ++i) {
         Vehicle& v = w.vehicle_mut(i);
         if (v.escaped) continue;
-        v.t_e += 1 + int32_t(p.k) * m.coll[i];
+        v.t_e += 1 + (w.readings().collision_in_elapsed ? int32_t(p.k) : 0) * m.coll[i];
         v.collisions = uint16_t(v.collisions + m.coll[i]);
         rec[i].collided = m.coll[i];
         if (m.status[i] != kMoved) continue;
@@ -362,12 +362,23 @@ bool World::step() {
                     next = i;
             if (next == kNone) break;
             decided[next] = true;
-            act[next] = decide(p_, observe(next, view, act, types), v_[next].memory, v_[next].rng);
+            act[next] = decide_one(next, view, act, types);
         }
     }
     resolve(act);
     for (uint8_t i = 0; i < n_; ++i) rec_[i].sensed_d = view.d[i];
     return true;
+}
+
+// decide() under the readings: without R1 the stall memory is forgotten before each decision,
+// without R2 a game -1 never becomes a yield candidate. With the contract's readings, decide().
+Action World::decide_one(uint8_t i, const SlotView& s, const Action* decided, const VehicleType* types) {
+    Memory& m = v_[i].memory;
+    if (!readings_.stall_rule) m.flags &= uint8_t(~kMemHasGame);
+    const Action a = decide(p_, observe(i, s, decided, types), m, v_[i].rng);
+    const bool game = p_.policy == Policy::kNoComm || p_.policy == Policy::kTypes || p_.policy == Policy::kState;
+    if (!readings_.commit_rule && game) m.flags &= uint8_t(~kMemYieldCandidate);
+    return a;
 }
 
 void World::resolve(const Action* actions) {

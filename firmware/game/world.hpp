@@ -21,6 +21,15 @@ struct Vehicle {
     Pcg32 rng;
 };
 
+// Readings of the paper other than the contract's, for the Monte Carlo runner only (the robot
+// has no such switches): alley-model --stall-rule, --commit-rule, --collision-cost-in and
+// docs/reproduction.md. The defaults are the contract's.
+struct Readings {
+    bool stall_rule = true;            // R1 (off: W is never removed)
+    bool commit_rule = true;           // R2 for NOCOMM, TYPES and STATE (RANDOM-C keeps it)
+    bool collision_in_elapsed = true;  // a collision adds k to t_e; off: k only in the payoffs
+};
+
 // What happened to one vehicle in the last slot (for traces and tests).
 struct SlotRecord {
     bool active;       // not escaped at the start of the slot
@@ -36,6 +45,10 @@ public:
     // Vehicle ids: east 0..n_east-1 (id 0 heads the east queue), then west.
     // Returns false (and leaves the world empty) for invalid parameters or sizes.
     bool reset(const Params& p, uint8_t n_east, uint8_t n_west, uint64_t run_seed);
+
+    // The readings the next slots follow (kept by reset(); default: the contract's).
+    void set_readings(const Readings& r) { readings_ = r; }
+    const Readings& readings() const { return readings_; }
 
     // One slot. Returns false when the run was already over (all escaped).
     bool step();
@@ -88,7 +101,10 @@ private:
     uint8_t count(Group g) const;
     uint8_t min_id(Group g) const;
 
+    Action decide_one(uint8_t i, const SlotView& s, const Action* decided, const VehicleType* types);
+
     Params p_;
+    Readings readings_;
     Vehicle v_[kMaxVehicles];
     SlotRecord rec_[kMaxVehicles];
     uint8_t n_ = 0;

@@ -24,6 +24,7 @@ add_executable(alley-unit-tests
   game_world_test.cpp
   game_decision_test.cpp
   game_runs_test.cpp
+  game_readings_test.cpp
   net_frame_test.cpp
   net_security_test.cpp
   net_messages_test.cpp

@@ -102,9 +102,20 @@ std::string fmt_half(int half2) { return half2 % 2 ? fmt::format("{}.5", half2 /
 // A number of half-slots as the trace header writes it (60 or 30.5), as a JSON number.
 sim::Json half_json(int half2) { return half2 % 2 ? sim::Json(half2 / 2.0) : sim::Json(half2 / 2); }
 
+bool contract_readings(const game::Readings& r) { return r.stall_rule && r.commit_rule && r.collision_in_elapsed; }
+
+// The readings other than the contract's, as " stall_rule=off ..." (empty for the contract's).
+std::string readings_text(const game::Readings& r) {
+    std::string t;
+    if (!r.stall_rule) t += " stall_rule=off";
+    if (!r.commit_rule) t += " commit_rule=off";
+    if (!r.collision_in_elapsed) t += " collision_cost_in=utility";
+    return t;
+}
+
 sim::Json params_json(const model::Config& c, unsigned threads) {
     const auto& p = c.params;
-    return {{"L", p.L},
+    sim::Json j = {{"L", p.L},
             {"k", p.k},
             {"D", p.D},
             {"tau", half_json(p.tau2)},
@@ -119,6 +130,11 @@ sim::Json params_json(const model::Config& c, unsigned threads) {
             {"threads", threads},
             {"run_seed", "splitmix64(seed + run)"},
             {"vehicle_stream", "pcg32(run_seed, vehicle_id)"}};
+    if (!contract_readings(c.readings))   // recorded when not the contract's (docs/reproduction.md)
+        j["readings"] = {{"stall_rule", c.readings.stall_rule ? "on" : "off"},
+                         {"commit_rule", c.readings.commit_rule ? "on" : "off"},
+                         {"collision_cost_in", c.readings.collision_in_elapsed ? "elapsed" : "utility"}};
+    return j;
 }
 
 sim::Json stat_json(const model::Stat& s) {
@@ -139,9 +155,9 @@ int run_trace(const model::Config& c, game::Policy policy, uint32_t run, const s
         return 1;
     }
     const auto& p = c.params;
-    fmt::print(f, "# alley trace v2: policy={} L={} k={} D={} tau={} w={} east={} west={} seed={} run={} run_seed={} cap={}\n",
+    fmt::print(f, "# alley trace v2: policy={} L={} k={} D={} tau={} w={} east={} west={} seed={} run={} run_seed={} cap={}{}\n",
                model::policy_name(policy), p.L, p.k, p.D, fmt_half(p.tau2), fmt_half(p.w2), c.east, c.west, c.seed,
-               run, model::run_seed(c.seed, run), c.cap);
+               run, model::run_seed(c.seed, run), c.cap, readings_text(c.readings));
     fmt::print(f, "slot,robot,group,x,action,collision,t_e\n");
     const auto r = model::run_one(c, policy, run, [&](const game::World& w) {
         for (const ListedRobot& robot : robots) {
@@ -185,6 +201,7 @@ int run_bench(const model::Config& base, const std::vector<game::Policy>& polici
 struct Options {
     int L = 20, k = 10, D = 2, east = 1, west = 1, cap = game::kDefaultSlotCap;
     std::string utility_end = "3L", utility_width = "2L", policy_list = "all", out_dir, trace_path, ids;
+    std::string stall_rule = "on", commit_rule = "on", collision_cost_in = "elapsed";  // readings
     uint64_t seed = 1;
     uint32_t runs = 10000, trace_run = 0;
     unsigned threads = std::max(1u, std::thread::hardware_concurrency());
@@ -200,6 +217,15 @@ void add_options(CLI::App& app, Options& o) {
         ->capture_default_str();
     app.add_option("--utility-width", o.utility_width, "w, the width of the utility's triangle leg: slots or a multiple of L")
         ->capture_default_str();
+    app.add_option("--stall-rule", o.stall_rule, "reading: R1, the stall rule, on (the contract) or off")
+        ->check(CLI::IsMember({"on", "off"}))->capture_default_str();
+    app.add_option("--commit-rule", o.commit_rule,
+                   "reading: R2, the commit rule of NOCOMM, TYPES and STATE, on (the contract) or off")
+        ->check(CLI::IsMember({"on", "off"}))->capture_default_str();
+    app.add_option("--collision-cost-in", o.collision_cost_in,
+                   "reading: a collision adds k to the elapsed time (elapsed, the contract) or costs k only in the "
+                   "stage game's payoffs (utility)")
+        ->check(CLI::IsMember({"elapsed", "utility"}))->capture_default_str();
     app.add_option("-e,--east", o.east, "eastbound group size")->check(CLI::Range(0, int(game::kMaxVehicles)));
     app.add_option("-w,--west", o.west, "westbound group size")->check(CLI::Range(0, int(game::kMaxVehicles)));
     app.add_option("-p,--policy", o.policy_list,
@@ -232,6 +258,9 @@ model::Config make_config(Options& o) {
     if (o.D > o.L) throw CLI::ValidationError("--range", "must not exceed the alley length");
     if (o.east + o.west < 1 || o.east + o.west > game::kMaxVehicles)
         throw CLI::ValidationError("--east/--west", fmt::format("1 .. {} vehicles in total", game::kMaxVehicles));
+    c.readings.stall_rule = o.stall_rule == "on";
+    c.readings.commit_rule = o.commit_rule == "on";
+    c.readings.collision_in_elapsed = o.collision_cost_in == "elapsed";
     c.params.tau2 = int16_t(o.tau2);
     c.params.w2 = int16_t(o.w2);
     c.east = uint8_t(o.east);
@@ -268,8 +297,9 @@ std::vector<model::RunResult> run_policy(const model::Config& c, game::Policy po
 }
 
 void print_summaries(const Options& o, const model::Config& c, const std::vector<model::Summary>& summaries) {
-    fmt::print("L={} k={} D={} tau={} w={} east={} west={} seed={} runs={} cap={}\n", c.params.L, c.params.k,
-               c.params.D, fmt_half(o.tau2), fmt_half(o.w2), o.east, o.west, o.seed, o.runs, o.cap);
+    fmt::print("L={} k={} D={} tau={} w={} east={} west={} seed={} runs={} cap={}{}\n", c.params.L, c.params.k,
+               c.params.D, fmt_half(o.tau2), fmt_half(o.w2), o.east, o.west, o.seed, o.runs, o.cap,
+               readings_text(c.readings));
     fmt::print("{:<9} {:>18} {:>18} {:>11} {:>9}\n", "policy", "mean elapsed", "makespan", "collisions",
                "deadlocks");
     for (const auto& s : summaries)

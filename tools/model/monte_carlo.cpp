@@ -43,6 +43,7 @@ RunResult run_one(const Config& c, game::Policy policy, uint32_t run,
     r.run_seed = run_seed(c.seed, run);
     game::World w;
     if (!w.reset(p, c.east, c.west, r.run_seed)) return r;
+    w.set_readings(c.readings);
     if (trace) {
         trace(w);
         while (!w.done() && w.slot() < c.cap) {

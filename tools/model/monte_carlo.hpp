@@ -13,6 +13,7 @@ namespace model {
 
 struct Config {
     game::Params params;      // policy is set per batch
+    game::Readings readings;  // the contract's unless alley-model's reading options say otherwise
     uint8_t east = 1;
     uint8_t west = 1;
     uint64_t seed = 1;
