@@ -301,3 +301,9 @@ set_tests_properties(security.tshark-decrypt PROPERTIES LABELS "integration;secu
 add_test(NAME debug.listen-loopback
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/listen_loopback_test.py ${CMAKE_BINARY_DIR})
 set_tests_properties(debug.listen-loopback PROPERTIES LABELS "debug;integration;security" TIMEOUT 120)
+
+# ./alley readings (tools/figures/readings.py): the quick mode writes a well-formed table, figure
+# and JSON; one committed row of docs/figures/readings.json reproduces from its command.
+add_test(NAME readings.quick-and-committed-row COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readings_test.sh
+         ${CMAKE_SOURCE_DIR} $<TARGET_FILE:alley-model> ${CMAKE_CURRENT_BINARY_DIR}/readings)
+set_tests_properties(readings.quick-and-committed-row PROPERTIES LABELS "integration;nosan" TIMEOUT 300)

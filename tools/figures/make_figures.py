@@ -217,6 +217,16 @@ def sensitivity(results, out, v):
     v["sens_table"] = table
 
 
+def readings_section(figures):
+    """docs/figures/readings.md (./alley readings) without its title, for the template's {{readings}}."""
+    path = os.path.join(figures, "readings.md")
+    try:
+        with open(path) as f:
+            return f.read().split("\n", 2)[2]
+    except (OSError, IndexError) as e:
+        sys.exit(f"make_figures: cannot read {path} ({e}); hint: ./alley readings writes it")
+
+
 def spacetime(trace_path, png_path):
     with open(trace_path) as f:
         header = f.readline().strip()
@@ -274,6 +284,7 @@ def main():
     traces = sorted(t for t in os.listdir(a.results) if t.startswith("trace-") and t.endswith(".csv"))
     for t in traces:
         spacetime(os.path.join(a.results, t), os.path.join(a.figures, t.replace(".csv", ".png").replace("trace-", "spacetime-")))
+    v["readings"] = readings_section(a.figures)
     with open(a.doc_template) as f:
         text = f.read()
     missing = set()
