@@ -226,6 +226,11 @@ def summary_text(rows):
     best = min(rows, key=lambda r: (r["distance"], not r["name"].startswith("closest for all three")))
     text = (f"- **All three at once**: the closest row is *{best['name']}*, {best['distance']:.1f} pp from the paper "
             f"(root mean square over the three; the contract {rows[0]['distance']:.1f} pp).")
+    c = rows[0]["mean_elapsed"]
+    implied = ", ".join(f"{LABEL[p]} {c[p] / (1 - PAPER[p] / 100):.1f}" for p in GAME)
+    text += (f" With the contract's game, the paper's three reductions would each need another baseline "
+             f"(mean elapsed time per vehicle: {implied} slots, against RANDOM-C's {c[rows[0]['baseline']]:.1f}), "
+             "so no definition of the baseline alone gives all three.")
     game_only = [r for r in rows[:len(ONE_FACTOR)] if r["baseline"] == rows[0]["baseline"] and
                  not any(a in ("-k", "--collision-cost-in") for a in r["args"])]
     if len({r["mean_elapsed"]["state"] for r in game_only}) == 1:
