@@ -42,6 +42,7 @@ alley check|check/layering.py
 alley tidy|tidy/tidy.py
 alley bench robots|robots_bench.py
 alley figures|figures/make_figures.py
+alley readings|figures/readings.py
 alley flash|flash/alley_flash.py
 alley ports|flash/ports.py
 alley monitor|monitor/alley_monitor.py
