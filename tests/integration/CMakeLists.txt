@@ -66,6 +66,11 @@ add_test(NAME robots.match-model-3v3-random
 set_tests_properties(robots.match-model-3v3 robots.match-model-3v3-nocomm robots.match-model-3v3-random-c
                      robots.match-model-3v3-random PROPERTIES LABELS integration TIMEOUT 900)
 
+# ./alley compare --matrix: CI keeps 2v2 and 3v1 at NOCOMM and STATE, simavr and native (8 cases).
+add_test(NAME compare.matrix COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_matrix_test.sh
+         $<TARGET_FILE:alley-sim> $<TARGET_FILE:alley-model> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/compare-matrix)
+set_tests_properties(compare.matrix PROPERTIES LABELS integration TIMEOUT 600)
+
 # With noise and loss: ./alley compare --stat runs and reports per level (a few seeds in CI).
 add_test(NAME robots.stat-compare
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stat_compare_test.sh $<TARGET_FILE:alley-sim>
@@ -211,6 +216,14 @@ set_tests_properties(size.table-matches-avr-size PROPERTIES LABELS integration)
 add_test(NAME faults.quick-matrix COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/faults_quick_test.sh
          $<TARGET_FILE:alley-sim> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/faults-quick)
 set_tests_properties(faults.quick-matrix PROPERTIES LABELS integration TIMEOUT 600 SKIP_RETURN_CODE 77)
+
+# One figure style: alley-plot's SVG and make_figures' matplotlib figures take E's and W's
+# colours and the font from host-sim/report/figure_style.json; no colour literals in the figure
+# scripts; a PNG is the same bytes twice and within the width rule (Debian's python3-matplotlib).
+add_test(NAME figures.one-style
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/figure_style_test.py --plot $<TARGET_FILE:alley-plot>
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/figure-style)
+set_tests_properties(figures.one-style PROPERTIES LABELS integration TIMEOUT 60)
 
 # Issue 15: floods and state messages under loss (native runs, tools/radio_bench.py). The line
 # of 30 at 20 % loss per link delivers >= 99 % of the slot messages (seeds 1-10); STATE at 30 %

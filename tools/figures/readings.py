@@ -252,25 +252,26 @@ def moves_text(rows):
     return "\n".join(lines) + "\n"
 
 
-def panel(ax, values, ys, paper, colour, span, fs, floor=None):
+def panel(ax, values, ys, paper, level, span, fs, floor=None):
     """One number across the readings: dots with CIs inside the window `span` around the paper's and
     the contract's values, an arrow with its value at the edge for a reading outside it."""
     lo = min(paper, values[0][0]) - span
     lo = lo if floor is None else max(lo, floor)
     hi = max(paper, values[0][0]) + span
     inside = [(v, y) for v, y in zip(values, ys) if lo <= v[0] <= hi]
-    ax.errorbar([v[0] for v, _ in inside], [y for _, y in inside], xerr=[v[1] for v, _ in inside], fmt="o",
-                color=colour, capsize=3)
+    colour = fs.LEVEL[level]
+    ax.errorbar([v[0] for v, _ in inside], [y for _, y in inside], xerr=[v[1] for v, _ in inside],
+                marker=fs.LEVEL_MARKER[level], linestyle="none", color=colour, capsize=3)
     for v, y in zip(values, ys):
         if not lo <= v[0] <= hi:
             edge = hi if v[0] > hi else lo
             ax.annotate(f"{v[0]:.1f}", (edge, y), xytext=(-4 if v[0] > hi else 4, 0), textcoords="offset points",
-                        ha="right" if v[0] > hi else "left", va="center", fontsize=7, color=colour)
+                        ha="right" if v[0] > hi else "left", va="center", fontsize=fs.FONT["small"], color=colour)
             ax.plot([edge], [y], ">" if v[0] > hi else "<", color=colour)
     ax.set_xlim(lo, hi)
-    ax.axvline(values[0][0], color=fs.LEVEL["random-c"], lw=0.8, ls="--", label="the contract")
-    ax.axvline(paper, color="black", lw=1.2, label="the paper")
-    ax.grid(axis="x", alpha=0.3)
+    ax.axvline(values[0][0], color=fs.NEUTRAL["axis"], lw=0.8, ls="--", label="the contract")
+    ax.axvline(paper, color=fs.NEUTRAL["reference"], lw=1.2, label="the paper")
+    ax.grid(axis="x")
 
 
 def figure(rows, path):
@@ -279,17 +280,18 @@ def figure(rows, path):
     fig, axes = plt.subplots(2, 2, figsize=fs.figsize(2, height=2.0 + 0.3 * len(rows)), sharey=True)
     names = [r["name"].split(": ")[0] for r in rows]   # "closest for X": the combination is in the table
     ys = list(range(len(rows)))[::-1]
-    panels = [(f"{LABEL[p]}: reduction (%)", PAPER[p], [r["reduction"][p] for r in rows], fs.LEVEL[p], 25, None)
+    panels = [(f"{LABEL[p]}: reduction (%)", PAPER[p], [r["reduction"][p] for r in rows], p, 25, None)
               for p in GAME]
     panels.append(("NOCOMM: PoA at 5 vs 5 (makespan)", PAPER_POA_NOCOMM_5V5, [r["poa_nocomm_5v5"] for r in rows],
-                   fs.LEVEL["nocomm"], 8, 0))
+                   "nocomm", 8, 0))
     for ax, (title, paper, values, colour, span, floor) in zip(axes.flat, panels):
         panel(ax, values, ys, paper, colour, span, fs, floor)
         ax.set_title(title)
     for ax in axes[:, 0]:
         ax.set_yticks(ys)
-        ax.set_yticklabels(names, fontsize=7)
-    axes[0, 1].legend(loc="lower right")
+        ax.set_yticklabels(names, fontsize=fs.FONT["small"])
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="upper center", bbox_to_anchor=(0.5, 0.0), ncol=2)
     fig.tight_layout()
     fs.save(fig, path)
 
