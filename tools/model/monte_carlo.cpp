@@ -46,6 +46,7 @@ RunResult run_one(const Config& c, game::Policy policy, uint32_t run,
     game::World w;
     w.set_decider(&game::memo_decide);  // decide()'s decisions, its solutions memoized
     if (!w.reset(p, c.east, c.west, r.run_seed)) return r;
+    w.set_readings(c.readings);
     if (trace) {
         trace(w);
         while (!w.done() && w.slot() < c.cap) {
