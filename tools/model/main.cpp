@@ -167,11 +167,10 @@ int run_bench(const model::Config& base, const std::vector<game::Policy>& polici
         for (const unsigned t : {1u, threads}) {
             const auto t0 = std::chrono::steady_clock::now();
             const std::clock_t c0 = std::clock();
-            const auto runs = model::run_batch(c, policy, t);
+            const model::BatchTotals totals = model::run_batch_totals(c, policy, t);
             const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
-            double slots = 0;
-            for (const auto& r : runs) slots += r.slots;
+            const double slots = double(totals.slots);
             // wall-clock rate, and per CPU second (what one core does when the machine is shared)
             fmt::print("  {:<9} {} thread{}: {:>10.0f} runs/s wall, {:>10.0f} runs per CPU-second  ({:.1f} slots/run)\n",
                        model::policy_name(policy), t, t == 1 ? " " : "s", c.runs / s, c.runs / cpu, slots / c.runs);

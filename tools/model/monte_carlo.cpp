@@ -68,17 +68,23 @@ RunResult run_one(const Config& c, game::Policy policy, uint32_t run,
     return r;
 }
 
-std::vector<RunResult> run_batch(const Config& c, game::Policy policy, unsigned threads,
-                                 const std::function<void(uint32_t)>& progress) {
-    std::vector<RunResult> out(c.runs);
+namespace {
+// The runs of a batch over `threads` threads, handed in chunks of consecutive runs to
+// sink(results, count) (from the worker threads, several at once): nothing of batch size is
+// allocated or zeroed here, so a batch that only sums its runs touches no memory per run.
+template <class Sink>
+void for_each_chunk(const Config& c, game::Policy policy, unsigned threads,
+                    const std::function<void(uint32_t)>& progress, Sink&& sink) {
     std::atomic<uint32_t> next{0}, done{0};
     constexpr uint32_t kChunk = 256;
     auto worker = [&] {
+        RunResult chunk[kChunk];
         for (;;) {
             const uint32_t begin = next.fetch_add(kChunk);
             if (begin >= c.runs) return;
             const uint32_t end = std::min(c.runs, begin + kChunk);
-            for (uint32_t r = begin; r < end; ++r) out[r] = run_one(c, policy, r);
+            for (uint32_t r = begin; r < end; ++r) chunk[r - begin] = run_one(c, policy, r);
+            sink(static_cast<const RunResult*>(chunk), end - begin);
             done.fetch_add(end - begin);
         }
     };
@@ -96,7 +102,29 @@ std::vector<RunResult> run_batch(const Config& c, game::Policy policy, unsigned 
         last.join();
     }
     for (auto& t : pool) t.join();
+}
+}  // namespace
+
+std::vector<RunResult> run_batch(const Config& c, game::Policy policy, unsigned threads,
+                                 const std::function<void(uint32_t)>& progress) {
+    std::vector<RunResult> out(c.runs);
+    for_each_chunk(c, policy, threads, progress, [&](const RunResult* runs, uint32_t n) {
+        std::copy(runs, runs + n, out.begin() + runs[0].run);
+    });
     return out;
+}
+
+BatchTotals run_batch_totals(const Config& c, game::Policy policy, unsigned threads) {
+    std::atomic<uint64_t> slots{0};
+    for_each_chunk(c, policy, threads, {}, [&](const RunResult* runs, uint32_t n) {
+        uint64_t sum = 0;
+        for (uint32_t i = 0; i < n; ++i) sum += runs[i].slots;
+        slots.fetch_add(sum);
+    });
+    BatchTotals t;
+    t.runs = c.runs;
+    t.slots = slots.load();
+    return t;
 }
 
 namespace {

@@ -59,6 +59,13 @@ RunResult run_one(const Config& c, game::Policy policy, uint32_t run,
 std::vector<RunResult> run_batch(const Config& c, game::Policy policy, unsigned threads,
                                  const std::function<void(uint32_t)>& progress = {});
 
+// What the bench needs of a batch, summed as the runs are made (no per-run results kept).
+struct BatchTotals {
+    uint32_t runs = 0;
+    uint64_t slots = 0;
+};
+BatchTotals run_batch_totals(const Config& c, game::Policy policy, unsigned threads);
+
 Summary summarize(game::Policy policy, const std::vector<RunResult>& runs);
 
 }  // namespace model
