@@ -368,7 +368,7 @@ void World::play(const SlotView& view) {
     ++slot_;
     Action act[kMaxVehicles];
     VehicleType types[kMaxVehicles];
-    for (uint8_t i = 0; i < n_; ++i) {
+    for (uint8_t i = 0; i < kMaxVehicles; ++i) {  // all of them: a fixed size, a few wide stores
         act[i] = kWait;
         types[i] = VehicleType::kSR;
     }
