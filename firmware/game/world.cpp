@@ -172,34 +172,15 @@ void World::place(uint8_t i, int16_t x, int32_t t_e) {
 }
 
 uint8_t World::sense(uint8_t i, uint8_t& d) const {
-    SlotView s;
-    locate(s);
-    return sense_in(i, s, d);
-}
-
-void World::locate(SlotView& s) const {
-    s.in_alley = s.acting = 0;
-    s.group[0] = s.group[1] = 0;
-    for (uint8_t i = 0; i < n_; ++i) {
-        const Vehicle& v = v_[i];
-        const uint32_t bit = uint32_t(1) << i;
-        s.cell[i] = cell_of(v);
-        s.group[uint8_t(v.group)] |= bit;
-        if (in_alley(v)) s.in_alley |= bit;
-        if (acting(v)) s.acting |= bit;
-    }
-}
-
-uint8_t World::sense_in(uint8_t i, const SlotView& s, uint8_t& d) const {
     d = 0;
-    const uint32_t bit = uint32_t(1) << i;
-    if (!(s.acting & bit)) return kNone;
-    const int16_t dir = (s.group[0] & bit) ? 1 : -1;
-    const int16_t here = s.cell[i];
+    const Vehicle& v = v_[i];
+    if (!acting(v)) return kNone;
+    const int16_t dir = v.group == Group::kEast ? 1 : -1;
+    const int16_t here = cell_of(v);
     uint8_t best = kNone;
-    for (uint32_t others = s.in_alley & ~bit; others; others &= others - 1) {  // ascending j
-        const uint8_t j = uint8_t(__builtin_ctz(others));
-        const int16_t dist = int16_t((s.cell[j] - here) * dir);
+    for (uint8_t j = 0; j < n_; ++j) {
+        if (j == i || !in_alley(v_[j])) continue;
+        const int16_t dist = int16_t((cell_of(v_[j]) - here) * dir);
         if (dist >= 1 && dist <= p_.D && (best == kNone || dist < d)) {
             best = j;
             d = uint8_t(dist);
@@ -245,12 +226,11 @@ void World::look(SlotView& s) const {
         s.count[g] = 0;
         s.min_id[g] = 0xFF;
     }
-    locate(s);
     for (uint8_t i = 0; i < n_; ++i) {
         const Vehicle& v = v_[i];
         const uint8_t g = uint8_t(v.group);
         if (s.min_id[g] == 0xFF) s.min_id[g] = v.id;  // ids ascend within a group
-        s.sensed[i] = sense_in(i, s, s.d[i]);
+        s.sensed[i] = sense(i, s.d[i]);
         if (v.escaped) continue;
         if (s.count[g] == 0 || v.x > s.front[g]) s.front[g] = v.x;
         if (v.x < s.rear[g]) s.rear[g] = v.x;
@@ -375,17 +355,19 @@ void World::play(const SlotView& view) {
     // Every acting vehicle's type from its own view (what TYPES/STATE broadcast).
     if (p_.policy == Policy::kTypes || p_.policy == Policy::kState)
         for (uint8_t i = 0; i < n_; ++i)
-            if (view.acting & (uint32_t(1) << i)) types[i] = own_type(p_, observe(i, view, act, types));
+            if (acting(v_[i])) types[i] = own_type(p_, observe(i, view, act, types));
     // Decisions front to back within each group, so a mate's decision is known behind it.
+    uint32_t decided = 0;  // bit i: vehicle i has decided
     static_assert(kMaxVehicles <= 32, "one bit per vehicle");
     for (uint8_t g = 0; g < 2; ++g) {
-        for (uint32_t undecided = view.acting & view.group[g]; undecided;) {
-            uint8_t next = kNone;  // the frontmost undecided one (the lowest index of equals)
-            for (uint32_t m = undecided; m; m &= m - 1) {
-                const uint8_t i = uint8_t(__builtin_ctz(m));
-                if (next == kNone || v_[i].x > v_[next].x) next = i;
-            }
-            undecided &= ~(uint32_t(1) << next);
+        for (;;) {
+            uint8_t next = kNone;
+            for (uint8_t i = 0; i < n_; ++i)
+                if (!(decided & (uint32_t(1) << i)) && uint8_t(v_[i].group) == g && acting(v_[i]) &&
+                    (next == kNone || v_[i].x > v_[next].x))
+                    next = i;
+            if (next == kNone) break;
+            decided |= uint32_t(1) << next;
             act[next] = decide_(p_, observe(next, view, act, types), v_[next].memory, v_[next].rng);
         }
     }

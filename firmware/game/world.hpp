@@ -81,17 +81,10 @@ private:
     struct SlotView {
         uint8_t sensed[kMaxVehicles];
         uint8_t d[kMaxVehicles];
-        int16_t cell[kMaxVehicles];  // cell_of() of each vehicle
-        uint32_t in_alley, acting;   // bit i: in_alley() / acting() of vehicle i
-        uint32_t group[2];           // bit i: vehicle i is of the group (escaped or not)
         int16_t rear[2], front[2];
         uint8_t count[2], min_id[2];
     };
     void look(SlotView& s) const;
-    // sense(i) from the cells and masks of look(): the same vehicle and distance.
-    uint8_t sense_in(uint8_t i, const SlotView& s, uint8_t& d) const;
-    // The cells and masks of s for the vehicles as they are now.
-    void locate(SlotView& s) const;
     // One slot from the view of its start (step() once look() is done).
     void play(const SlotView& view);
     // Slots of free flow from now (0 if this slot is not free flow), at most max_slots.
