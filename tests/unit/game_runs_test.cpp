@@ -61,6 +61,22 @@ TEST(GameRuns, FigureConfigurationsTerminate) {
             }
 }
 
+// The bench's totals, summed per chunk as the runs are made, are those of the kept runs
+// (a batch that is not a whole number of chunks, on 1 and on several threads).
+TEST(GameRuns, BatchTotalsAreTheSumsOfTheRuns) {
+    const auto c = config(1, 1, 1000, 5);
+    for (Policy p : {Policy::kNoComm, Policy::kCentral}) {
+        uint64_t slots = 0;
+        for (const auto& r : model::run_batch(c, p, 1)) slots += r.slots;
+        EXPECT_GT(slots, 1000u);
+        for (unsigned t : {1u, 3u}) {
+            const model::BatchTotals totals = model::run_batch_totals(c, p, t);
+            EXPECT_EQ(totals.runs, c.runs) << model::policy_name(p) << ' ' << t;
+            EXPECT_EQ(totals.slots, slots) << model::policy_name(p) << ' ' << t;
+        }
+    }
+}
+
 TEST(GameRuns, SameSeedSameResultsOnOneAndManyThreads) {
     const auto c = config(3, 3, 700, 99);
     for (Policy p : {Policy::kRandomC, Policy::kNoComm, Policy::kTypes}) {
