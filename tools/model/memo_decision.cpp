@@ -67,10 +67,10 @@ private:
         return Key{word(i), word(j), uint16_t(rows | cols << 8)};
     }
     struct Entry {
-        bool used = false;
-        Key key;
-        StageGame game;
-        Solution solution;
+        bool used = false;  // every member initialized: the memo is constant-initialized (below)
+        Key key{};
+        StageGame game{};
+        Solution solution{};
     };
 
     static uint32_t hash(const Key& k) {
@@ -93,13 +93,15 @@ private:
     }
 
     Entry table_[kEntries];
-    Params params_;
+    Params params_{};
     bool has_params_ = false;
     const Entry* last_ = nullptr;
 };
 
 SolutionMemo& memo() {
-    static thread_local SolutionMemo m;  // one per thread: no locks, and results do not depend on it
+    // One per thread: no locks, and results do not depend on it. Constant-initialized (zeros),
+    // so reaching it is a TLS address, with no first-use guard on every call.
+    static thread_local SolutionMemo m;
     return m;
 }
 
