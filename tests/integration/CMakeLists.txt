@@ -104,6 +104,13 @@ add_test(NAME sweep.local-and-parallel
                  ${CMAKE_SOURCE_DIR}/tools/sweep/alley_sweep.py ${CMAKE_SOURCE_DIR}/scenarios/1v1.toml
                  ${CMAKE_CURRENT_BINARY_DIR}/sweep-test)
 set_tests_properties(sweep.local-and-parallel PROPERTIES LABELS integration TIMEOUT 300)
+# ./alley sweep --slurm --submit on a one-node Slurm cluster the test starts (munged, slurmctld,
+# slurmd in a temporary directory) and stops: the merge job's tables equal a local sweep's.
+add_test(NAME sweep.slurm
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_slurm_test.sh $<TARGET_FILE:alley-sim>
+                 ${CMAKE_SOURCE_DIR}/tools/sweep/alley_sweep.py ${CMAKE_SOURCE_DIR}/scenarios/1v1.toml
+                 ${CMAKE_CURRENT_BINARY_DIR}/sweep-slurm)
+set_tests_properties(sweep.slurm PROPERTIES LABELS "integration;nosan" TIMEOUT 300)
 # The [sweep] table (scenario or --sweep FILE) plans the flags' jobs; bad entries exit 2 naming
 # the file and the key; alley-sim --check reads the grid.
 add_test(NAME sweep.table

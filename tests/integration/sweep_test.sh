@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # ./alley sweep end to end on native robots: the plan, the runs, the merged tables; the same
-# jobs through GNU parallel (--emit-jobs, --merge) give the same statistics; a missing job is
-# reported by the merge.
+# jobs through GNU parallel (--emit-jobs, parallel --sshlogin :, --merge) give the same tables;
+# a missing job is reported by the merge.
 # usage: sweep_test.sh ALLEY_SIM SWEEP_PY SCENARIO WORK_DIR
 set -euo pipefail
 sim="$1"; sweep="$2"; scen="$3"; work="$4"
@@ -28,17 +28,19 @@ s = [r for r in csv.DictReader(open(f"{d}/summary.csv")) if r["params"] == "game
 m = sum(float(r["mean_elapsed"]) for r in rows) / len(rows)
 assert len(rows) == 3 and abs(m - float(s["mean_elapsed"])) < 1e-3, (m, s["mean_elapsed"])
 PY
-# The same jobs as command lines, run by GNU parallel, merged: the same statistics.
+# The same jobs as command lines, run by GNU parallel as on other machines (--sshlogin ':' is
+# this one, as a login without ssh), merged: the same tables; every job exit 0 in its job log.
 python3 "$sweep" "${args[@]}" -o "$work/par" --emit-jobs > "$work/jobs.txt" 2> /dev/null
 [[ $(wc -l < "$work/jobs.txt") == 12 ]] || fail "12 command lines"
-if command -v parallel > /dev/null; then
-  parallel -j 2 < "$work/jobs.txt"
-  python3 "$sweep" --merge "$work/par" > "$work/par.txt" || fail "merge after parallel"
-  diff <(cut -d, -f1-12 "$work/local/summary.csv") <(cut -d, -f1-12 "$work/par/summary.csv") \
-    || fail "parallel's runs give other statistics than the local sweep"
-else
-  echo "note: GNU parallel not installed, its part skipped"
-fi
+command -v parallel > /dev/null || fail "GNU parallel not installed (Debian parallel: ./alley setup)"
+parallel --sshlogin 2/: --joblog "$work/par.log" < "$work/jobs.txt" || fail "parallel --sshlogin 2/: exit $?"
+[[ $(awk 'NR > 1 && $7 == 0' "$work/par.log" | wc -l) == 12 ]] || fail "12 jobs exit 0 in parallel's job log"
+python3 "$sweep" --merge "$work/par" > "$work/par.txt" || fail "merge after parallel"
+grep -q "12 of 12 jobs merged" "$work/par.txt" || fail "merge after parallel: $(head -1 "$work/par.txt")"
+diff <(cut -d, -f1-12 "$work/local/summary.csv") <(cut -d, -f1-12 "$work/par/summary.csv") \
+  || fail "parallel's runs give other statistics than the local sweep"
+diff <(cut -d, -f1-12,14 "$work/local/results.csv") <(cut -d, -f1-12,14 "$work/par/results.csv") \
+  || fail "parallel's runs give other results than the local sweep"
 # A job without results: the merge names it and fails.
 rm -rf "$work/local/runs/j00005"
 if python3 "$sweep" --merge "$work/local" > "$work/missing.txt"; then fail "merge with a missing job succeeded"; fi

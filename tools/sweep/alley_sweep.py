@@ -15,6 +15,10 @@ run per job, merged into one table.
       for GNU parallel to spread over the cores of several machines (every host needs this
       checkout and build at the same path, and the output directory shared, e.g. over NFS;
       see docs/sweep.md for a set-up without a shared directory).
+  ./alley sweep ... --slurm [--slurm-chunk N] [--partition P] [--time T] [--submit]
+      plans the same jobs and writes a Slurm job array (DIR/sweep.sbatch, N jobs per task) and its
+      merge (DIR/merge.sbatch, a job that runs once the array has ended), then prints the two
+      sbatch commands or, with --submit, submits them (slurm.py).
   ./alley sweep --merge DIR
       merges the finished jobs of DIR (after parallel, or to look at a sweep still running).
 
@@ -42,6 +46,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from progress import Progress  # noqa: E402
 from sweep_table import OWN_KEYS, UsageError, read_sweep_table  # noqa: E402
+import slurm  # noqa: E402
 
 LEVELS = ["RANDOM", "RANDOM-C", "NOCOMM", "TYPES", "STATE"]
 PLAN = "jobs.csv"
@@ -218,6 +223,16 @@ def shell_line(cmd, run_dir):
             f" || test $? -eq {NOT_FINISHED}")
 
 
+def job_lines(a, out, jobs):
+    """The shell command line of each job (with --resume: of each job without a summary.json)."""
+    lines = []
+    for j in jobs:
+        cmd, run_dir = command(a, out, j)
+        if not (a.resume and os.path.exists(os.path.join(run_dir, "summary.json"))):
+            lines.append(shell_line(cmd, run_dir))
+    return lines
+
+
 def run_local(a, out, jobs):
     todo = []
     for j in jobs:
@@ -358,6 +373,12 @@ def main():
     ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1, help="jobs at a time (default: cores)")
     ap.add_argument("--resume", action="store_true", help="skip jobs whose summary.json exists")
     ap.add_argument("--emit-jobs", action="store_true", help="write the plan, print one command per job, run none")
+    ap.add_argument("--slurm", action="store_true",
+                    help="write the plan as a Slurm job array and its merge job (DIR/sweep.sbatch, DIR/merge.sbatch), run none")
+    ap.add_argument("--slurm-chunk", type=int, metavar="N", help="jobs per array task (default 10)")
+    ap.add_argument("--partition", metavar="P", help="the Slurm partition (default: the cluster's)")
+    ap.add_argument("--time", metavar="T", help="the Slurm time limit of each task and the merge, e.g. 30 or 2:00:00")
+    ap.add_argument("--submit", action="store_true", help="with --slurm: submit both with sbatch and print the ids")
     ap.add_argument("--merge", metavar="DIR", help="merge the finished jobs of a sweep directory")
     ap.add_argument("--quiet", action="store_true", help="no progress line on stderr")
     version.add_argument(ap, "alley sweep")
@@ -367,6 +388,9 @@ def main():
     except UsageError as e:
         print(f"alley sweep: {e}", file=sys.stderr)
         return 2
+    except slurm.SlurmError as e:
+        print(f"alley sweep: {e}", file=sys.stderr)
+        return 1
 
 
 def sweep(ap, a):
@@ -378,6 +402,7 @@ def sweep(ap, a):
         raise SystemExit(f"alley sweep: {a.sim}: not an executable (build first: ./alley build)")
     if a.jobs < 1:
         ap.error("--jobs must be at least 1")
+    slurm.check_options(a)
     out = a.out or os.path.join("runs", time.strftime("sweep-%Y%m%d-%H%M%S"))
     jobs = plan(a)
     check_grid(a, jobs)
@@ -389,6 +414,8 @@ def sweep(ap, a):
         print(f"alley sweep: {len(jobs)} jobs planned in {out}/{PLAN}; merge with: ./alley sweep --merge {out}",
               file=sys.stderr)
         return 0
+    if a.slurm:
+        return slurm.run(a, out, job_lines(a, out, jobs))
     print(f"alley sweep: {len(jobs)} jobs into {out}, {a.jobs} at a time", file=sys.stderr)
     failed, wall, sim_s, ran = run_local(a, out, jobs)
     missing = merge(out)
