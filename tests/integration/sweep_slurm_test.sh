@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# sweep.slurm: a one-node Slurm cluster on this machine (Debian's munge and slurm-wlm: munged,
-# slurmctld and slurmd, their key, sockets, state and logs in a temporary directory, stopped on
-# any exit; /etc/slurm and /etc/munge untouched) runs a small sweep submitted by
+# sweep.slurm: a one-node Slurm cluster on this machine (slurm_cluster.sh: munged, slurmctld and
+# slurmd in a temporary directory, stopped on any exit; /etc/slurm and /etc/munge untouched)
+# runs a small sweep submitted by
 # `alley sweep --slurm --submit`: the merge job's table equals a local sweep's. Then the printed
 # sbatch commands, run as a user would, with one job broken: the merge job names it and fails.
 # The --slurm flags' usage errors exit 2, a missing sbatch exits 1. If the daemons do not come
@@ -11,23 +11,9 @@ set -euo pipefail
 sim="$1"; sweep="$2"; scen="$3"; work="$4"
 rm -rf "$work"; mkdir -p "$work"
 args=(--sim "$sim" --scenario "$scen" --seeds 1-4 --levels NOCOMM --native)
-cluster=""
-pids=()
-show_logs() {
-  [[ -n "$cluster" ]] || return 0
-  local f
-  for f in "$cluster"/log/*; do echo "--- $f" >&2; tail -20 "$f" >&2; done
-}
-fail() { echo "FAIL: $*" >&2; show_logs; exit 1; }
-alive() { local p; for p in "${pids[@]}"; do kill -0 "$p" 2> /dev/null && return 0; done; return 1; }
-stop_cluster() {   # the daemons this test started (by pid), then their directory
-  local p i
-  for p in "${pids[@]}"; do kill "$p" 2> /dev/null || true; done
-  for i in $(seq 50); do alive || break; sleep 0.1; done
-  for p in "${pids[@]}"; do kill -9 "$p" 2> /dev/null || true; done
-  [[ -z "$cluster" ]] || rm -rf "$cluster"
-}
-trap stop_cluster EXIT
+source "$(dirname "${BASH_SOURCE[0]}")/slurm_cluster.sh"
+fail() { echo "FAIL: $*" >&2; slurm_cluster_logs; exit 1; }
+trap stop_slurm_cluster EXIT
 trap 'exit 1' INT TERM HUP
 
 # The flags, no cluster needed: usage errors exit 2, a missing sbatch exits 1.
@@ -45,73 +31,7 @@ mkdir -p "$work/bin"; ln -sf "$(python3 -c "import sys; print(sys.executable)")"
 rc=0; PATH="$work/bin" python3 "$sweep" "${args[@]}" -o "$work/nosbatch" --slurm --submit > /dev/null 2> "$work/err.txt" || rc=$?
 [[ $rc == 1 ]] && grep -q "sbatch not found" "$work/err.txt" || fail "no sbatch: exit $rc, $(cat "$work/err.txt")"
 
-PATH="$PATH:/usr/sbin"   # munged, slurmctld and slurmd (not on a user's PATH on Debian)
-for tool in munged mungekey slurmctld slurmd sbatch squeue sinfo scontrol; do
-  command -v "$tool" > /dev/null || fail "$tool not installed (Debian munge, slurm-wlm: ./alley setup)"
-done
-# munged wants every directory on its socket's path searchable by all, its key dir private.
-cluster=$(mktemp -d /tmp/alley-slurm.XXXXXX)
-chmod 755 "$cluster"
-mkdir -p "$cluster/log" "$cluster/state" "$cluster/spool"
-mkdir -m 700 "$cluster/munge"
-mungekey --create --bits 1024 --keyfile "$cluster/munge/munge.key" > /dev/null
-munged --foreground --key-file="$cluster/munge/munge.key" --socket="$cluster/munge.socket" \
-  --pid-file="$cluster/munge/munged.pid" --seed-file="$cluster/munge/munged.seed" \
-  --log-file="$cluster/log/munged.log" > "$cluster/log/munged.out" 2>&1 &
-pids+=($!)
-
-host=$(hostname -s)
-read -r ctld_port slurmd_port < <(python3 -c '
-import socket
-s = [socket.socket() for _ in range(2)]
-for x in s: x.bind(("127.0.0.1", 0))
-print(*[x.getsockname()[1] for x in s])')
-user=$(id -un)
-export SLURM_CONF="$cluster/slurm.conf"
-cat > "$SLURM_CONF" <<EOF
-ClusterName=alleytest
-SlurmctldHost=$host(127.0.0.1)
-SlurmctldPort=$ctld_port
-SlurmdPort=$slurmd_port
-SlurmUser=$user
-SlurmdUser=$user
-AuthType=auth/munge
-CredType=cred/munge
-AuthInfo=socket=$cluster/munge.socket
-StateSaveLocation=$cluster/state
-SlurmdSpoolDir=$cluster/spool
-SlurmctldPidFile=$cluster/slurmctld.pid
-SlurmdPidFile=$cluster/slurmd.pid
-SlurmctldLogFile=$cluster/log/slurmctld.log
-SlurmdLogFile=$cluster/log/slurmd.log
-ProctrackType=proctrack/linuxproc
-TaskPlugin=task/none
-JobAcctGatherType=jobacct_gather/none
-AccountingStorageType=accounting_storage/none
-JobCompType=jobcomp/none
-MpiDefault=none
-SwitchType=switch/none
-SelectType=select/cons_tres
-SelectTypeParameters=CR_CPU
-SchedulerType=sched/builtin
-ReturnToService=2
-MailProg=/bin/true
-NodeName=$host NodeAddr=127.0.0.1 $(slurmd -C | head -1 | cut -d' ' -f2-)
-PartitionName=alley Nodes=ALL Default=YES MaxTime=INFINITE State=UP
-EOF
-for i in $(seq 50); do [[ -S "$cluster/munge.socket" ]] && break; sleep 0.1; done
-[[ -S "$cluster/munge.socket" ]] || fail "munged did not start"
-slurmctld -D -f "$SLURM_CONF" > "$cluster/log/slurmctld.out" 2>&1 &
-pids+=($!)
-slurmd -D -f "$SLURM_CONF" > "$cluster/log/slurmd.out" 2>&1 &
-pids+=($!)
-state=""
-for i in $(seq 150); do
-  state=$(sinfo -h -N -o %t 2> /dev/null || true)
-  [[ "$state" == idle ]] && break
-  sleep 0.2
-done
-[[ "$state" == idle ]] || fail "the node is not idle after 30 s (sinfo: '$state')"
+start_slurm_cluster || fail "no Slurm cluster"
 
 wait_for() {   # JOB_ID...: until squeue lists none of them (2 min at most)
   local ids; ids=$(IFS=,; echo "$*")

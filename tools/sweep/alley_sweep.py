@@ -375,7 +375,7 @@ def main():
     ap.add_argument("--emit-jobs", action="store_true", help="write the plan, print one command per job, run none")
     ap.add_argument("--slurm", action="store_true",
                     help="write the plan as a Slurm job array and its merge job (DIR/sweep.sbatch, DIR/merge.sbatch), run none")
-    ap.add_argument("--slurm-chunk", type=int, metavar="N", help="jobs per array task (default 10)")
+    ap.add_argument("--slurm-chunk", type=int, metavar="N", help=f"jobs per array task (default {slurm.DEFAULT_CHUNK})")
     ap.add_argument("--partition", metavar="P", help="the Slurm partition (default: the cluster's)")
     ap.add_argument("--time", metavar="T", help="the Slurm time limit of each task and the merge, e.g. 30 or 2:00:00")
     ap.add_argument("--submit", action="store_true", help="with --slurm: submit both with sbatch and print the ids")

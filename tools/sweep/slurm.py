@@ -23,6 +23,7 @@ from sweep_table import UsageError
 TIME_LIMIT = re.compile(r"^(\d+-\d+(:\d+){0,2}|\d+(:\d+){0,2}|UNLIMITED|INFINITE)$")
 PARTITION = re.compile(r"^[A-Za-z0-9_.,-]+$")
 SWEEP_SCRIPT, MERGE_SCRIPT, JOB_LINES, LOG_DIR = "sweep.sbatch", "merge.sbatch", "jobs.txt", "slurm"
+DEFAULT_CHUNK = 10   # jobs per array task: a native job takes about a second, a task's start-up more
 
 
 class SlurmError(Exception):
@@ -96,17 +97,15 @@ def merge_script(a, out):
 
 
 def write_scripts(a, out, lines):
-    """DIR/jobs.txt, DIR/sweep.sbatch and DIR/merge.sbatch for these job lines; returns the two
-    scripts' paths and the number of array tasks."""
+    """DIR/jobs.txt, DIR/sweep.sbatch and DIR/merge.sbatch for these job lines (the paths in them
+    absolute); returns the number of array tasks."""
     out = os.path.abspath(out)
-    chunk = a.slurm_chunk or 10
     os.makedirs(os.path.join(out, LOG_DIR), exist_ok=True)
     _write(os.path.join(out, JOB_LINES), "".join(l + "\n" for l in lines))
-    text, tasks = sweep_script(a, out, len(lines), chunk)
-    sweep_path, merge_path = os.path.join(out, SWEEP_SCRIPT), os.path.join(out, MERGE_SCRIPT)
-    _write(sweep_path, text)
-    _write(merge_path, merge_script(a, out))
-    return sweep_path, merge_path, tasks
+    text, tasks = sweep_script(a, out, len(lines), a.slurm_chunk or DEFAULT_CHUNK)
+    _write(os.path.join(out, SWEEP_SCRIPT), text)
+    _write(os.path.join(out, MERGE_SCRIPT), merge_script(a, out))
+    return tasks
 
 
 def _sbatch(args):
@@ -119,19 +118,21 @@ def _sbatch(args):
 
 
 def run(a, out, lines):
-    """--slurm: write the scripts, then print the sbatch commands or (--submit) submit them."""
+    """--slurm: write the scripts, then print the sbatch commands or (--submit) submit them (the
+    paths printed as the user gave DIR: they run from here)."""
     if not lines:
         print(f"alley sweep: every job of {out} has its results (--resume): nothing to submit")
         return 0
-    sweep_path, merge_path, tasks = write_scripts(a, out, lines)
-    merged = os.path.join(os.path.abspath(out), LOG_DIR, "merge.out")
+    tasks = write_scripts(a, out, lines)
+    sweep_path, merge_path = os.path.join(out, SWEEP_SCRIPT), os.path.join(out, MERGE_SCRIPT)
+    merged = os.path.join(out, LOG_DIR, "merge.out")
     print(f"alley sweep: {len(lines)} jobs as a Slurm array of {tasks} task{'s' if tasks != 1 else ''} "
-          f"({a.slurm_chunk or 10} jobs per task): {sweep_path}, the merge: {merge_path}")
+          f"({a.slurm_chunk or DEFAULT_CHUNK} jobs per task): {sweep_path}, the merge: {merge_path}")
     if not a.submit:
         print("submit with:")
         print(f"  id=$(sbatch --parsable {shlex.quote(sweep_path)})")
         print(f"  sbatch --dependency=afterany:${{id%%;*}} {shlex.quote(merge_path)}")
-        print(f"the merged table: {merged} (or ./alley sweep --merge {out})")
+        print(f"the merged table then: {merged} (or ./alley sweep --merge {out})")
         return 0
     array_id = _sbatch([sweep_path])
     print(f"job array: {array_id}")
@@ -139,5 +140,5 @@ def run(a, out, lines):
         merge_id = _sbatch([f"--dependency=afterany:{array_id}", merge_path])
     except SlurmError as e:
         raise SlurmError(f"{e} (the array {array_id} is submitted: merge by hand with ./alley sweep --merge {out})")
-    print(f"merge job: {merge_id} (after {array_id}); the merged table: {merged}")
+    print(f"merge job: {merge_id} (after {array_id}); the merged table then: {merged}")
     return 0
