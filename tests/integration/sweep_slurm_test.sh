@@ -27,6 +27,8 @@ usage_error "--submit goes with --slurm" --submit
 usage_error "--slurm-chunk 0: at least 1" --slurm --slurm-chunk 0
 usage_error "--time 2h: not a Slurm time limit" --slurm --time 2h
 usage_error "one or the other" --slurm --emit-jobs
+usage_error "has a blank or a %" --slurm -o "$work/a b"
+[[ ! -e "$work/a b" ]] || fail "a refused --slurm sweep wrote its directory"
 mkdir -p "$work/bin"; ln -sf "$(python3 -c "import sys; print(sys.executable)")" "$work/bin/python3"   # a PATH without sbatch
 rc=0; PATH="$work/bin" python3 "$sweep" "${args[@]}" -o "$work/nosbatch" --slurm --submit > /dev/null 2> "$work/err.txt" || rc=$?
 [[ $rc == 1 ]] && grep -q "sbatch not found" "$work/err.txt" || fail "no sbatch: exit $rc, $(cat "$work/err.txt")"
@@ -53,7 +55,7 @@ grep -q "4 jobs as a Slurm array of 2 tasks (3 jobs per task)" "$work/submit.txt
 wait_for "$array" "$merge"
 [[ $(job_state "$merge") == COMPLETED ]] || fail "merge job $merge: $(job_state "$merge"), $(cat "$work/slurm/slurm/merge.out")"
 grep -q "4 of 4 jobs merged" "$work/slurm/slurm/merge.out" || fail "merge output: $(cat "$work/slurm/slurm/merge.out")"
-grep -q "task 2 (lines 4-6 of jobs.txt): 0 failed" "$work/slurm/slurm/task-2.out" || fail "task 2's log"
+grep -q "task 2 (lines 4-4 of jobs.txt): 0 failed" "$work/slurm/slurm/task-2.out" || fail "task 2's log"
 
 # The same plan swept locally: the same tables (but the wall times).
 python3 "$sweep" "${args[@]}" -j 2 -o "$work/local" --quiet > /dev/null 2>&1 || fail "local sweep"
@@ -61,6 +63,12 @@ diff <(cut -d, -f1-12 "$work/local/summary.csv") <(cut -d, -f1-12 "$work/slurm/s
   || fail "Slurm's summary.csv differs from the local sweep's"
 diff <(cut -d, -f1-12,14 "$work/local/results.csv") <(cut -d, -f1-12,14 "$work/slurm/results.csv") \
   || fail "Slurm's results.csv differs from the local sweep's"
+
+# --resume: only the jobs without results go into jobs.txt.
+rm -rf "$work/slurm/runs/j00003"
+python3 "$sweep" "${args[@]}" -o "$work/slurm" --slurm --resume > "$work/resume.txt" || fail "--slurm --resume"
+[[ $(wc -l < "$work/slurm/jobs.txt") == 1 ]] && grep -q -- "--seed 3 " "$work/slurm/jobs.txt" \
+  || fail "--slurm --resume: jobs.txt is not job 3 alone: $(cat "$work/slurm/jobs.txt")"
 
 # The printed commands, as a user runs them, with job 2 broken: its task fails, the merge runs
 # anyway, names the job without results and fails.

@@ -402,8 +402,8 @@ def sweep(ap, a):
         raise SystemExit(f"alley sweep: {a.sim}: not an executable (build first: ./alley build)")
     if a.jobs < 1:
         ap.error("--jobs must be at least 1")
-    slurm.check_options(a)
     out = a.out or os.path.join("runs", time.strftime("sweep-%Y%m%d-%H%M%S"))
+    slurm.check_options(a, out)
     jobs = plan(a)
     check_grid(a, jobs)
     write_plan(a, out, jobs)

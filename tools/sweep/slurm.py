@@ -16,6 +16,7 @@ import re
 import shlex
 import shutil
 import subprocess
+import sys
 
 from sweep_table import UsageError
 
@@ -23,6 +24,7 @@ from sweep_table import UsageError
 TIME_LIMIT = re.compile(r"^(\d+-\d+(:\d+){0,2}|\d+(:\d+){0,2}|UNLIMITED|INFINITE)$")
 PARTITION = re.compile(r"^[A-Za-z0-9_.,-]+$")
 SWEEP_SCRIPT, MERGE_SCRIPT, JOB_LINES, LOG_DIR = "sweep.sbatch", "merge.sbatch", "jobs.txt", "slurm"
+MAX_ARRAY_TASKS = 1000   # Slurm's default MaxArraySize is 1001: indices 0-1000
 DEFAULT_CHUNK = 10   # jobs per array task: a native job takes about a second, a task's start-up more
 
 
@@ -30,8 +32,9 @@ class SlurmError(Exception):
     """sbatch is missing or refused a script: a runtime failure, exit 1."""
 
 
-def check_options(a):
-    """The --slurm flags alone make no sense, nor a chunk below 1 or a --time Slurm does not read."""
+def check_options(a, out):
+    """The --slurm flags alone make no sense, nor a chunk below 1, a --time Slurm does not read or
+    a sweep directory an #SBATCH line cannot name."""
     if not a.slurm:
         given = [f for f, v in (("--submit", a.submit), ("--partition", a.partition), ("--time", a.time),
                                 ("--slurm-chunk", a.slurm_chunk is not None)) if v]
@@ -40,12 +43,19 @@ def check_options(a):
         return
     if a.emit_jobs:
         raise UsageError("--slurm and --emit-jobs: one or the other (--slurm writes the jobs to DIR/jobs.txt)")
+    if re.search(r"[\s%]", os.path.abspath(out)):   # an #SBATCH line ends at a blank; % is a file name pattern
+        raise UsageError(f"--slurm: the sweep directory {os.path.abspath(out)} has a blank or a % in its path "
+                         "(Slurm's --output cannot hold it): another -o DIR")
     if a.slurm_chunk is not None and a.slurm_chunk < 1:
         raise UsageError(f"--slurm-chunk {a.slurm_chunk}: at least 1 job per array task")
     if a.time is not None and not TIME_LIMIT.match(a.time):
         raise UsageError(f"--time {a.time}: not a Slurm time limit (e.g. 30, 2:00:00 or 1-12)")
     if a.partition is not None and not PARTITION.match(a.partition):
         raise UsageError(f"--partition {a.partition}: not a partition name (letters, digits, _ . -)")
+
+
+def _jobs(n):
+    return f"{n} job{'s' if n != 1 else ''}"
 
 
 def _header(name, what, a, output):
@@ -69,13 +79,14 @@ def _write(path, text):
 def sweep_script(a, out, n_lines, chunk):
     tasks = math.ceil(n_lines / chunk)
     job_lines = shlex.quote(os.path.join(out, JOB_LINES))
-    body = _header("alley-sweep", f"the {n_lines} jobs of {JOB_LINES}, {chunk} per array task", a, os.path.join(out, LOG_DIR, "task-%a.out")) + [
+    body = _header("alley-sweep", f"the {_jobs(n_lines)} of {JOB_LINES}, {chunk} per array task", a,
+                   os.path.join(out, LOG_DIR, "task-%a.out")) + [
         f"#SBATCH --array=1-{tasks}",
         "#SBATCH --ntasks=1",
         "#SBATCH --cpus-per-task=1",
         "set -u",
         f"first=$(( (SLURM_ARRAY_TASK_ID - 1) * {chunk} + 1 ))",
-        f"last=$(( first + {chunk} - 1 ))",
+        f"last=$(( first + {chunk} - 1 < {n_lines} ? first + {chunk} - 1 : {n_lines} ))",
         "failed=0",
         "while IFS= read -r -u 3 job; do",
         '  bash -c "$job" < /dev/null || failed=$(( failed + 1 ))',
@@ -126,8 +137,11 @@ def run(a, out, lines):
     tasks = write_scripts(a, out, lines)
     sweep_path, merge_path = os.path.join(out, SWEEP_SCRIPT), os.path.join(out, MERGE_SCRIPT)
     merged = os.path.join(out, LOG_DIR, "merge.out")
-    print(f"alley sweep: {len(lines)} jobs as a Slurm array of {tasks} task{'s' if tasks != 1 else ''} "
+    print(f"alley sweep: {_jobs(len(lines))} as a Slurm array of {tasks} task{'s' if tasks != 1 else ''} "
           f"({a.slurm_chunk or DEFAULT_CHUNK} jobs per task): {sweep_path}, the merge: {merge_path}")
+    if tasks > MAX_ARRAY_TASKS:
+        print(f"alley sweep: note: {tasks} array tasks, more than Slurm's default MaxArraySize allows "
+              f"({MAX_ARRAY_TASKS}): if sbatch refuses, a larger --slurm-chunk", file=sys.stderr)
     if not a.submit:
         print("submit with:")
         print(f"  id=$(sbatch --parsable {shlex.quote(sweep_path)})")
