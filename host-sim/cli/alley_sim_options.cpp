@@ -10,6 +10,7 @@
 #include <map>
 
 #include "cli/cli_common.hpp"
+#include "run/alley_run.hpp"
 
 namespace cli {
 
@@ -48,9 +49,10 @@ void add_run_options(CLI::App& cli, SimOptions& o) {
         ->check(CLI::IsMember({"RANDOM", "RANDOM-C", "NOCOMM", "TYPES", "STATE"}));
     cli.add_option("--channel", o.channel, "radio channel written to EEPROM")->check(CLI::Range(11u, 26u));
     cli.add_option("--alleys", o.alley_copies,
-                   "scenario: run N copies side by side in one simulation, each on its own channel (ids + 1000 k, "
-                   "seed + k): fleets beyond one alley (the game numbers at most 32 robots)")
-        ->check(CLI::Range(1, 16));
+                   "scenario: run N copies side by side in one simulation, 1 km apart, on channels 11-26 in turn "
+                   "(ids + 1000 k, + 500 k beyond 65 copies; seed + k): fleets beyond one alley (the game "
+                   "numbers at most 32 robots)")
+        ->check(CLI::Range(1, sim::kMaxAlleys));
     cli.add_option("--set", o.scenario_sets,
                    "scenario: change a key before the run, KEY=VALUE (game.k=5, radio.ideal=false, robot.*.runner=native)");
     cli.add_option("--scenario", o.scenario_path,

@@ -130,7 +130,10 @@ uint64_t Medium::announce(Frame f) {
     if (!windows_.empty()) decide_window_losses(id, f);
     for (size_t i = 0; i < nodes_.size(); ++i)
         if (int(i) != node && nodes_[i].radio && nodes_[i].radio->channel() == f.channel) post(id, f, int(i), 0);
-    frames_.emplace(id, std::move(f));
+    const Frame& stored = frames_.emplace(id, std::move(f)).first->second;
+    by_channel_[stored.channel].emplace(id, &stored);
+    uncaptured_.emplace(stored.start, id);
+    by_end_.emplace(stored.end, id);
     ++version_;
     return id;
 }
@@ -165,19 +168,23 @@ void Medium::truncate(uint64_t frame, uint64_t now) {
     if (it == frames_.end()) return;
     it->second.truncated = true;
     ++version_;
-    if (now < it->second.end) it->second.end = std::max(now, it->second.start);
+    if (now >= it->second.end) return;
+    by_end_.erase({it->second.end, frame});
+    it->second.end = std::max(now, it->second.start);
+    by_end_.emplace(it->second.end, frame);
 }
 
 double Medium::energy_dbm(int node, uint64_t t, uint64_t* steady_until) const {
     const uint8_t ch = channel_of(size_t(node));
     double total = mw(p_.noise_dbm);
     // (The radio asks this at pin updates; with many nodes the frames of the last second are many.)
-    auto it = on_air_from(t);
+    const ChannelFrames& frames = on_channel(ch);
+    auto it = on_air_from(frames, t);
     // The sum changes only where a frame of the channel starts or ends (the frames skipped
     // above ended long before t).
     uint64_t until = UINT64_MAX;
-    for (; it != frames_.end(); ++it) {   // summed oldest first, as over the whole map
-        const Frame& f = it->second;
+    for (; it != frames.end(); ++it) {   // summed oldest first, as over the whole map
+        const Frame& f = *it->second;
         if (f.src == node || f.channel != ch || t >= f.end) continue;
         if (t < f.start) {
             until = std::min(until, f.start);
@@ -193,23 +200,31 @@ double Medium::energy_dbm(int node, uint64_t t, uint64_t* steady_until) const {
 // The first frame that can be on air at t or later: frames are announced at most a quantum
 // and a native node's busy-wait (~1 ms) out of time order and last at most 4.3 ms, so once
 // one (newest first) ended 10 ms before t, no older one reaches t.
-std::map<uint64_t, Medium::Frame>::const_iterator Medium::on_air_from(uint64_t t) const {
+// (What holds for all frames holds for one channel's.)
+Medium::ChannelFrames::const_iterator Medium::on_air_from(const ChannelFrames& frames, uint64_t t) {
     constexpr uint64_t kOlderAllOverNs = 10000000;
-    auto it = frames_.end();
-    while (it != frames_.begin()) {
+    auto it = frames.end();
+    while (it != frames.begin()) {
         auto prev = std::prev(it);
-        if (prev->second.end + kOlderAllOverNs < t) break;
+        if (prev->second->end + kOlderAllOverNs < t) break;
         it = prev;
     }
     return it;
 }
 
+const Medium::ChannelFrames& Medium::on_channel(uint8_t channel) const {
+    static const ChannelFrames kNone;
+    auto it = by_channel_.find(channel);
+    return it == by_channel_.end() ? kNone : it->second;
+}
+
 double Medium::interference_mw(uint64_t frame, int node) const {
     const Frame& f = frames_.at(frame);
     double sum = 0;
-    for (auto it = on_air_from(f.start); it != frames_.end(); ++it) {   // summed in id order, as over the whole map
+    const ChannelFrames& frames = on_channel(f.channel);
+    for (auto it = on_air_from(frames, f.start); it != frames.end(); ++it) {   // summed in id order, as over the whole map
         const uint64_t id = it->first;
-        const Frame& g = it->second;
+        const Frame& g = *it->second;
         if (id == frame || g.src == node || g.channel != f.channel) continue;
         if (g.end <= f.start || g.start >= f.end) continue;
         sum += mw(rx_power_dbm(g.src, node, g.tx_dbm));
@@ -268,10 +283,10 @@ bool Medium::try_lock(uint64_t frame, int node, uint64_t t) {
     }
     // SINR at the SFD against whatever else is on air now.
     double others = mw(p_.noise_dbm);
-    for (auto g = on_air_from(t); g != frames_.end(); ++g)
-        if (g->first != frame && g->second.src != node && g->second.channel == f.channel && t >= g->second.start &&
-            t < g->second.end)
-            others += mw(rx_power_dbm(g->second.src, node, g->second.tx_dbm));
+    const ChannelFrames& frames = on_channel(f.channel);
+    for (auto g = on_air_from(frames, t); g != frames.end(); ++g)
+        if (g->first != frame && g->second->src != node && t >= g->second->start && t < g->second->end)
+            others += mw(rx_power_dbm(g->second->src, node, g->second->tx_dbm));
     if (p - dbm(others) < p_.capture_db) {
         ++n.counters.collisions;
         return false;
@@ -339,18 +354,23 @@ uint64_t Medium::frame_start_ns(uint64_t frame) const {
 void Medium::collect(uint64_t t) {
     // Frames are announced up to a quantum out of time order; capture the ones
     // that started before t in (start, id) order, then forget those long over.
-    std::vector<std::pair<uint64_t, uint64_t>> due;
-    for (auto& [id, f] : frames_)
-        if (!f.captured && f.start < t) due.emplace_back(f.start, id);
-    std::sort(due.begin(), due.end());
-    for (auto& [start, id] : due) {
-        Frame& f = frames_.at(id);
+    while (!uncaptured_.empty() && uncaptured_.begin()->first < t) {
+        Frame& f = frames_.at(uncaptured_.begin()->second);
+        uncaptured_.erase(uncaptured_.begin());
         f.captured = true;
         if (pcap_ && !f.bytes.empty()) capture(f);
     }
+    // (Every frame that ended that long ago started before t: it is captured by now.)
     constexpr uint64_t kKeepNs = 20000000;   // longer than any frame and any overlap check
-    for (auto it = frames_.begin(); it != frames_.end();)
-        it = (it->second.captured && it->second.end + kKeepNs < t) ? frames_.erase(it) : std::next(it);
+    while (!by_end_.empty() && by_end_.begin()->first + kKeepNs < t) {
+        const uint64_t id = by_end_.begin()->second;
+        by_end_.erase(by_end_.begin());
+        auto it = frames_.find(id);
+        auto ch = by_channel_.find(it->second.channel);
+        ch->second.erase(id);
+        if (ch->second.empty()) by_channel_.erase(ch);
+        frames_.erase(it);
+    }
 }
 
 // The TAP capture's receiver: the mean of the radios' positions (a sniffer in the middle of the
@@ -376,8 +396,9 @@ void Medium::capture(const Frame& f) {
         const Position at = sniffer_position();
         const auto power_mw = [&](const Frame& g) { return mw(rx_power_at(g.src, at, g.tx_dbm)); };
         double others = mw(p_.noise_dbm);
-        for (auto it = on_air_from(f.start); it != frames_.end(); ++it) {
-            const Frame& g = it->second;
+        const ChannelFrames& frames = on_channel(f.channel);
+        for (auto it = on_air_from(frames, f.start); it != frames.end(); ++it) {
+            const Frame& g = *it->second;
             if (&g != &f && g.channel == f.channel && g.end > f.start && g.start < f.end) others += power_mw(g);
         }
         const double signal = power_mw(f);

@@ -24,6 +24,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -173,7 +174,11 @@ private:
     void post(uint64_t id, Frame& f, int node, uint64_t after_ns);
     double draw(uint64_t frame, int node, uint64_t salt) const;
     double interference_mw(uint64_t frame, int node) const;
-    std::map<uint64_t, Frame>::const_iterator on_air_from(uint64_t t) const;
+    // The frames of one channel by id (the medium's frames_ own them): every sum over the frames
+    // on air (energy, interference, SINR at the SFD) looks at its channel's alone.
+    using ChannelFrames = std::map<uint64_t, const Frame*>;
+    const ChannelFrames& on_channel(uint8_t channel) const;
+    static ChannelFrames::const_iterator on_air_from(const ChannelFrames& frames, uint64_t t);
     double link_loss(int from, int to) const;
     void decide_window_losses(uint64_t id, Frame& f);
     void capture(const Frame& f);
@@ -182,6 +187,10 @@ private:
     MediumParams p_;
     std::vector<Node> nodes_;
     std::map<uint64_t, Frame> frames_;
+    std::map<uint8_t, ChannelFrames> by_channel_;
+    // collect()'s work lists, so that it touches only the frames it captures or forgets:
+    std::set<std::pair<uint64_t, uint64_t>> uncaptured_;   // (start, id) of the frames not captured yet
+    std::set<std::pair<uint64_t, uint64_t>> by_end_;       // (end, id) of every frame
     std::map<std::pair<int, int>, double> link_loss_;
     std::vector<LossWindow> windows_;
     std::map<std::tuple<size_t, int, int>, bool> bad_;   // Gilbert-Elliott: (window, from, to) in the bad state

@@ -303,12 +303,14 @@ std::vector<AlleyRunResult> run_alleys(const std::vector<Scenario>& scenarios, c
 }
 
 std::vector<Scenario> side_by_side(const Scenario& sc, int n) {
-    if (n < 1 || n > 16) throw SimError(fmt::format("{} copies of an alley: 1 to 16 (one radio channel each)", n));
+    if (n < 1 || n > kMaxAlleys) throw SimError(fmt::format("{} copies of an alley: 1 to {}", n, kMaxAlleys));
+    // Ids + 1000 k while they fit in 16 bits (up to 65 alleys), + 500 k beyond (up to 100).
+    const uint32_t step = n <= 65 ? 1000u : 500u;
     std::vector<Scenario> out;
     for (int k = 0; k < n; ++k) {
         Scenario c = sc;
         if (k) {
-            const uint32_t shift = 1000u * uint32_t(k);
+            const uint32_t shift = step * uint32_t(k);
             for (auto& r : c.robots) {
                 if (r.id + shift > 0xFFFDu) throw SimError(fmt::format("robot id {} + {} is out of range", r.id, shift));
                 r.id = uint16_t(r.id + shift);

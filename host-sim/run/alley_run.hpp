@@ -64,8 +64,11 @@ AlleyRunResult run_alley(const Scenario& sc, const AlleyRunOptions& o);
 std::vector<AlleyRunResult> run_alleys(const std::vector<Scenario>& alleys, const AlleyRunOptions& o);
 
 // `n` copies of a scenario for run_alleys: copy k (0 = the scenario itself) has its node ids
-// (robots and the assistance node) + 1000 k, seed + k, name "NAME#k" and the k-th radio channel
-// after the scenario's (of 11-26), so no two of at most 16 copies share a channel.
+// (robots and the assistance node) + 1000 k (+ 500 k for more than 65 copies), seed + k, name
+// "NAME#k" and the k-th radio channel after the scenario's (of 11-26, in turn): no two of up to
+// 16 copies share a channel; beyond, copies on one channel are 16 km apart (alleys stand 1 km
+// apart), far below every receiver's sensitivity.
+constexpr int kMaxAlleys = 100;
 std::vector<Scenario> side_by_side(const Scenario& sc, int n);
 
 }  // namespace sim
