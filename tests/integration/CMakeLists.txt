@@ -338,3 +338,8 @@ set_tests_properties(security.tshark-decrypt PROPERTIES LABELS "integration;secu
 add_test(NAME debug.listen-loopback
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/listen_loopback_test.py ${CMAKE_BINARY_DIR})
 set_tests_properties(debug.listen-loopback PROPERTIES LABELS "debug;integration;security" TIMEOUT 120)
+
+# ./alley bench scale over a short stretch: its rows up to 1,000 native robots, the goals, the PNG.
+add_test(NAME robots.scale-bench COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scale_bench_test.sh
+         ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}/tools ${CMAKE_CURRENT_BINARY_DIR}/scale-bench)
+set_tests_properties(robots.scale-bench PROPERTIES LABELS integration TIMEOUT 300)
