@@ -346,6 +346,11 @@ add_test(NAME debug.listen-loopback
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/listen_loopback_test.py ${CMAKE_BINARY_DIR})
 set_tests_properties(debug.listen-loopback PROPERTIES LABELS "debug;integration;security" TIMEOUT 120)
 
+# ./alley bench scale over a short stretch: its rows up to 1,000 native robots, the goals, the PNG.
+add_test(NAME robots.scale-bench COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scale_bench_test.sh
+         ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}/tools ${CMAKE_CURRENT_BINARY_DIR}/scale-bench)
+set_tests_properties(robots.scale-bench PROPERTIES LABELS integration TIMEOUT 300)
+
 # ./alley readings (tools/figures/readings.py): the quick mode writes a well-formed table, figure
 # and JSON; one committed row of docs/figures/readings.json reproduces from its command.
 add_test(NAME readings.quick-and-committed-row COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readings_test.sh
