@@ -66,7 +66,7 @@ def report(results):
         m = sum(v[0] for v in row.values())
         n = sum(v[1] for v in row.values())
         cells = " ".join(f"{row[lv][0]:>4}/{row[lv][1]:<4}" if lv in row else f"{'':9}" for lv in levels)
-        out.append(f"{shape:6} {runner:7} {cells} {m:>4}/{n:<4}")
+        out.append(f"{shape:6} {runner:7} {cells} {m:>4}/{n:<4}".rstrip())
     total = len(results)
     same = sum(1 for _c, ok, _m in results if ok)
     share = 100.0 * same / total if total else 0.0
