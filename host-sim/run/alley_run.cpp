@@ -160,7 +160,7 @@ RunClock run_to_the_end(Simulation& simulation, std::vector<Alley>& alleys, cons
 
 // cpu.csv beside radio.csv: each robot's CPU-awake fraction since its boot, every simulated second.
 struct FileCloser {
-    void operator()(std::FILE* f) const { std::fclose(f); }
+    void operator()(std::FILE* f) const { (void)std::fclose(f); }   // only after an error: the run reports that one
 };
 std::unique_ptr<std::FILE, FileCloser> cpu_awake_log(const AlleyRunOptions& o) {
     if (o.out_dir.empty()) return nullptr;
@@ -288,6 +288,7 @@ std::vector<AlleyRunResult> run_alleys(const std::vector<Scenario>& scenarios, c
     std::unique_ptr<RadioLog> radio_log;   // radio.csv beside radio.pcap
     if (!o.out_dir.empty()) {
         std::vector<uint16_t> ids;
+        ids.reserve(setups.size());
         for (const NodeSetup& s : setups) ids.push_back(s.node_id);
         radio_log = std::make_unique<RadioLog>(fs::path(o.out_dir) / "radio.csv", ids);
         radio_log->attach(radio.medium());

@@ -14,7 +14,7 @@ RadioLog::RadioLog(const std::filesystem::path& path, std::vector<uint16_t> node
 }
 
 RadioLog::~RadioLog() {
-    if (file_) std::fclose(file_);
+    if (file_) (void)std::fclose(file_);   // close() reports a failed write; here the run has failed already
 }
 
 void RadioLog::attach(Medium& medium) {
