@@ -69,7 +69,7 @@ add_test(NAME robots.run-outputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/robots
 set_tests_properties(robots.run-outputs PROPERTIES LABELS integration TIMEOUT 300)
 
 # Queues on both sides: 3v3 at every level (RANDOM: seed 1, 501 slots; seed 2 differs at slot
-# 305, docs/design/robot-application.md). Robots hit at both ends in one slot count two collisions, as the
+# 301, docs/compare.md). Robots hit at both ends in one slot count two collisions, as the
 # model does.
 add_test(NAME robots.match-model-3v3
          COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/compare/alley_compare.py --sim $<TARGET_FILE:alley-sim>

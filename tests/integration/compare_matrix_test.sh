@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # ./alley compare --matrix, CI's subset: two shapes that no other compare test has (2v2, 3v1), two
 # levels, one seed, under simavr and native: every case byte-identical to the model, the table has
-# a row per shape and runner and the overall line; a bad shape or --matrix with --scenario exit 2.
+# a row per shape and runner and the overall line; a bad shape or --matrix with --scenario exit 2;
+# with no --scenario and no --matrix the default cases run (1v1, the test-bed, 3v3).
 # usage: compare_matrix_test.sh ALLEY_SIM ALLEY_MODEL SOURCE_DIR WORK_DIR
 set -uo pipefail
 sim="$1"; model="$2"; src="$3"; work="$4"
@@ -26,4 +27,10 @@ rc=$?
 "${cmp[@]}" --matrix --runners qemu > /dev/null 2> "$work/runner.err"
 rc=$?
 [[ $rc == 2 ]] && grep -q "unknown runner 'qemu'" "$work/runner.err" || fail "--runners qemu: exit $rc"
+# With no --scenario (./alley compare -j 2): the three default scenarios.
+"${cmp[@]}" -j 2 --levels STATE --seeds 1 --work "$work/default" > "$work/default.out" 2> "$work/default.err" \
+  || fail "compare with no --scenario: exit $?: $(cat "$work/default.err")"
+for scen in 1v1.toml testbed-3.toml 3v3.toml; do
+  grep -Eq "^$scen +STATE +seed +1: MATCH" "$work/default.out" || fail "no default case $scen: $(cat "$work/default.out")"
+done
 echo ok

@@ -112,7 +112,11 @@ def main():
     version.add_argument(ap, "alley compare")
     a = ap.parse_args()
     if not a.scenario and not a.matrix:
-        ap.error("give at least one --scenario (or --matrix)")
+        if a.stat:
+            ap.error("--stat takes one --scenario")
+        # The default cases: one against one, the test-bed and three against three.
+        scenarios = os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, os.pardir, "scenarios")
+        a.scenario = [os.path.normpath(os.path.join(scenarios, f)) for f in ("1v1.toml", "testbed-3.toml", "3v3.toml")]
     if a.matrix and (a.scenario or a.stat):
         ap.error("--matrix makes its own scenarios: give no --scenario or --stat with it")
     if a.jobs < 1:
