@@ -46,8 +46,11 @@ if(ALLEY_AVR)
     add_executable(${name}.elf ${ARGN})
     target_link_libraries(${name}.elf PRIVATE alley_avr_game alley_avr_core alley_avr_hal)
     # -mrelax: the linker shortens calls and jumps that reach (rcall/rjmp).
+    # log_section.ld: the log text off the flash, in the ELF only (hal/include/hal/flash_string.hpp).
+    set(log_ld ${CMAKE_CURRENT_LIST_DIR}/../cmake/log_section.ld)
     target_link_options(${name}.elf PRIVATE ${AVR_FLAGS} -mrelax -Wl,--gc-sections
-      -Wl,--section-start=.mmcu=0x910000 -Wl,--undefined=_mmcu -Wl,-Map=${name}.map)
+      -Wl,--section-start=.mmcu=0x910000 -Wl,--undefined=_mmcu -Wl,-Map=${name}.map -Wl,-T,${log_ld})
+    set_target_properties(${name}.elf PROPERTIES LINK_DEPENDS ${log_ld})
     add_custom_command(TARGET ${name}.elf POST_BUILD
       COMMAND ${AVR_OBJCOPY} -O ihex -R .eeprom -R .fuse -R .lock -R .signature -R .mmcu ${name}.elf ${name}.hex
       COMMAND ${AVR_OBJCOPY} -O ihex -j .eeprom --set-section-flags=.eeprom=alloc,load

@@ -351,7 +351,7 @@ private:
         if (line_len_ < sizeof(line_)) line_[line_len_++] = char(b);
     }
 
-    bool line_is(hal::FlashStr cmd) const {
+    bool line_is(hal::FlashChars cmd) const {
         uint8_t i = 0;
         for (; i < line_len_; ++i)
             if (hal::flash_read(cmd.p + i) != line_[i]) return false;
@@ -359,19 +359,19 @@ private:
     }
 
     void run_command() {
-        if (line_is(HAL_FLASH_STR("info"))) {
+        if (line_is(HAL_FLASH_CHARS("info"))) {
             banner();
-        } else if (line_is(HAL_FLASH_STR("radio"))) {
+        } else if (line_is(HAL_FLASH_CHARS("radio"))) {
             radio_.report();
-        } else if (line_is(HAL_FLASH_STR("probe"))) {
+        } else if (line_is(HAL_FLASH_CHARS("probe"))) {
             radio_.probe(Clock::now());
             rearm_radio();
-        } else if (line_is(HAL_FLASH_STR("reboot"))) {
+        } else if (line_is(HAL_FLASH_CHARS("reboot"))) {
             log_ << HAL_FLASH_STR("rebooting");
             log_.end();
             Board::LogUart::flush();
             Board::Watchdog::force_reset();
-        } else if (line_is(HAL_FLASH_STR("hang"))) {
+        } else if (line_is(HAL_FLASH_CHARS("hang"))) {
             // Stops feeding the watchdog, as a firmware bug would: it must reset the node.
             log_ << HAL_FLASH_STR("hanging");
             log_.end();

@@ -1,8 +1,10 @@
 #pragma once
-// A small line logger on the board's log UART: strings (from flash on the AVR),
-// decimal and hex numbers. No printf: smaller, and identical on host and AVR.
+// A small line logger on the board's log UART: strings, decimal and hex numbers. No printf:
+// smaller, and identical on host and AVR. On the AVR a string is sent as a 3-byte token whose
+// text the host reads from the ELF (core/log_token.hpp); on the host as its characters.
 #include <stdint.h>
 
+#include "core/log_token.hpp"
 #include "hal/flash_string.hpp"
 
 namespace core {
@@ -18,11 +20,18 @@ template <class Uart>
 class Log {
 public:
     Log& operator<<(hal::FlashStr s) {
+#if HAL_LOG_TOKENS
+        const uint16_t offset = uint16_t(reinterpret_cast<uintptr_t>(s.p));
+        Uart::write(log_token::kEscape);
+        Uart::write(log_token::high(offset));
+        Uart::write(log_token::low(offset));
+#else
         for (const char* p = s.p;; ++p) {
             const char c = hal::flash_read(p);
             if (!c) break;
             Uart::write(uint8_t(c));
         }
+#endif
         return *this;
     }
     Log& operator<<(char c) {

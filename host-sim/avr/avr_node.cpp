@@ -78,7 +78,7 @@ constexpr size_t kDataSpaceBytes = 0x10000;   // every address an AVR data acces
 }  // namespace
 
 AvrNode::AvrNode(int index, std::shared_ptr<const Firmware> fw, uint64_t boot_cycle, uint8_t reset_flags)
-    : index_(index), fw_(std::move(fw)), boot_cycle_(boot_cycle), clock_(boot_cycle) {
+    : index_(index), fw_(std::move(fw)), boot_cycle_(boot_cycle), clock_(boot_cycle), log_expander_(fw_->log_text) {
     avr_ = avr_make_mcu_by_name(fw_->mmcu.c_str());
     if (!avr_) throw SimError("simavr does not know the " + fw_->mmcu);
     avr_init(avr_);
@@ -224,7 +224,9 @@ void AvrNode::spdr_write_hook(avr_t* avr, uint16_t, uint8_t, void* param) {
 
 void AvrNode::uart_out_hook(avr_irq_t*, uint32_t value, void* param) {
     auto* self = static_cast<AvrNode*>(param);
-    if (self->on_uart_byte) self->on_uart_byte(uint8_t(value), self->global_cycle());
+    if (!self->on_uart_byte) return;
+    self->log_expander_.feed(uint8_t(value), self->global_cycle(),
+                             [self](uint8_t b, uint64_t at) { self->on_uart_byte(b, at); });
 }
 
 void AvrNode::write_eeprom(uint16_t addr, const std::vector<uint8_t>& bytes) {

@@ -109,6 +109,7 @@ private:
     bool powered_ = true;
     uint64_t off_global_ = 0;       // while off: the global cycle the timeline reached
     std::unique_ptr<MicazLeds> leds_;
+    LogExpander log_expander_;      // UART0's log tokens back to text (avr/log_text.hpp)
 };
 
 }  // namespace sim

@@ -86,9 +86,11 @@ void micaz_defaults(elf_firmware_t& elf) {
     if (!elf.aref) elf.aref = elf.vcc;
 }
 
-std::shared_ptr<const Firmware> finish(const std::string& path, std::shared_ptr<elf_firmware_t> elf) {
+std::shared_ptr<const Firmware> finish(const std::string& path, std::shared_ptr<elf_firmware_t> elf,
+                                       std::shared_ptr<const LogText> log_text = nullptr) {
     micaz_defaults(*elf);
     auto fw = std::make_shared<Firmware>();
+    fw->log_text = std::move(log_text);
     fw->path = path;
     fw->mmcu = elf->mmcu;
     fw->frequency = elf->frequency;
@@ -107,7 +109,10 @@ std::shared_ptr<const Firmware> load_elf(const std::string& path, const std::vec
     auto elf = new_elf();
     avr_global_logger_set(quiet_logger);
     if (elf_read_firmware(path.c_str(), elf.get()) != 0) throw SimError(path + ": simavr cannot read this ELF file");
-    return finish(path, std::move(elf));
+    std::shared_ptr<const LogText> log_text;
+    if (const elf::Section* s = checked.find(core::log_token::kSection))
+        log_text = std::make_shared<LogText>(elf::section_bytes(bytes, *s));
+    return finish(path, std::move(elf), std::move(log_text));
 }
 
 std::shared_ptr<const Firmware> load_hex(const std::string& path, const std::vector<uint8_t>& bytes) {
@@ -119,7 +124,11 @@ std::shared_ptr<const Firmware> load_hex(const std::string& path, const std::vec
                                    "(0x0-0x{:x})", path, last, kFlashBytes, kFlashBytes - 1));
     std::vector<uint8_t> flash(last + 1, 0xFF);   // gaps read as erased flash
     for (const auto& [addr, b] : image) flash[addr] = b;
-    return Firmware::from_bytes(path, flash, {});
+    auto fw = std::const_pointer_cast<Firmware>(Firmware::from_bytes(path, flash, {}));
+    const size_t dot = path.rfind('.');
+    if (dot != std::string::npos && path.compare(dot, std::string::npos, ".hex") == 0)
+        fw->log_text = Firmware::log_text_if_same(path.substr(0, dot) + ".elf", flash);
+    return fw;
 }
 
 uint8_t* malloc_copy(const std::vector<uint8_t>& bytes) {
@@ -156,6 +165,27 @@ std::shared_ptr<const Firmware> Firmware::from_bytes(const std::string& label, c
         elf->eesize = uint32_t(eeprom.size());
     }
     return finish(label, std::move(elf));
+}
+
+std::shared_ptr<const LogText> Firmware::log_text_if_same(const std::string& elf_path,
+                                                          const std::vector<uint8_t>& flash) {
+    struct stat st;
+    if (stat(elf_path.c_str(), &st) != 0) return nullptr;
+    try {
+        const auto fw = Firmware::load(elf_path);
+        const auto* elf = static_cast<const elf_firmware_t*>(fw->elf.get());
+        // The same bytes, and only erased flash past the shorter (a programmer's part is all of
+        // the flash; a read-back leaves out the erased end).
+        const std::vector<uint8_t> image(elf->flash, elf->flash + elf->flashsize);
+        const size_t n = std::min(image.size(), flash.size());
+        const auto erased = [](uint8_t b) { return b == 0xFF; };
+        const bool same = std::equal(image.begin(), image.begin() + n, flash.begin()) &&
+                          std::all_of(image.begin() + n, image.end(), erased) &&
+                          std::all_of(flash.begin() + n, flash.end(), erased);
+        return same ? fw->log_text : nullptr;
+    } catch (const SimError&) {   // not an image: nothing to expand with
+        return nullptr;
+    }
 }
 
 std::shared_ptr<const Firmware> Firmware::with_frequency(const std::shared_ptr<const Firmware>& fw, uint32_t hz) {

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "avr/log_text.hpp"
 #include "timeline/sim_error.hpp"
 
 namespace sim {
@@ -32,6 +33,9 @@ struct Firmware {
     uint32_t frequency = 0;
     uint32_t vcc = 0, avcc = 0, aref = 0;
     std::shared_ptr<void> elf;  // elf_firmware_t, opaque here; its deleter frees what it holds
+    // The log text its tokens stand for (avr/log_text.hpp): an ELF's .alley_log section; for
+    // an Intel HEX, that of the ELF beside it (X.elf for X.hex) when its flash is the same.
+    std::shared_ptr<const LogText> log_text;
 
     // An ELF or Intel HEX file, by content (ELF magic, or ':' as the first non-blank
     // character). Throws SimError "<path>: <reason>" for anything an atmega128 cannot run.
@@ -41,6 +45,10 @@ struct Firmware {
     // larger than the ATmega128's.
     static std::shared_ptr<const Firmware> from_bytes(const std::string& label, const std::vector<uint8_t>& flash,
                                                       const std::vector<uint8_t>& eeprom);
+    // The log text of the ELF at `elf_path` if that image's flash is `flash` (what a HEX or a
+    // programmer wrote), else none: a token of another image would expand to the wrong text.
+    static std::shared_ptr<const LogText> log_text_if_same(const std::string& elf_path,
+                                                           const std::vector<uint8_t>& flash);
     // The same image on another CPU clock (it shares fw's program and EEPROM contents).
     static std::shared_ptr<const Firmware> with_frequency(const std::shared_ptr<const Firmware>& fw, uint32_t hz);
 };

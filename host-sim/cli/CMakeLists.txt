@@ -16,6 +16,7 @@ add_dependencies(alley-sim firmware-avr)
 # boots what it flashed.
 add_executable(alley-programmer alley_programmer_main.cpp)
 target_link_libraries(alley-programmer PRIVATE alley_programmer alley_fleet alley_debug alley_cli_common)
+target_compile_definitions(alley-programmer PRIVATE ALLEY_FIRMWARE_DIR="${ALLEY_FIRMWARE_DIR}")
 
 # The space-time diagram of any trace (alley-model --trace or a run's trace.csv): ./alley plot.
 add_executable(alley-plot alley_plot_main.cpp)

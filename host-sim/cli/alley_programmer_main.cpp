@@ -166,7 +166,9 @@ int boot_flashed(const Options& o, const sim::stk500::Atmega128Part& part, sim::
     std::printf("alley-programmer: booting the flashed robot (EEPROM config %s) %s\n", core::status_name(st).p,
                 how_long.c_str());
     sim::NodeSetup setup;
-    setup.firmware = sim::stk500::firmware_from_part(part);
+    // The log tokens of our images expand to their text (avr/log_text.hpp) when one was flashed.
+    setup.firmware = sim::stk500::firmware_from_part(
+        part, {ALLEY_FIRMWARE_DIR "/alley-robot.elf", ALLEY_FIRMWARE_DIR "/alley-beacon.elf"});
     setup.node_id = cfg.node_id;
     sim::Simulation simulation({setup}, 1000);
     simulation.on_line = [&](const sim::LogLine& l) { std::printf("%s\n", simulation.format_line(l).c_str()); };

@@ -2,9 +2,13 @@
 
 namespace sim::stk500 {
 
-std::shared_ptr<const Firmware> firmware_from_part(const Atmega128Part& part) {
+std::shared_ptr<const Firmware> firmware_from_part(const Atmega128Part& part, const std::vector<std::string>& log_images) {
     // No .mmcu section in what was flashed: Firmware::from_bytes boots it on the MicaZ defaults.
-    return Firmware::from_bytes("(flashed through the emulated programmer)", part.flash, part.eeprom);
+    auto fw = std::const_pointer_cast<Firmware>(
+        Firmware::from_bytes("(flashed through the emulated programmer)", part.flash, part.eeprom));
+    for (const std::string& elf : log_images)
+        if ((fw->log_text = Firmware::log_text_if_same(elf, part.flash))) break;
+    return fw;
 }
 
 std::vector<std::string> fuse_warnings(const Atmega128Part& part) {

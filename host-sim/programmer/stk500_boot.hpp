@@ -14,7 +14,9 @@ namespace sim::stk500 {
 
 constexpr uint32_t kRobotCrystalHz = 7372800;
 
-std::shared_ptr<const Firmware> firmware_from_part(const Atmega128Part& part);
+// `log_images`: the ELFs whose log text the image may have (the first whose flash it is).
+std::shared_ptr<const Firmware> firmware_from_part(const Atmega128Part& part,
+                                                   const std::vector<std::string>& log_images = {});
 
 // What a real robot with these fuses would do differently from the
 // simulation (which always runs at the crystal frequency): one line each.

@@ -304,6 +304,10 @@ class PtyFleet(FleetBase):
             r = pty_test.avrdude(programmer, p.link, "flash:r:%s:i" % f, "eeprom:r:%s:i" % e, "lfuse:r:-:h",
                                  "hfuse:r:-:h", "efuse:r:-:h")
             self.assertEqual(r.stdout.split()[-3:], ["0x9f", "0xd9", "0xff"], r.stdout)   # the board's fuses
+            # The image's ELF beside the read-back: its log text (docs/debugging.md), taken only
+            # if the read-back is that image's flash.
+            elf = "alley-%s.elf" % ("beacon" if node == 254 else "robot")
+            shutil.copyfile(os.path.join(BUILD, "firmware-avr", elf), f[:-len(".hex")] + ".elf")
             sim_args += ["--image", "%d=%s" % (node, f), "--eeprom", "%d=%s" % (node, e)]
         sim = os.path.join(BUILD, "host-sim", "alley-sim")
         for out_dir, args in (("sim", []), ("flashed", sim_args)):

@@ -188,6 +188,11 @@ set_tests_properties(alley.version PROPERTIES LABELS "integration;cli" TIMEOUT 3
 add_test(NAME alley.setup-and-build-tree COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/alley_tree_test.sh
          ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/alley-tree)
 set_tests_properties(alley.setup-and-build-tree PROPERTIES LABELS "check;cli" TIMEOUT 120)
+# The robot's log tokens: uart.log is the text; a HEX without its ELF logs the raw tokens, which
+# alley monitor --replay expands with the ELF to the same lines (log_tokens_test.sh).
+add_test(NAME log.tokens COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/log_tokens_test.sh
+         $<TARGET_FILE:alley-sim> ${ALLEY_FIRMWARE_DIR} ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/log-tokens)
+set_tests_properties(log.tokens PROPERTIES LABELS integration TIMEOUT 120)
 # alley monitor on a pty pair: each line stamped at its arrival while stdout waits; stdin (pipe, file)
 # to the port line by line (Python only).
 foreach(case each_line_is_stamped_at_its_arrival_while_stdout_waits piped_stdin_reaches_the_port_line_by_line

@@ -24,8 +24,10 @@ grep -q '"all_escaped": true' "$work/elf/summary.json" || fail "the ELF run did 
 "$sim" --scenario "$scen" -q -o "$work/hex" --image 1="$robot_hex" --image 2="$robot_hex" --image 3="$robot_hex" \
   --image 254="$beacon_hex" > /dev/null 2>&1
 same_run "$work/elf" "$work/hex" "HEX images"
-# The same HEX made here from the ELF, and an ELF without its .mmcu section (MicaZ defaults).
+# The same HEX made here from the ELF (the ELF beside it: its log text), and an ELF without its
+# .mmcu section (MicaZ defaults).
 avr-objcopy -O ihex -R .eeprom -R .fuse -R .lock -R .signature -R .mmcu "$fw/alley-robot.elf" "$work/robot.hex"
+cp "$fw/alley-robot.elf" "$work/robot.elf"
 avr-objcopy -R .mmcu "$fw/alley-robot.elf" "$work/plain.elf" 2> /dev/null   # warns of the empty segment left
 "$sim" --scenario "$scen" -q -o "$work/mixed" --image 1="$work/robot.hex" --image 3="$work/plain.elf" > /dev/null 2>&1
 same_run "$work/elf" "$work/mixed" "objcopy HEX and a plain ELF"

@@ -16,6 +16,7 @@ flash, ram, img = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3]
 t = json.loads(os.environ["TABLE"])
 rows = {r["component"]: r for r in t["rows"]}
 bad = []
+log_text = t["total"].pop("log_text", 0)
 if t["total"] != {"flash": flash, "ram": ram}:
     bad.append(f"total {t['total']} is not avr-size's flash {flash} B, static RAM {ram} B")
 for k, want in (("flash", flash), ("ram", ram)):
@@ -28,6 +29,8 @@ for c in ("game", "net: frames, flooding, messages", "CC2420 driver", "radio lin
           "libc, libgcc", "vectors, startup", "core: log, config, journal, timers"):
     if rows.get(c, {}).get("flash", 0) <= 0:
         bad.append(f"no flash for '{c}'")
+if log_text < 1000:   # the log strings are in .alley_log, not in flash (cmake/log_section.ld)
+    bad.append(f"only {log_text} B of log text in the ELF")
 for b in bad:
     print(f"FAIL {img}: {b}", file=sys.stderr)
 sys.exit(1 if bad else 0)
@@ -37,7 +40,9 @@ done
 # (Captured first: grep -q stops reading at the match, and the writer's broken pipe would fail it.)
 table="$(python3 "$src/tools/size/size_table.py" "$fw/alley-beacon.elf")"
 grep -Eq "^total +$flash B +$ram B$" <<< "$table" \
-  || fail "the printed table does not end with avr-size's totals ($flash B, $ram B)"
+  || fail "the printed table does not show avr-size's totals ($flash B, $ram B)"
+log_text=$(avr-size -A "$fw/alley-beacon.elf" | awk '$1 == ".alley_log" { print $2 }')
+grep -Eq "^log text, in the ELF only +$log_text B +not in flash" <<< "$table" || fail "no log text line ($log_text B)"
 rc=0; python3 "$src/tools/size/size_table.py" "$fw/none.elf" 2> /dev/null || rc=$?
 [[ $rc == 2 ]] || fail "a missing ELF exited $rc, expected 2"
 echo "size table: ok"

@@ -42,6 +42,7 @@ add_executable(alley-unit-tests
   link_secured_test.cpp
   space_time_test.cpp
   log_test.cpp
+  log_text_test.cpp
   alley_lines_test.cpp
   json_text_test.cpp
   key_store_test.cpp
@@ -51,5 +52,5 @@ add_executable(alley-unit-tests
 )
 find_package(OpenSSL REQUIRED)   # the security engine test checks against OpenSSL's own CCM and CTR
 target_link_libraries(alley-unit-tests PRIVATE alley_fw_host alley_run alley_attack alley_radio alley_model GTest::gtest_main OpenSSL::Crypto)
-target_compile_definitions(alley-unit-tests PRIVATE ALLEY_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(alley-unit-tests PRIVATE ALLEY_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ALLEY_FIRMWARE_DIR="${ALLEY_FIRMWARE_DIR}")
 gtest_discover_tests(alley-unit-tests DISCOVERY_TIMEOUT 30)

@@ -31,10 +31,14 @@ def flash_node(args, node, workdir):
     return "flash %s B and EEPROM %s B written and verified" % (m.group(1), e.group(1))
 
 
-def monitor(args, port):
+def monitor(args, port, image=None):
+    """The monitor on `port`; its log tokens expanded with the ELF beside the HEX `image`."""
     if port.startswith("net:") or port == "usb":
         raise FlashError("--monitor needs the robot's serial port; %s is not one" % port, 2)
     cmd = [sys.executable, MONITOR, "--port", port]
+    elf = os.path.splitext(image)[0] + ".elf" if image else None
+    if elf and os.path.isfile(elf):
+        cmd += ["--image", elf]
     if args.monitor_until:
         cmd += ["--until", args.monitor_until]
     if args.monitor_seconds is not None:
@@ -50,7 +54,7 @@ def flash_single(args, node):
         print("%s: FAILED, %s" % (node["describe"], e), flush=True)
         return e.code
     print("%s: ok, %s" % (node["describe"], result), flush=True)
-    return monitor(args, node["port"]) if args.monitor and not args.dry_run else 0
+    return monitor(args, node["port"], node["image_path"]) if args.monitor and not args.dry_run else 0
 
 
 def print_table(rows):
@@ -114,7 +118,7 @@ def flash_fleet(args, plan, manifest_path, workdir):
     if failed:
         return 1
     if args.monitor and last_ok and not args.dry_run:
-        return monitor(args, last_ok["port"])
+        return monitor(args, last_ok["port"], last_ok["image_path"])
     return 0
 
 

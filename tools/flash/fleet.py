@@ -130,7 +130,8 @@ def node_name(node):
 
 
 def emit(plan, out_dir):
-    """out_dir/node-ID/flash.hex and eeprom.hex for every node, fleet.json, and alley-sim.args:
+    """out_dir/node-ID/flash.hex, flash.elf (its ELF, if beside it) and eeprom.hex for every node,
+    fleet.json, and alley-sim.args:
     the options that make alley-sim boot exactly these images. All or nothing."""
     parent = os.path.dirname(os.path.abspath(out_dir))
     os.makedirs(parent, exist_ok=True)
@@ -142,6 +143,9 @@ def emit(plan, out_dir):
         d = os.path.join(tmp, "node-%s" % node["id"])
         os.makedirs(d)
         shutil.copyfile(node["image_path"], os.path.join(d, "flash.hex"))
+        elf = os.path.splitext(node["image_path"])[0] + ".elf"
+        if os.path.isfile(elf):   # its log text, for alley-sim and alley monitor (docs/debugging.md)
+            shutil.copyfile(elf, os.path.join(d, "flash.elf"))
         shutil.copyfile(node["eeprom_path"], os.path.join(d, "eeprom.hex"))
         final = os.path.join(os.path.abspath(out_dir), "node-%s" % node["id"])
         sim_args += ["--image=%s=%s/flash.hex" % (node["id"], final), "--eeprom=%s=%s/eeprom.hex" % (node["id"], final)]

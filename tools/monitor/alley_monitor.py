@@ -8,6 +8,12 @@ each line with the wall-clock time and the seconds since the monitor started:
 
   10:31:02.514 +  0.007  alley robot fw 0.1.0 id=3 group=E ...
 
+Our robot images send each log string as a 3-byte token whose text is in the image's ELF,
+not on the chip (docs/debugging.md, "The log on the wire"): the monitor expands the tokens
+with --image (default: the robot image of this checkout's build); a token the image does not
+have is shown as <log token 0xNNNN unknown to IMAGE: another image?>. --replay FILE reads a
+recorded byte stream (e.g. `cat /dev/ttyUSB0 > robot.bin`) instead of a port.
+
 Lines on stdin - typed, piped from a script (`printf 'info\n' | ./alley monitor ...`) or
 from a file (< cmds.txt) - are sent to the robot line by line as they come (its console: info,
 radio, probe, reboot, hang); at the end of the input the monitor goes on printing. The port is
@@ -28,6 +34,10 @@ import threading
 import time
 sys.path.append(os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir))
 import version  # noqa: E402  (tools/version.py: --version)
+import log_tokens  # noqa: E402  (tools/monitor/log_tokens.py)
+
+DEFAULT_IMAGE = os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, os.pardir,
+                             "build", "firmware-avr", "alley-robot.elf")
 
 BAUDS = {9600: termios.B9600, 19200: termios.B19200, 38400: termios.B38400, 57600: termios.B57600,
          115200: termios.B115200, 230400: termios.B230400}
@@ -125,7 +135,11 @@ def write_all(fd, data):
 def parse_args(argv):
     ap = argparse.ArgumentParser(prog="alley monitor", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--port", required=True, help="serial device, e.g. /dev/ttyUSB0, or a simulated robot's pty")
+    source = ap.add_mutually_exclusive_group(required=True)
+    source.add_argument("--port", help="serial device, e.g. /dev/ttyUSB0, or a simulated robot's pty")
+    source.add_argument("--replay", metavar="FILE", help="read a recorded byte stream from FILE instead of a port")
+    ap.add_argument("--image", help="the robot's firmware ELF, whose log text its tokens stand for "
+                                    "(default: build/firmware-avr/alley-robot.elf)")
     ap.add_argument("--baud", type=int, default=115200, choices=sorted(BAUDS), help="default 115200 (the firmware's)")
     ap.add_argument("--duration", type=float, help="stop after this many seconds")
     ap.add_argument("--until", help="stop (exit 0) at the first line matching this regular expression; "
@@ -136,17 +150,45 @@ def parse_args(argv):
     return ap.parse_args(argv)
 
 
+def load_log_text(image):
+    """The image's log text; the default image may be missing (then tokens show as unknown)."""
+    path = image or os.path.normpath(DEFAULT_IMAGE)
+    if not image and not os.path.exists(path):
+        print("alley monitor: no %s (./alley build makes it): log tokens are shown unexpanded" % path,
+              file=sys.stderr)
+        return log_tokens.LogText(b"", path)
+    try:
+        section = log_tokens.read_section(path)
+    except log_tokens.ImageError as e:
+        raise SystemExit("alley monitor: --image %s" % e)
+    if section is None:
+        print("alley monitor: %s has no log text (%s): its bytes are shown as they come"
+              % (path, log_tokens.SECTION.decode()), file=sys.stderr)
+    return log_tokens.LogText(section, path)
+
+
+def open_source(args):
+    if args.port:
+        return open_port(args.port, args.baud), args.port
+    try:
+        return os.open(args.replay, os.O_RDONLY), args.replay
+    except OSError as e:
+        raise SystemExit("alley monitor: cannot open %s: %s" % (args.replay, e.strerror))
+
+
 def main(argv=None):
     args = parse_args(argv)
     until = re.compile(args.until) if args.until else None
-    fd = open_port(args.port, args.baud)
+    text_of = load_log_text(args.image)
+    fd, name = open_source(args)
     log = open(args.log, "a") if args.log else None
-    for line in args.send:
+    for line in args.send if args.port else []:
         os.write(fd, (line + "\n").encode())
     start = time.monotonic()
-    reader = PortReader(fd, start, args.port)
+    reader = PortReader(fd, start, name)
     reader.start()
-    threading.Thread(target=forward_stdin, args=(fd,), daemon=True).start()
+    if args.port:
+        threading.Thread(target=forward_stdin, args=(fd,), daemon=True).start()
     try:
         while True:
             timeout = None
@@ -161,7 +203,7 @@ def main(argv=None):
             if item is None:
                 return 1 if until else 0
             t_wall, t_rel, raw = item
-            text = raw.decode("ascii", errors="replace").rstrip("\r")
+            text = text_of.expand(raw).decode("ascii", errors="replace").rstrip("\r")
             out = "%s +%9.3f  %s" % (t_wall.strftime("%H:%M:%S.%f")[:-3], t_rel, text)
             print(out, flush=True)
             if log:

@@ -13,7 +13,9 @@ Every byte of the image's flash (.text + .data, as avr-size counts it) and stati
   - bytes no symbol covers (alignment, the tail of a section) are "padding";
   - .data counts twice, as avr-size does: its initial values in flash, the variables in RAM.
 The components are the rows of COMPONENTS (first match wins); a file or name none of them
-matches is "other" (the table shows it, so a new folder is noticed).
+matches is "other" (the table shows it, so a new folder is noticed). The log text (HAL_FLASH_STR,
+the section LOG_SECTION: cmake/log_section.ld) is in the ELF only, not in flash: a line after the
+total says how much there is (what the chip would hold without the log tokens).
 Exit status: 0 the table; 1 avr-nm or avr-size failed; 2 usage (no such ELF)."""
 import argparse
 import json
@@ -57,6 +59,8 @@ STARTUP = re.compile(r"^(\.do_[a-z_]+|__vectors|__bad_interrupt|__vector_default
                      r"_etext|__ctors|__dtors|__dtors_end|main|__jumpMain|__RAMPZ__)$")
 FLASH_END = 0x800000          # AVR: flash addresses below, RAM at 0x800000 + address, EEPROM at 0x810000
 RAM_END = 0x810000
+LOG_SECTION = ".alley_log"
+LOG_TEXT = "::alley_log_text_"   # the name of every log string (hal/include/hal/flash_string.hpp)
 NM_LINE = re.compile(r"^([0-9a-f]+) (?:([0-9a-f]+) )?([A-Za-z]) (.*?)(?:\t(.*):\d+)?$")
 
 
@@ -85,6 +89,8 @@ def symbols(elf):
     for line in tool("avr-nm", "-n", "-S", "-C", "-l", "--defined-only", elf).splitlines():
         m = NM_LINE.match(line)
         if not m or m.group(3) in "aAN":   # absolute values (register names, region sizes), debug
+            continue
+        if m.group(4).endswith(LOG_TEXT):   # in LOG_SECTION at offsets from 0, not in .text
             continue
         out.append([int(m.group(1), 16), int(m.group(2), 16) if m.group(2) else None, m.group(3), m.group(4),
                     m.group(5) or ""])
@@ -169,6 +175,7 @@ def table(elf, root):
         if sum(r[k] for r in rows) != totals[k]:
             raise SystemExit(f"size_table: {elf}: the components' {k} adds up to {sum(r[k] for r in rows)} B, "
                              f"avr-size says {totals[k]} B")
+    totals["log_text"] = size(LOG_SECTION)
     return rows, totals
 
 
@@ -191,6 +198,8 @@ def main():
         print(f"{r['component']:<38} {r['flash']:>6} B {100 * r['flash'] / max(1, totals['flash']):>5.1f}%  "
               f"{r['ram']:>8} B {100 * r['ram'] / max(1, totals['ram']):>5.1f}%")
     print(f"{'total':<38} {totals['flash']:>6} B {'':>6}  {totals['ram']:>8} B")
+    if totals["log_text"]:
+        print(f"{'log text, in the ELF only':<38} {totals['log_text']:>6} B  not in flash: sent as 3-byte tokens")
     print(f"(avr-size: flash = .text + .data, static RAM = .data + .bss + .noinit; code is counted where "
           f"DWARF puts its first instruction, so inlined code counts for its caller)")
     return 0
