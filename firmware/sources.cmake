@@ -13,6 +13,7 @@ set(ALLEY_FW_GAME_SOURCES
   game/stage_game.cpp
   game/decision.cpp
   game/world.cpp
+  game/world_pair.cpp
 )
 # 802.15.4 framing, flooding and the network messages: plain logic, no HAL.
 set(ALLEY_FW_NET_SOURCES

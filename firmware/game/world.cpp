@@ -142,6 +142,7 @@ uint8_t apply_moves(World& w, const Moves& m, SlotRecord* rec) {
 
 bool World::reset(const Params& p, uint8_t n_east, uint8_t n_west, uint64_t run_seed) {
     n_ = remaining_ = 0;
+    pair_ = false;
     slot_ = 0;
     collision_events_ = 0;
     if (!params_valid(p) || n_east + n_west == 0 || n_east + n_west > kMaxVehicles) return false;
@@ -160,6 +161,7 @@ bool World::reset(const Params& p, uint8_t n_east, uint8_t n_west, uint64_t run_
         rec_[i] = SlotRecord{true, false, kWait, 0, 0, false};
     }
     n_ = remaining_ = uint8_t(n_east + n_west);
+    pair_ = n_east == 1 && n_west == 1;
     return true;
 }
 
@@ -296,48 +298,66 @@ uint16_t World::free_flow_slots(const SlotView& s, uint16_t max_slots) const {
 uint16_t World::step_many(uint16_t max_slots) {
     uint16_t advanced = 0;
     while (advanced < max_slots && !done()) {
-        SlotView view{};  // zeroed (a few stores): clang-tidy's analyzer does not see look() fill it for play()
-        look(view);
-        const uint16_t n = free_flow_slots(view, uint16_t(max_slots - advanced));
+        uint16_t n;
+        if (is_pair()) {
+            PairView view{};
+            look_pair(view);
+            n = free_flow_pair(view, uint16_t(max_slots - advanced));
+            if (n == 0) play_pair(view);
+        } else {
+            SlotView view{};  // zeroed (a few stores): clang-tidy's analyzer does not see look() fill it for play()
+            look(view);
+            n = free_flow_slots(view, uint16_t(max_slots - advanced));
+            if (n == 0) play(view);
+        }
         if (n == 0) {
-            play(view);
             ++advanced;
             continue;
         }
-        // n slots of everybody moving +1, exactly as decide() and resolve() would do them.
-        for (uint8_t i = 0; i < n_; ++i) {
-            Vehicle& v = v_[i];
-            if (v.escaped) continue;
-            if (!acting(v)) {  // queued behind a head: n == 1 if that head enters
-                v.t_e += n;
-                continue;
-            }
-            v.memory.flags &= uint8_t(~kMemYieldCandidate);  // what decide() does with d == 0
-            if (v.x == -1) v.memory.flags &= uint8_t(~kMemYielding);
-            const int16_t to_escape = int16_t(p_.L - v.x);
-            if (to_escape <= int16_t(n)) {
-                v.t_e += to_escape;
-                v.x = p_.L;
-                v.escaped = true;
-                --remaining_;
-            } else {
-                v.t_e += n;
-                v.x = int16_t(v.x + n);
-            }
-        }
-        // the queued vehicles move up behind a head that entered (n == 1 then)
-        for (uint8_t i = 0; i < n_; ++i) {
-            Vehicle& v = v_[i];
-            if (!v.escaped && v.x < -1) ++v.x;
-        }
-        slot_ = uint16_t(slot_ + n);
+        advance_free_flow(n);
         advanced = uint16_t(advanced + n);
     }
     return advanced;
 }
 
+void World::advance_free_flow(uint16_t n) {
+    // n slots of everybody moving +1, exactly as decide() and resolve() would do them.
+    for (uint8_t i = 0; i < n_; ++i) {
+        Vehicle& v = v_[i];
+        if (v.escaped) continue;
+        if (!acting(v)) {  // queued behind a head: n == 1 if that head enters
+            v.t_e += n;
+            continue;
+        }
+        v.memory.flags &= uint8_t(~kMemYieldCandidate);  // what decide() does with d == 0
+        if (v.x == -1) v.memory.flags &= uint8_t(~kMemYielding);
+        const int16_t to_escape = int16_t(p_.L - v.x);
+        if (to_escape <= int16_t(n)) {
+            v.t_e += to_escape;
+            v.x = p_.L;
+            v.escaped = true;
+            --remaining_;
+        } else {
+            v.t_e += n;
+            v.x = int16_t(v.x + n);
+        }
+    }
+    // the queued vehicles move up behind a head that entered (n == 1 then)
+    for (uint8_t i = 0; i < n_; ++i) {
+        Vehicle& v = v_[i];
+        if (!v.escaped && v.x < -1) ++v.x;
+    }
+    slot_ = uint16_t(slot_ + n);
+}
+
 bool World::step() {
     if (done()) return false;
+    if (is_pair()) {
+        PairView view{};
+        look_pair(view);
+        play_pair(view);
+        return true;
+    }
     SlotView view{};
     look(view);
     play(view);
@@ -378,15 +398,26 @@ void World::play(const SlotView& view) {
 // decide() under the readings: without R1 the stall memory is forgotten before each decision,
 // without R2 a game -1 never becomes a yield candidate. With the contract's readings, decide().
 Action World::decide_one(uint8_t i, const SlotView& s, const Action* decided, const VehicleType* types) {
+    return decide_as_read(i, observe(i, s, decided, types));
+}
+
+Action World::decide_as_read(uint8_t i, const Observation& o) {
     Memory& m = v_[i].memory;
     if (!readings_.stall_rule) m.flags &= uint8_t(~kMemHasGame);
-    const Action a = decide_(p_, observe(i, s, decided, types), m, v_[i].rng);
+    const Action a = decide_(p_, o, m, v_[i].rng);
     const bool game = p_.policy == Policy::kNoComm || p_.policy == Policy::kTypes || p_.policy == Policy::kState;
     if (!readings_.commit_rule && game) m.flags &= uint8_t(~kMemYieldCandidate);
     return a;
 }
 
 void World::resolve(const Action* actions) {
+    if (is_pair())
+        resolve_pair(actions);
+    else
+        resolve_general(actions);
+}
+
+void World::resolve_general(const Action* actions) {
     Moves m;
     plan_moves(*this, actions, rec_, m);
     collision_events_ += collide_swaps(m, n_);

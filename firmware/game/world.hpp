@@ -89,6 +89,11 @@ public:
     // step(); public so tests can check each rule with chosen actions).
     void resolve(const Action* actions);
 
+    // A world of one east and one west vehicle takes a lean path of its own (world_pair.cpp:
+    // no groups to loop over, no chains), with the same outcomes, records and draws as the
+    // general rules. Off: the general rules for every world (tests compare the two).
+    void set_pair_path(bool on) { pair_path_ = on; }
+
 private:
     // What every robot can know at the start of a slot, computed once per slot.
     struct SlotView {
@@ -109,6 +114,23 @@ private:
     uint8_t min_id(Group g) const;
 
     Action decide_one(uint8_t i, const SlotView& s, const Action* decided, const VehicleType* types);
+    Action decide_as_read(uint8_t i, const Observation& o);
+    void resolve_general(const Action* actions);
+    // Free flow for n slots: everybody moves +1 (free_flow_slots() said it is).
+    void advance_free_flow(uint16_t n);
+
+    // The pair's path (world_pair.cpp): what look() and the rest do, for vehicles 0 (east) and 1 (west).
+    struct PairView {
+        uint8_t d[2];  // what each senses of the other (0 = nothing)
+        int16_t rear[2], front[2];
+        bool present[2];  // not escaped
+    };
+    bool is_pair() const { return pair_path_ && pair_; }
+    void look_pair(PairView& s) const;
+    Observation observe_pair(uint8_t i, const PairView& s, const VehicleType* types) const;
+    uint16_t free_flow_pair(const PairView& s, uint16_t max_slots) const;
+    void play_pair(const PairView& s);
+    void resolve_pair(const Action* actions);
 
     Params p_;
     Readings readings_;
@@ -119,6 +141,8 @@ private:
     uint16_t slot_ = 0;
     uint32_t collision_events_ = 0;
     Decider decide_ = &decide;
+    bool pair_path_ = true;
+    bool pair_ = false;  // one east (vehicle 0) and one west (vehicle 1)
 };
 
 }  // namespace game

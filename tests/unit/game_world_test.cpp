@@ -1,6 +1,8 @@
 // The contract's world rules: sensing, every move-resolution rule, queues and escape.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "game/world.hpp"
 
 using namespace game;
@@ -271,4 +273,96 @@ TEST(GameWorld, StepManyIsStepRepeated) {
                             ASSERT_EQ(va.rng.state(), vb.rng.state());
                         }
                     }
+}
+
+namespace {
+
+void expect_same_worlds(const World& a, const World& b) {
+    ASSERT_EQ(a.slot(), b.slot());
+    ASSERT_EQ(a.done(), b.done());
+    ASSERT_EQ(a.collision_events(), b.collision_events());
+    for (uint8_t i = 0; i < a.size(); ++i) {
+        const Vehicle &va = a.vehicle(i), &vb = b.vehicle(i);
+        ASSERT_EQ(va.x, vb.x);
+        ASSERT_EQ(va.t_e, vb.t_e);
+        ASSERT_EQ(va.collisions, vb.collisions);
+        ASSERT_EQ(va.escaped, vb.escaped);
+        ASSERT_EQ(va.memory.flags, vb.memory.flags);
+        ASSERT_EQ(va.memory.game_x, vb.memory.game_x);
+        ASSERT_EQ(va.memory.yield_x, vb.memory.yield_x);
+        ASSERT_EQ(va.rng.state(), vb.rng.state());
+        const SlotRecord &ra = a.record(i), &rb = b.record(i);
+        ASSERT_EQ(ra.active, rb.active);
+        ASSERT_EQ(ra.acted, rb.acted);
+        ASSERT_EQ(ra.action, rb.action);
+        ASSERT_EQ(ra.sensed_d, rb.sensed_d);
+        ASSERT_EQ(ra.collided, rb.collided);
+        ASSERT_EQ(ra.moved, rb.moved);
+    }
+}
+
+}  // namespace
+
+TEST(GameWorld, PairPathResolvesAsTheGeneralRules) {
+    // Every place of the two (queue head, alley, escaped) and every pair of actions.
+    const Params p = default_params(Policy::kRandom, 6);
+    for (int16_t xe = -1; xe <= p.L; ++xe)
+        for (int16_t xw = -1; xw <= p.L; ++xw)
+            for (int ae = -1; ae <= 1; ++ae)
+                for (int aw = -1; aw <= 1; ++aw) {
+                    World pair, general;
+                    general.set_pair_path(false);
+                    for (World* w : {&pair, &general}) {
+                        ASSERT_TRUE(w->reset(p, 1, 1, 3));
+                        w->place(0, xe, 7);
+                        w->place(1, xw, 9);
+                    }
+                    if (p.L - 1 - xe - xw < 0 && xe < p.L && xw < p.L) continue;  // passed each other: no such place
+                    const Action act[2] = {Action(ae), Action(aw)};
+                    pair.resolve(act);
+                    general.resolve(act);
+                    SCOPED_TRACE(testing::Message() << xe << ' ' << xw << ' ' << ae << ' ' << aw);
+                    expect_same_worlds(pair, general);
+                }
+}
+
+TEST(GameWorld, PairPathRunsAsTheGeneralRules) {
+    // Whole one-vs-one runs, slot by slot and in free-flow steps, under every policy and reading.
+    const Policy policies[] = {Policy::kRandom, Policy::kRandomC, Policy::kNoComm,
+                               Policy::kTypes,  Policy::kState,   Policy::kCentral};
+    for (Policy pol : policies)
+        for (int16_t D : {1, 2, 3})
+            for (int readings = 0; readings < 4; ++readings)
+                for (uint64_t seed = 0; seed < 40; ++seed) {
+                    Params p = default_params(pol, 12);
+                    p.D = D;
+                    Readings r;
+                    r.stall_rule = readings != 1;
+                    r.commit_rule = readings != 2;
+                    r.collision_in_elapsed = readings != 3;
+                    World pair, general, pair_many, general_many;
+                    general.set_pair_path(false);
+                    general_many.set_pair_path(false);
+                    for (World* w : {&pair, &general, &pair_many, &general_many}) {
+                        ASSERT_TRUE(w->reset(p, 1, 1, seed));
+                        w->set_readings(r);
+                    }
+                    while (!general.done() && general.slot() < 400) {
+                        general.step();
+                        pair.step();
+                        expect_same_worlds(pair, general);
+                    }
+                    ASSERT_TRUE(pair.done() || pair.slot() == 400);
+                    while (!general_many.done() && general_many.slot() < 400) {
+                        const uint16_t most = uint16_t(std::min(7, 400 - general_many.slot()));
+                        general_many.step_many(most);
+                        pair_many.step_many(most);
+                        ASSERT_EQ(pair_many.slot(), general_many.slot());
+                        ASSERT_EQ(pair_many.vehicle(0).rng.state(), general_many.vehicle(0).rng.state());
+                    }
+                    for (uint8_t i = 0; i < 2; ++i) {
+                        ASSERT_EQ(pair_many.vehicle(i).t_e, pair.vehicle(i).t_e);
+                        ASSERT_EQ(pair_many.vehicle(i).x, pair.vehicle(i).x);
+                    }
+                }
 }

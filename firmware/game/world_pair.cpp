@@ -1,0 +1,160 @@
+// The world rules of world.cpp for one east vehicle (0) and one west vehicle (1), the
+// one-vs-one runs the Monte Carlo runner makes by the million. Every rule is the general one
+// with what two facing vehicles cannot meet left out: no mates, no queue behind a head, no
+// chain of moves (a move into an occupied cell depends on the other vehicle only). The same
+// outcomes, records and draws as the general path (game_world_test compares the two).
+#include "game/world.hpp"
+
+namespace game {
+
+namespace {
+enum : uint8_t { kPending = 0, kMoved = 1, kFailed = 2, kStays = 3 };
+}  // namespace
+
+void World::look_pair(PairView& s) const {
+    const Vehicle& east = v_[0];
+    const Vehicle& west = v_[1];
+    // They face each other: the cells between them, the same for both.
+    const int16_t dist = int16_t(p_.L - 1 - east.x - west.x);
+    const bool near = dist >= 1 && dist <= p_.D;
+    s.d[0] = (near && acting(east) && in_alley(west)) ? uint8_t(dist) : uint8_t(0);
+    s.d[1] = (near && acting(west) && in_alley(east)) ? uint8_t(dist) : uint8_t(0);
+    for (uint8_t g = 0; g < 2; ++g) {
+        const Vehicle& v = v_[g];
+        s.present[g] = !v.escaped;
+        s.front[g] = v.escaped ? int16_t(-1) : v.x;
+        s.rear[g] = v.escaped ? p_.L : v.x;
+    }
+}
+
+Observation World::observe_pair(uint8_t i, const PairView& s, const VehicleType* types) const {
+    const Vehicle& v = v_[i];
+    const uint8_t j = uint8_t(1 - i);
+    const bool sensed = s.d[i] != 0;
+    Observation o;
+    o.group = v.group;
+    o.x = v.x;
+    o.t_e = v.t_e;
+    o.d = s.d[i];
+    o.sensed_is_mate = false;
+    o.mate_action = kWait;
+    o.opp_type = sensed ? types[j] : VehicleType::kSR;
+    o.opp_x = sensed ? v_[j].x : int16_t(0);
+    o.opp_t_e = sensed ? v_[j].t_e : 0;
+    o.own_rear_x = s.rear[i];
+    o.opp_rear_x = s.rear[j];
+    o.priority = group_has_priority(s.front[i], s.front[j], s.present[i], s.present[j], i, j);
+    o.opp_group_present = s.present[j];
+    return o;
+}
+
+uint16_t World::free_flow_pair(const PairView& s, uint16_t max_slots) const {
+    // free_flow_slots() for the pair: no queue behind a head.
+    if (p_.policy == Policy::kCentral || p_.D < 2 || max_slots == 0) return 0;
+    int16_t cell[2] = {0, 0}, last = 0;
+    bool any[2] = {false, false};
+    for (uint8_t i = 0; i < 2; ++i) {
+        const Vehicle& v = v_[i];
+        if (v.escaped) continue;
+        if (p_.L - v.x > last) last = int16_t(p_.L - v.x);  // the run ends with the last escape
+        if (!acting(v)) continue;
+        if (s.d[i] != 0) return 0;
+        if ((v.memory.flags & kMemYielding) && v.x >= 0) return 0;  // backing out of a yield
+        cell[i] = cell_of(v);
+        any[i] = true;
+    }
+    uint16_t n = max_slots;
+    if (uint16_t(last) < n) n = uint16_t(last);
+    if (any[0] && any[1]) {
+        // facing fronts close in by 2 cells a slot; free while their distance exceeds D
+        const uint16_t free = uint16_t((int16_t(cell[1] - cell[0]) - p_.D + 1) / 2);
+        if (free < n) n = free;
+    }
+    return n;
+}
+
+void World::play_pair(const PairView& s) {
+    ++slot_;
+    Action act[2] = {kWait, kWait};
+    VehicleType types[2] = {VehicleType::kSR, VehicleType::kSR};
+    if (p_.policy == Policy::kTypes || p_.policy == Policy::kState)
+        for (uint8_t i = 0; i < 2; ++i)
+            if (acting(v_[i])) types[i] = own_type(p_, observe_pair(i, s, types));
+    for (uint8_t i = 0; i < 2; ++i)  // east decides first, as play() has it
+        if (acting(v_[i])) act[i] = decide_as_read(i, observe_pair(i, s, types));
+    resolve_pair(act);
+    rec_[0].sensed_d = s.d[0];
+    rec_[1].sensed_d = s.d[1];
+}
+
+void World::resolve_pair(const Action* actions) {
+    Action a[2];
+    int16_t from[2], to[2];
+    uint8_t status[2], coll[2] = {0, 0};
+    for (uint8_t i = 0; i < 2; ++i) {
+        const Vehicle& v = v_[i];
+        a[i] = acting(v) ? actions[i] : kWait;
+        if (v.x == -1 && a[i] == kBack) a[i] = kWait;  // a queue head has no -1
+        rec_[i] = SlotRecord{!v.escaped, acting(v), a[i], 0, 0, false};
+        from[i] = cell_of(v);
+        to[i] = int16_t(from[i] + (i == 0 ? a[i] : -a[i]));
+        status[i] = a[i] == kWait ? kStays : kPending;
+    }
+    auto collide = [&](uint8_t i) {
+        ++coll[i];
+        status[i] = kFailed;
+    };
+    // Swaps (a queue head entering while the other leaves through the entrance included).
+    if (status[0] == kPending && status[1] == kPending && to[0] == from[1] && to[1] == from[0]) {
+        collide(0);
+        collide(1);
+        ++collision_events_;
+    }
+    for (uint8_t i = 0; i < 2; ++i) {
+        const uint8_t j = uint8_t(1 - i);
+        if (status[i] != kPending) continue;
+        if (to[i] < 0 || to[i] >= p_.L) {
+            status[i] = kMoved;  // escapes and returns leave through virtual cells
+        } else if (!(in_alley(v_[j]) && from[j] == to[i])) {
+            // into an empty cell: a collision if the other moves there too
+            if (status[j] == kPending && to[j] == to[i]) {
+                collide(i);
+                collide(j);
+                ++collision_events_;
+            } else {
+                status[i] = kMoved;
+            }
+        }
+    }
+    // Into the other's cell: it moved away, or (it stays) forward is blocked and back a bump.
+    // Not both: that is a swap.
+    for (uint8_t i = 0; i < 2; ++i) {
+        const uint8_t j = uint8_t(1 - i);
+        if (status[i] != kPending || status[j] == kPending) continue;
+        if (status[j] == kMoved) {
+            status[i] = kMoved;
+        } else if (a[i] == kBack) {
+            collide(i);
+            ++coll[j];
+            ++collision_events_;
+        } else {
+            status[i] = kFailed;
+        }
+    }
+    for (uint8_t i = 0; i < 2; ++i) {
+        Vehicle& v = v_[i];
+        if (v.escaped) continue;
+        v.t_e += 1 + (readings_.collision_in_elapsed ? int32_t(p_.k) : 0) * coll[i];
+        v.collisions = uint16_t(v.collisions + coll[i]);
+        rec_[i].collided = coll[i];
+        if (status[i] != kMoved) continue;
+        rec_[i].moved = true;
+        v.x = int16_t(v.x + a[i]);
+        if (v.x >= p_.L) {
+            v.escaped = true;
+            --remaining_;
+        }
+    }
+}
+
+}  // namespace game
