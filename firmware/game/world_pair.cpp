@@ -1,15 +1,11 @@
 // The world rules of world.cpp for one east vehicle (0) and one west vehicle (1), the
 // one-vs-one runs the Monte Carlo runner makes by the million. Every rule is the general one
 // with what two facing vehicles cannot meet left out: no mates, no queue behind a head, no
-// chain of moves (a move into an occupied cell depends on the other vehicle only). The same
-// outcomes, records and draws as the general path (game_world_test compares the two).
+// chains, no bump (the one behind a vehicle is never the other). The same outcomes, records
+// and draws as the general path (game_world_test compares the two).
 #include "game/world.hpp"
 
 namespace game {
-
-namespace {
-enum : uint8_t { kPending = 0, kMoved = 1, kFailed = 2, kStays = 3 };
-}  // namespace
 
 void World::look_pair(PairView& s) const {
     const Vehicle& east = v_[0];
@@ -89,65 +85,39 @@ void World::play_pair(const PairView& s) {
 
 void World::resolve_pair(const Action* actions) {
     Action a[2];
-    int16_t from[2], to[2];
-    uint8_t status[2], coll[2] = {0, 0};
+    bool moves[2];
     for (uint8_t i = 0; i < 2; ++i) {
         const Vehicle& v = v_[i];
         a[i] = acting(v) ? actions[i] : kWait;
         if (v.x == -1 && a[i] == kBack) a[i] = kWait;  // a queue head has no -1
         rec_[i] = SlotRecord{!v.escaped, acting(v), a[i], 0, 0, false};
-        from[i] = cell_of(v);
-        to[i] = int16_t(from[i] + (i == 0 ? a[i] : -a[i]));
-        status[i] = a[i] == kWait ? kStays : kPending;
+        moves[i] = a[i] != kWait;
     }
-    auto collide = [&](uint8_t i) {
-        ++coll[i];
-        status[i] = kFailed;
-    };
-    // Swaps (a queue head entering while the other leaves through the entrance included).
-    if (status[0] == kPending && status[1] == kPending && to[0] == from[1] && to[1] == from[0]) {
-        collide(0);
-        collide(1);
-        ++collision_events_;
-    }
-    for (uint8_t i = 0; i < 2; ++i) {
-        const uint8_t j = uint8_t(1 - i);
-        if (status[i] != kPending) continue;
-        if (to[i] < 0 || to[i] >= p_.L) {
-            status[i] = kMoved;  // escapes and returns leave through virtual cells
-        } else if (!(in_alley(v_[j]) && from[j] == to[i])) {
-            // into an empty cell: a collision if the other moves there too
-            if (status[j] == kPending && to[j] == to[i]) {
-                collide(i);
-                collide(j);
-                ++collision_events_;
-            } else {
-                status[i] = kMoved;
-            }
-        }
-    }
-    // Into the other's cell: it moved away, or (it stays) forward is blocked and back a bump.
-    // Not both: that is a swap.
-    for (uint8_t i = 0; i < 2; ++i) {
-        const uint8_t j = uint8_t(1 - i);
-        if (status[i] != kPending || status[j] == kPending) continue;
-        if (status[j] == kMoved) {
-            status[i] = kMoved;
-        } else if (a[i] == kBack) {
-            collide(i);
-            ++coll[j];
+    // Facing each other, dist cells apart (1: neighbours), they meet only moving forward:
+    // every other move goes into a cell nobody else enters, or a virtual one.
+    uint8_t coll = 0;  // both collide or neither
+    if (acting(v_[0]) && acting(v_[1])) {
+        const int16_t dist = int16_t(p_.L - 1 - v_[0].x - v_[1].x);
+        if (a[0] == kForward && a[1] == kForward && dist <= 2) {
+            // a swap (a queue head entering while the other leaves through the entrance
+            // included), or both into the cell between them
+            moves[0] = moves[1] = false;
+            coll = 1;
             ++collision_events_;
-        } else {
-            status[i] = kFailed;
+        } else if (dist == 1) {
+            // forward into the cell of one that waits there: blocked, at no cost (a queue
+            // head's cell is virtual: the move leaves the alley)
+            if (a[0] == kForward && a[1] == kWait && in_alley(v_[1])) moves[0] = false;
+            if (a[1] == kForward && a[0] == kWait && in_alley(v_[0])) moves[1] = false;
         }
     }
     for (uint8_t i = 0; i < 2; ++i) {
         Vehicle& v = v_[i];
         if (v.escaped) continue;
-        v.t_e += 1 + (readings_.collision_in_elapsed ? int32_t(p_.k) : 0) * coll[i];
-        v.collisions = uint16_t(v.collisions + coll[i]);
-        rec_[i].collided = coll[i];
-        if (status[i] != kMoved) continue;
+        v.t_e += 1 + (readings_.collision_in_elapsed ? int32_t(p_.k) : 0) * coll;
+        v.collisions = uint16_t(v.collisions + coll);
+        rec_[i].collided = coll;
+        if (!moves[i]) continue;
         rec_[i].moved = true;
         v.x = int16_t(v.x + a[i]);
         if (v.x >= p_.L) {

@@ -305,25 +305,30 @@ void expect_same_worlds(const World& a, const World& b) {
 
 TEST(GameWorld, PairPathResolvesAsTheGeneralRules) {
     // Every place of the two (queue head, alley, escaped) and every pair of actions.
-    const Params p = default_params(Policy::kRandom, 6);
-    for (int16_t xe = -1; xe <= p.L; ++xe)
-        for (int16_t xw = -1; xw <= p.L; ++xw)
-            for (int ae = -1; ae <= 1; ++ae)
-                for (int aw = -1; aw <= 1; ++aw) {
-                    World pair, general;
-                    general.set_pair_path(false);
-                    for (World* w : {&pair, &general}) {
-                        ASSERT_TRUE(w->reset(p, 1, 1, 3));
-                        w->place(0, xe, 7);
-                        w->place(1, xw, 9);
+    Params p = default_params(Policy::kRandom, 6);
+    p.k = 4;
+    for (bool collision_in_elapsed : {true, false})
+        for (int16_t xe = -1; xe <= p.L; ++xe)
+            for (int16_t xw = -1; xw <= p.L; ++xw)
+                for (int ae = -1; ae <= 1; ++ae)
+                    for (int aw = -1; aw <= 1; ++aw) {
+                        World pair, general;
+                        general.set_pair_path(false);
+                        for (World* w : {&pair, &general}) {
+                            ASSERT_TRUE(w->reset(p, 1, 1, 3));
+                            Readings r;
+                            r.collision_in_elapsed = collision_in_elapsed;
+                            w->set_readings(r);
+                            w->place(0, xe, 7);
+                            w->place(1, xw, 9);
+                        }
+                        if (p.L - 1 - xe - xw < 1 && xe < p.L && xw < p.L) continue;  // one cell, or passed: no such place
+                        const Action act[2] = {Action(ae), Action(aw)};
+                        pair.resolve(act);
+                        general.resolve(act);
+                        SCOPED_TRACE(testing::Message() << xe << ' ' << xw << ' ' << ae << ' ' << aw);
+                        expect_same_worlds(pair, general);
                     }
-                    if (p.L - 1 - xe - xw < 0 && xe < p.L && xw < p.L) continue;  // passed each other: no such place
-                    const Action act[2] = {Action(ae), Action(aw)};
-                    pair.resolve(act);
-                    general.resolve(act);
-                    SCOPED_TRACE(testing::Message() << xe << ' ' << xw << ' ' << ae << ' ' << aw);
-                    expect_same_worlds(pair, general);
-                }
 }
 
 TEST(GameWorld, PairPathRunsAsTheGeneralRules) {
