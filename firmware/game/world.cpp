@@ -300,10 +300,7 @@ uint16_t World::step_many(uint16_t max_slots) {
     while (advanced < max_slots && !done()) {
         uint16_t n;
         if (is_pair()) {
-            PairView view{};
-            look_pair(view);
-            n = free_flow_pair(view, uint16_t(max_slots - advanced));
-            if (n == 0) play_pair(view);
+            n = step_pair(uint16_t(max_slots - advanced));
         } else {
             SlotView view{};  // zeroed (a few stores): clang-tidy's analyzer does not see look() fill it for play()
             look(view);
@@ -353,9 +350,7 @@ void World::advance_free_flow(uint16_t n) {
 bool World::step() {
     if (done()) return false;
     if (is_pair()) {
-        PairView view{};
-        look_pair(view);
-        play_pair(view);
+        step_pair(0);  // no free flow: one slot
         return true;
     }
     SlotView view{};

@@ -119,17 +119,10 @@ private:
     // Free flow for n slots: everybody moves +1 (free_flow_slots() said it is).
     void advance_free_flow(uint16_t n);
 
-    // The pair's path (world_pair.cpp): what look() and the rest do, for vehicles 0 (east) and 1 (west).
-    struct PairView {
-        uint8_t d[2];  // what each senses of the other (0 = nothing)
-        int16_t rear[2], front[2];
-        bool present[2];  // not escaped
-    };
+    // The pair's path (world_pair.cpp): look(), then free_flow_slots() up to max_free_slots
+    // (returned, nothing done: advance_free_flow() does them), else play(), returning 0.
     bool is_pair() const { return pair_path_ && pair_; }
-    void look_pair(PairView& s) const;
-    Observation observe_pair(uint8_t i, const PairView& s, const VehicleType* types) const;
-    uint16_t free_flow_pair(const PairView& s, uint16_t max_slots) const;
-    void play_pair(const PairView& s);
+    uint16_t step_pair(uint16_t max_free_slots);
     void resolve_pair(const Action* actions);
 
     Params p_;

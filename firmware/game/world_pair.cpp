@@ -7,25 +7,37 @@
 
 namespace game {
 
-void World::look_pair(PairView& s) const {
-    const Vehicle& east = v_[0];
-    const Vehicle& west = v_[1];
+namespace {
+
+// What look() finds at the start of a slot, for the pair. Free functions with one caller
+// each, so GCC folds them into step_pair() (as members they stayed out of line).
+struct PairView {
+    uint8_t d[2];  // what each senses of the other (0 = nothing)
+    int16_t rear[2], front[2];
+    bool present[2];  // not escaped
+};
+
+void look_pair(const World& w, PairView& s) {
+    const Vehicle& east = w.vehicle(0);
+    const Vehicle& west = w.vehicle(1);
+    const int16_t L = w.params().L;
     // They face each other: the cells between them, the same for both.
-    const int16_t dist = int16_t(p_.L - 1 - east.x - west.x);
-    const bool near = dist >= 1 && dist <= p_.D;
-    s.d[0] = (near && acting(east) && in_alley(west)) ? uint8_t(dist) : uint8_t(0);
-    s.d[1] = (near && acting(west) && in_alley(east)) ? uint8_t(dist) : uint8_t(0);
+    const int16_t dist = int16_t(L - 1 - east.x - west.x);
+    const bool near = dist >= 1 && dist <= w.params().D;
+    s.d[0] = (near && w.acting(east) && w.in_alley(west)) ? uint8_t(dist) : uint8_t(0);
+    s.d[1] = (near && w.acting(west) && w.in_alley(east)) ? uint8_t(dist) : uint8_t(0);
     for (uint8_t g = 0; g < 2; ++g) {
-        const Vehicle& v = v_[g];
+        const Vehicle& v = w.vehicle(g);
         s.present[g] = !v.escaped;
         s.front[g] = v.escaped ? int16_t(-1) : v.x;
-        s.rear[g] = v.escaped ? p_.L : v.x;
+        s.rear[g] = v.escaped ? L : v.x;
     }
 }
 
-Observation World::observe_pair(uint8_t i, const PairView& s, const VehicleType* types) const {
-    const Vehicle& v = v_[i];
+Observation observe_pair(const World& w, uint8_t i, const PairView& s, const VehicleType* types) {
+    const Vehicle& v = w.vehicle(i);
     const uint8_t j = uint8_t(1 - i);
+    const Vehicle& other = w.vehicle(j);
     const bool sensed = s.d[i] != 0;
     Observation o;
     o.group = v.group;
@@ -35,8 +47,8 @@ Observation World::observe_pair(uint8_t i, const PairView& s, const VehicleType*
     o.sensed_is_mate = false;
     o.mate_action = kWait;
     o.opp_type = sensed ? types[j] : VehicleType::kSR;
-    o.opp_x = sensed ? v_[j].x : int16_t(0);
-    o.opp_t_e = sensed ? v_[j].t_e : 0;
+    o.opp_x = sensed ? other.x : int16_t(0);
+    o.opp_t_e = sensed ? other.t_e : 0;
     o.own_rear_x = s.rear[i];
     o.opp_rear_x = s.rear[j];
     o.priority = group_has_priority(s.front[i], s.front[j], s.present[i], s.present[j], i, j);
@@ -44,43 +56,52 @@ Observation World::observe_pair(uint8_t i, const PairView& s, const VehicleType*
     return o;
 }
 
-uint16_t World::free_flow_pair(const PairView& s, uint16_t max_slots) const {
-    // free_flow_slots() for the pair: no queue behind a head.
-    if (p_.policy == Policy::kCentral || p_.D < 2 || max_slots == 0) return 0;
+// free_flow_slots() for the pair: no queue behind a head.
+uint16_t free_flow_pair(const World& w, const PairView& s, uint16_t max_slots) {
+    const Params& p = w.params();
+    if (p.policy == Policy::kCentral || p.D < 2 || max_slots == 0) return 0;
     int16_t cell[2] = {0, 0}, last = 0;
     bool any[2] = {false, false};
     for (uint8_t i = 0; i < 2; ++i) {
-        const Vehicle& v = v_[i];
+        const Vehicle& v = w.vehicle(i);
         if (v.escaped) continue;
-        if (p_.L - v.x > last) last = int16_t(p_.L - v.x);  // the run ends with the last escape
-        if (!acting(v)) continue;
+        if (p.L - v.x > last) last = int16_t(p.L - v.x);  // the run ends with the last escape
+        if (!w.acting(v)) continue;
         if (s.d[i] != 0) return 0;
         if ((v.memory.flags & kMemYielding) && v.x >= 0) return 0;  // backing out of a yield
-        cell[i] = cell_of(v);
+        cell[i] = w.cell_of(v);
         any[i] = true;
     }
     uint16_t n = max_slots;
     if (uint16_t(last) < n) n = uint16_t(last);
     if (any[0] && any[1]) {
         // facing fronts close in by 2 cells a slot; free while their distance exceeds D
-        const uint16_t free = uint16_t((int16_t(cell[1] - cell[0]) - p_.D + 1) / 2);
+        const uint16_t free = uint16_t((int16_t(cell[1] - cell[0]) - p.D + 1) / 2);
         if (free < n) n = free;
     }
     return n;
 }
 
-void World::play_pair(const PairView& s) {
+}  // namespace
+
+uint16_t World::step_pair(uint16_t max_free_slots) {
+    PairView s{};
+    look_pair(*this, s);
+    const uint16_t n = free_flow_pair(*this, s, max_free_slots);
+    if (n != 0) return n;
+    // One slot as play() has it: types, then east's decision, then west's, then the moves.
     ++slot_;
     Action act[2] = {kWait, kWait};
     VehicleType types[2] = {VehicleType::kSR, VehicleType::kSR};
     if (p_.policy == Policy::kTypes || p_.policy == Policy::kState)
         for (uint8_t i = 0; i < 2; ++i)
-            if (acting(v_[i])) types[i] = own_type(p_, observe_pair(i, s, types));
-    for (uint8_t i = 0; i < 2; ++i)  // east decides first, as play() has it
-        if (acting(v_[i])) act[i] = decide_as_read(i, observe_pair(i, s, types));
+            if (acting(v_[i])) types[i] = own_type(p_, observe_pair(*this, i, s, types));
+    for (uint8_t i = 0; i < 2; ++i)
+        if (acting(v_[i])) act[i] = decide_as_read(i, observe_pair(*this, i, s, types));
     resolve_pair(act);
     rec_[0].sensed_d = s.d[0];
     rec_[1].sensed_d = s.d[1];
+    return 0;
 }
 
 void World::resolve_pair(const Action* actions) {

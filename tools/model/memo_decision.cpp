@@ -30,9 +30,10 @@ public:
         if (!same_params(p)) clear(p);
         const Key key = key_of(i, j, rows, cols);
         Entry& e = table_[hash(key) & (kEntries - 1)];
-        if (!e.used || !(e.key == key)) {
-            e.used = true;
-            e.key = key;
+        if (!e.holds(key)) {
+            e.i = key.i;
+            e.j = key.j;
+            e.actions = key.actions;
             e.game = build_stage_game(p, i, j, rows, cols);
             e.solution.pure = pure_equilibria(e.game);
             e.solution.has_mixed = first_mixed_equilibrium(e.game, e.solution.mixed);
@@ -51,14 +52,16 @@ public:
     }
 
 private:
-    static constexpr uint32_t kEntries = 1u << 12;
+    // 8192 entries of 96 bytes: in a 1 MiB L2 with room to spare; a one-vs-one batch meets
+    // some 8,500 games, most of them rarely.
+    static constexpr uint32_t kEntries = 1u << 13;
     static_assert(sizeof(StageGame) == 38, "StageGame has no padding: games are compared bytewise");
 
-    // The inputs packed into words: compared and hashed without padding bytes.
+    // The inputs packed into words: compared and hashed without padding bytes. actions is
+    // never 0 for a game (each player has an action): 0 marks an unused entry.
     struct Key {
         uint64_t i, j;
         uint16_t actions;
-        bool operator==(const Key& o) const { return i == o.i && j == o.j && actions == o.actions; }
     };
     static uint64_t word(const View& v) {
         return uint64_t(uint32_t(v.t_e)) | uint64_t(uint16_t(v.x)) << 32 | uint64_t(uint16_t(v.x_opp_rear)) << 48;
@@ -66,12 +69,14 @@ private:
     static Key key_of(const View& i, const View& j, uint8_t rows, uint8_t cols) {
         return Key{word(i), word(j), uint16_t(rows | cols << 8)};
     }
-    struct Entry {
-        bool used = false;  // every member initialized: the memo is constant-initialized (below)
-        Key key{};
+    struct Entry {  // every member initialized: the memo is constant-initialized (below)
+        uint64_t i = 0, j = 0;  // the key, its actions between the game and the solution: no padding
         StageGame game{};
+        uint16_t actions = 0;
         Solution solution{};
+        bool holds(const Key& k) const { return i == k.i && j == k.j && actions == k.actions; }
     };
+    static_assert(sizeof(Entry) <= 96, "entries stay small: the table is meant to fit the L2 cache");
 
     static uint32_t hash(const Key& k) {
         uint64_t h = k.i * 0x9E3779B97F4A7C15ULL;
@@ -86,7 +91,7 @@ private:
     }
 
     void clear(const Params& p) {
-        for (Entry& e : table_) e.used = false;
+        for (Entry& e : table_) e.actions = 0;
         params_ = p;
         has_params_ = true;
         last_ = nullptr;
