@@ -89,6 +89,11 @@ public:
     // step(); public so tests can check each rule with chosen actions).
     void resolve(const Action* actions);
 
+    // A world of one east and one west vehicle takes a lean path of its own (world_pair.cpp:
+    // no groups to loop over, no chains), with the same outcomes, records and draws as the
+    // general rules. Off: the general rules for every world (tests compare the two).
+    void set_pair_path(bool on) { pair_path_ = on; }
+
 private:
     // What every robot can know at the start of a slot, computed once per slot.
     struct SlotView {
@@ -109,6 +114,16 @@ private:
     uint8_t min_id(Group g) const;
 
     Action decide_one(uint8_t i, const SlotView& s, const Action* decided, const VehicleType* types);
+    Action decide_as_read(uint8_t i, const Observation& o);
+    void resolve_general(const Action* actions);
+    // Free flow for n slots: everybody moves +1 (free_flow_slots() said it is).
+    void advance_free_flow(uint16_t n);
+
+    // The pair's path (world_pair.cpp): look(), then free_flow_slots() up to max_free_slots
+    // (returned, nothing done: advance_free_flow() does them), else play(), returning 0.
+    bool is_pair() const { return pair_path_ && pair_; }
+    uint16_t step_pair(uint16_t max_free_slots);
+    void resolve_pair(const Action* actions);
 
     Params p_;
     Readings readings_;
@@ -119,6 +134,8 @@ private:
     uint16_t slot_ = 0;
     uint32_t collision_events_ = 0;
     Decider decide_ = &decide;
+    bool pair_path_ = true;
+    bool pair_ = false;  // one east (vehicle 0) and one west (vehicle 1)
 };
 
 }  // namespace game
