@@ -169,9 +169,9 @@ bool Cc2420Model::cca_clear() {
 double Cc2420Model::energy_dbm() {
     const uint64_t t = now();
     const uint8_t ch = channel();
-    if (energy_.version != medium_->version() || energy_.channel != ch || t < energy_.from || t >= energy_.until) {
+    if (energy_.version != medium_->version(ch) || energy_.channel != ch || t < energy_.from || t >= energy_.until) {
         energy_.dbm = medium_->energy_dbm(node_, t, &energy_.until);
-        energy_.version = medium_->version();
+        energy_.version = medium_->version(ch);
         energy_.channel = ch;
         energy_.from = t;
     }
@@ -181,18 +181,21 @@ double Cc2420Model::energy_dbm() {
 void Cc2420Model::post_air_event(uint64_t at_ns, int kind, uint64_t frame) { schedule(at_ns, kind, frame); }
 
 void Cc2420Model::schedule(uint64_t at, int kind, uint64_t frame) {
-    events_.emplace(at, Event{kind, frame});
+    const auto later = std::upper_bound(events_.begin(), events_.end(), at,
+                                        [](uint64_t t, const std::pair<uint64_t, Event>& e) { return t < e.first; });
+    events_.insert(later, {at, Event{kind, frame}});
     arm_wake();
 }
 
 void Cc2420Model::cancel(int kind) {
-    for (auto it = events_.begin(); it != events_.end();)
-        it = it->second.kind == kind ? events_.erase(it) : std::next(it);
+    events_.erase(std::remove_if(events_.begin(), events_.end(),
+                                 [kind](const std::pair<uint64_t, Event>& e) { return e.second.kind == kind; }),
+                  events_.end());
     arm_wake();
 }
 
 void Cc2420Model::arm_wake() {
-    const uint64_t next = events_.empty() ? UINT64_MAX : events_.begin()->first;
+    const uint64_t next = events_.empty() ? UINT64_MAX : events_.front().first;
     if (next == wake_requested_) return;
     wake_requested_ = next;
     if (next != UINT64_MAX && env_.wake_at) env_.wake_at(next);
@@ -201,11 +204,10 @@ void Cc2420Model::arm_wake() {
 void Cc2420Model::service() {
     const uint64_t t = now();
     wake_requested_ = UINT64_MAX;
-    while (!events_.empty() && events_.begin()->first <= t) {
-        const auto it = events_.begin();
-        const Event e = it->second;
-        const uint64_t at = it->first;
-        events_.erase(it);
+    while (!events_.empty() && events_.front().first <= t) {
+        const Event e = events_.front().second;
+        const uint64_t at = events_.front().first;
+        events_.erase(events_.begin());
         handle(e, at);
     }
     arm_wake();

@@ -33,6 +33,7 @@
 #include <deque>
 #include <functional>
 #include <map>
+#include <utility>
 #include <vector>
 
 #include "drivers/cc2420_definitions.hpp"
@@ -223,7 +224,9 @@ private:
         double dbm = 0;
     } energy_;
 
-    std::multimap<uint64_t, Event> events_;
+    // Pending events by time, those of one time in the order scheduled (a multimap's order): a
+    // handful at a time, so a sorted vector beats a tree's allocations.
+    std::vector<std::pair<uint64_t, Event>> events_;
     uint64_t wake_requested_ = UINT64_MAX;
     bool pins_[size_t(Pin::kCount)] = {};
     Cc2420Counters counters_;

@@ -63,6 +63,8 @@ Medium::~Medium() { flush(); }
 int Medium::attach(Cc2420Model* radio, Position pos) {
     nodes_.push_back(Node{radio, pos, {}});
     const int id = int(nodes_.size() - 1);
+    nodes_.back().tuned = radio->channel();
+    tuned_[nodes_.back().tuned].push_back(id);
     radio->attach(this, id);
     return id;
 }
@@ -71,6 +73,12 @@ int Medium::attach_antenna(Position pos, uint8_t channel) {
     nodes_.push_back(Node{nullptr, pos, {}});
     nodes_.back().antenna_channel = channel;
     return int(nodes_.size() - 1);
+}
+
+void Medium::set_position(int node, Position pos) {
+    nodes_[size_t(node)].pos = pos;
+    heard_.clear();
+    for (uint64_t& v : version_) ++v;   // every energy it hears or makes
 }
 
 uint8_t Medium::channel_of(size_t node) const {
@@ -96,6 +104,13 @@ bool Medium::open_pcap(const std::string& path, std::string& error, bool tap) {
 
 double Medium::rx_power_dbm(int from, int to, double tx_dbm) const {
     return rx_power_at(from, nodes_[size_t(to)].pos, tx_dbm);
+}
+
+double Medium::rx_mw(int from, int to, double tx_dbm) const {
+    if (heard_.size() != nodes_.size() * kHeardSlots) heard_.assign(nodes_.size() * kHeardSlots, HeardFrom{});
+    HeardFrom& h = heard_[size_t(to) * kHeardSlots + size_t(from) % kHeardSlots];
+    if (h.from != from || h.tx_dbm != tx_dbm) h = HeardFrom{from, tx_dbm, mw(rx_power_dbm(from, to, tx_dbm))};
+    return h.mw;
 }
 
 double Medium::rx_power_at(int from, Position b, double tx_dbm) const {
@@ -137,13 +152,13 @@ uint64_t Medium::announce(Frame f) {
     if (log_)
         log_(RadioEvent{f.start, node, f.bytes.empty() ? RadioEvent::Energy : RadioEvent::Tx, id, -1,
                         double(f.bytes.size())});
-    for (size_t i = 0; i < nodes_.size(); ++i)
-        if (int(i) != node && nodes_[i].radio && nodes_[i].radio->channel() == f.channel) post(id, f, int(i), 0);
+    for (int i : tuned_[f.channel])
+        if (i != node) post(id, f, i, 0);
     const Frame& stored = frames_.emplace(id, std::move(f)).first->second;
-    by_channel_[stored.channel].emplace(id, &stored);
+    by_channel_[stored.channel].add(OnAir{id, stored.start, stored.end, stored.src, true, stored.tx_dbm});
     uncaptured_.emplace(stored.start, id);
     by_end_.emplace(stored.end, id);
-    ++version_;
+    ++version_[stored.channel];
     return id;
 }
 
@@ -166,20 +181,32 @@ void Medium::post(uint64_t id, Frame& f, int node, uint64_t after) {
 void Medium::retuned(int node, uint64_t t) {
     // The events up to t found the receiver on another channel, where they do nothing.
     const uint8_t ch = nodes_[size_t(node)].radio->channel();
+    retune_index(node, ch);
     for (auto it = frames_.lower_bound(nodes_[size_t(node)].first_frame); it != frames_.end(); ++it) {
         Frame& f = it->second;
         if (f.src != node && f.channel == ch && !f.told[size_t(node)]) post(it->first, f, node, t + 1);
     }
 }
 
+void Medium::retune_index(int node, uint8_t channel) {
+    uint8_t& was = nodes_[size_t(node)].tuned;
+    if (channel == was) return;
+    std::vector<int>& from = tuned_[was];
+    from.erase(std::find(from.begin(), from.end(), node));
+    std::vector<int>& to = tuned_[channel];
+    to.insert(std::lower_bound(to.begin(), to.end(), node), node);
+    was = channel;
+}
+
 void Medium::truncate(uint64_t frame, uint64_t now) {
     auto it = frames_.find(frame);
     if (it == frames_.end()) return;
     it->second.truncated = true;
-    ++version_;
+    ++version_[it->second.channel];
     if (now >= it->second.end) return;
     by_end_.erase({it->second.end, frame});
     it->second.end = std::max(now, it->second.start);
+    by_channel_[it->second.channel].set_end(frame, it->second.end);
     by_end_.emplace(it->second.end, frame);
 }
 
@@ -187,42 +214,26 @@ double Medium::energy_dbm(int node, uint64_t t, uint64_t* steady_until) const {
     const uint8_t ch = channel_of(size_t(node));
     double total = mw(p_.noise_dbm);
     // (The radio asks this at pin updates; with many nodes the frames of the last second are many.)
-    const ChannelFrames& frames = on_channel(ch);
-    auto it = on_air_from(frames, t);
+    const ChannelAir& frames = on_channel(ch);
     // The sum changes only where a frame of the channel starts or ends (the frames skipped
-    // above ended long before t).
+    // ended long before t).
     uint64_t until = UINT64_MAX;
-    for (; it != frames.end(); ++it) {   // summed oldest first, as over the whole map
-        const Frame& f = *it->second;
-        if (f.src == node || f.channel != ch || t >= f.end) continue;
+    for (size_t k = frames.on_air_from(t); k < frames.size(); ++k) {   // summed oldest first, as over every frame
+        const OnAir& f = frames.at(k);
+        if (!f.live || f.src == node || t >= f.end) continue;
         if (t < f.start) {
             until = std::min(until, f.start);
             continue;
         }
         until = std::min(until, f.end);
-        total += mw(rx_power_dbm(f.src, node, f.tx_dbm));
+        total += rx_mw(f.src, node, f.tx_dbm);
     }
     if (steady_until) *steady_until = until;
     return dbm(total);
 }
 
-// The first frame that can be on air at t or later: frames are announced at most a quantum
-// and a native node's busy-wait (~1 ms) out of time order and last at most 4.3 ms, so once
-// one (newest first) ended 10 ms before t, no older one reaches t.
-// (What holds for all frames holds for one channel's.)
-Medium::ChannelFrames::const_iterator Medium::on_air_from(const ChannelFrames& frames, uint64_t t) {
-    constexpr uint64_t kOlderAllOverNs = 10000000;
-    auto it = frames.end();
-    while (it != frames.begin()) {
-        auto prev = std::prev(it);
-        if (prev->second->end + kOlderAllOverNs < t) break;
-        it = prev;
-    }
-    return it;
-}
-
-const Medium::ChannelFrames& Medium::on_channel(uint8_t channel) const {
-    static const ChannelFrames kNone;
+const ChannelAir& Medium::on_channel(uint8_t channel) const {
+    static const ChannelAir kNone;
     auto it = by_channel_.find(channel);
     return it == by_channel_.end() ? kNone : it->second;
 }
@@ -230,13 +241,12 @@ const Medium::ChannelFrames& Medium::on_channel(uint8_t channel) const {
 double Medium::interference_mw(uint64_t frame, int node) const {
     const Frame& f = frames_.at(frame);
     double sum = 0;
-    const ChannelFrames& frames = on_channel(f.channel);
-    for (auto it = on_air_from(frames, f.start); it != frames.end(); ++it) {   // summed in id order, as over the whole map
-        const uint64_t id = it->first;
-        const Frame& g = *it->second;
-        if (id == frame || g.src == node || g.channel != f.channel) continue;
+    const ChannelAir& frames = on_channel(f.channel);
+    for (size_t k = frames.on_air_from(f.start); k < frames.size(); ++k) {   // summed in id order, as over every frame
+        const OnAir& g = frames.at(k);
+        if (!g.live || g.id == frame || g.src == node) continue;
         if (g.end <= f.start || g.start >= f.end) continue;
-        sum += mw(rx_power_dbm(g.src, node, g.tx_dbm));
+        sum += rx_mw(g.src, node, g.tx_dbm);
     }
     return sum;
 }
@@ -292,10 +302,12 @@ bool Medium::try_lock(uint64_t frame, int node, uint64_t t) {
     }
     // SINR at the SFD against whatever else is on air now.
     double others = mw(p_.noise_dbm);
-    const ChannelFrames& frames = on_channel(f.channel);
-    for (auto g = on_air_from(frames, t); g != frames.end(); ++g)
-        if (g->first != frame && g->second->src != node && t >= g->second->start && t < g->second->end)
-            others += mw(rx_power_dbm(g->second->src, node, g->second->tx_dbm));
+    const ChannelAir& frames = on_channel(f.channel);
+    for (size_t k = frames.on_air_from(t); k < frames.size(); ++k) {
+        const OnAir& g = frames.at(k);
+        if (g.live && g.id != frame && g.src != node && t >= g.start && t < g.end)
+            others += rx_mw(g.src, node, g.tx_dbm);
+    }
     if (p - dbm(others) < p_.capture_db) {
         ++n.counters.collisions;
         log(RadioEvent{t, node, RadioEvent::RxCollision, frame, f.src, p});
@@ -337,7 +349,7 @@ Medium::Reception Medium::finish(uint64_t frame, int node) {
         log(RadioEvent{f.end, node, RadioEvent::RxCollision, frame, f.src, rx_power_dbm(f.src, node, f.tx_dbm)});
         return r;
     }
-    const double p = mw(rx_power_dbm(f.src, node, f.tx_dbm));
+    const double p = rx_mw(f.src, node, f.tx_dbm);
     const double i = interference_mw(frame, node);
     r.sinr_db = dbm(p) - dbm(mw(p_.noise_dbm) + i);
     r.rssi_dbm = dbm(p + i + mw(p_.noise_dbm));
@@ -369,10 +381,11 @@ void Medium::collect(uint64_t t) {
     // Frames are announced up to a quantum out of time order; capture the ones
     // that started before t in (start, id) order, then forget those long over.
     while (!uncaptured_.empty() && uncaptured_.begin()->first < t) {
-        Frame& f = frames_.at(uncaptured_.begin()->second);
+        const uint64_t id = uncaptured_.begin()->second;
+        Frame& f = frames_.at(id);
         uncaptured_.erase(uncaptured_.begin());
         f.captured = true;
-        if (pcap_ && !f.bytes.empty()) capture(f);
+        if (pcap_ && !f.bytes.empty()) capture(id, f);
     }
     // (Every frame that ended that long ago started before t: it is captured by now.)
     constexpr uint64_t kKeepNs = 20000000;   // longer than any frame and any overlap check
@@ -381,7 +394,7 @@ void Medium::collect(uint64_t t) {
         by_end_.erase(by_end_.begin());
         auto it = frames_.find(id);
         auto ch = by_channel_.find(it->second.channel);
-        ch->second.erase(id);
+        ch->second.forget(id);
         if (ch->second.empty()) by_channel_.erase(ch);
         frames_.erase(it);
     }
@@ -403,19 +416,19 @@ Position Medium::sniffer_position() const {
     return mid;
 }
 
-void Medium::capture(const Frame& f) {
+void Medium::capture(uint64_t id, const Frame& f) {
     std::vector<uint8_t> tap;
     const std::vector<uint8_t>* record = &f.bytes;
     if (pcap_->tap) {
         const Position at = sniffer_position();
-        const auto power_mw = [&](const Frame& g) { return mw(rx_power_at(g.src, at, g.tx_dbm)); };
+        const auto power_mw = [&](int src, double tx_dbm) { return mw(rx_power_at(src, at, tx_dbm)); };
         double others = mw(p_.noise_dbm);
-        const ChannelFrames& frames = on_channel(f.channel);
-        for (auto it = on_air_from(frames, f.start); it != frames.end(); ++it) {
-            const Frame& g = *it->second;
-            if (&g != &f && g.channel == f.channel && g.end > f.start && g.start < f.end) others += power_mw(g);
+        const ChannelAir& frames = on_channel(f.channel);
+        for (size_t k = frames.on_air_from(f.start); k < frames.size(); ++k) {
+            const OnAir& g = frames.at(k);
+            if (g.live && g.id != id && g.end > f.start && g.start < f.end) others += power_mw(g.src, g.tx_dbm);
         }
-        const double signal = power_mw(f);
+        const double signal = power_mw(f.src, f.tx_dbm);
         const double sinr_db = dbm(signal) - dbm(others);
         tap = tap_record(f.bytes, TapInfo{f.channel, float(dbm(signal + others)), uint8_t(correlation(sinr_db))});
         record = &tap;

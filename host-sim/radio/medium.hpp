@@ -21,6 +21,7 @@
 // IEEE802_15_4_WITHFCS) with its simulated start time, or (tap) as LINKTYPE 283,
 // IEEE802_15_4_TAP, each frame with its channel and the RSS and LQI a receiver
 // in the middle of the nodes measures (capture_tap.hpp).
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -29,6 +30,8 @@
 #include <string>
 #include <tuple>
 #include <vector>
+
+#include "radio/channel_air.hpp"
 
 namespace sim {
 
@@ -95,7 +98,7 @@ public:
     // and emit_energy(). Tuned to `channel` for good.
     int attach_antenna(Position pos, uint8_t channel);
     bool is_antenna(int node) const { return nodes_[size_t(node)].radio == nullptr; }
-    void set_position(int node, Position pos) { nodes_[size_t(node)].pos = pos; }
+    void set_position(int node, Position pos);
     Position position(int node) const { return nodes_[size_t(node)].pos; }
     // Probability that `to` misses frames from `from` (on top of extra_loss).
     void set_link_loss(int from, int to, double p) { link_loss_[{from, to}] = p; }
@@ -138,9 +141,10 @@ public:
 
     // Energy at `node` at time t (dBm), from every other frame on air on its channel plus noise.
     // With `steady_until`: the energy keeps this value for every t' in [t, *steady_until) while
-    // version() stays (no frame announced or cut short) and the node's channel stays.
+    // version(channel) stays (no frame announced or cut short on it, no node moved) and the
+    // node's channel stays.
     double energy_dbm(int node, uint64_t t_ns, uint64_t* steady_until = nullptr) const;
-    uint64_t version() const { return version_; }
+    uint64_t version(uint8_t channel) const { return version_[channel]; }
     double rx_power_dbm(int from, int to, double tx_dbm) const;
     double rx_power_at(int from, Position at, double tx_dbm) const;   // at a place (at least 0.1 m away)
     // The RSSI reading's fluctuation (uniform +-1.5 dB), seeded: the firmware's entropy source.
@@ -190,26 +194,39 @@ private:
         MediumCounters counters;
         uint64_t first_frame = 0;   // frames before this one were dropped with its events (forget)
         uint8_t antenna_channel = 0;
+        uint8_t tuned = 0;   // a radio's place in tuned_
     };
     uint8_t channel_of(size_t node) const;   // a model's channel, or an antenna's
+    void retune_index(int node, uint8_t channel);   // moves a radio to its channel's tuned_
     uint64_t announce(Frame f);   // a new frame on air: posted to the receivers tuned to it
     void post(uint64_t id, Frame& f, int node, uint64_t after_ns);
     double draw(uint64_t frame, int node, uint64_t salt) const;
     double interference_mw(uint64_t frame, int node) const;
-    // The frames of one channel by id (the medium's frames_ own them): every sum over the frames
-    // on air (energy, interference, SINR at the SFD) looks at its channel's alone.
-    using ChannelFrames = std::map<uint64_t, const Frame*>;
-    const ChannelFrames& on_channel(uint8_t channel) const;
-    static ChannelFrames::const_iterator on_air_from(const ChannelFrames& frames, uint64_t t);
+    // The frames of one channel by id (channel_air.hpp): every sum over the frames on air
+    // (energy, interference, SINR at the SFD) looks at its channel's alone.
+    const ChannelAir& on_channel(uint8_t channel) const;
     double link_loss(int from, int to) const;
+    // mw(rx_power_dbm(from, to, tx_dbm)), the same value, remembered per receiver for the
+    // senders it hears (the nodes stand still between set_position calls): the sums over the
+    // frames on air ask it for the same pairs again and again.
+    double rx_mw(int from, int to, double tx_dbm) const;
+    struct HeardFrom {
+        int from = -1;
+        double tx_dbm = 0, mw = 0;
+    };
+    static constexpr size_t kHeardSlots = 128;   // per receiver, slot `from % kHeardSlots`
+    mutable std::vector<HeardFrom> heard_;
     void decide_window_losses(uint64_t id, Frame& f);
-    void capture(const Frame& f);
+    void capture(uint64_t id, const Frame& f);
     Position sniffer_position() const;
 
     MediumParams p_;
     std::vector<Node> nodes_;
     std::map<uint64_t, Frame> frames_;
-    std::map<uint8_t, ChannelFrames> by_channel_;
+    std::map<uint8_t, ChannelAir> by_channel_;
+    // The radios tuned to each channel (as their channel() says; retuned() keeps it), in node
+    // order: a frame is posted to its channel's alone.
+    std::array<std::vector<int>, 256> tuned_;
     // collect()'s work lists, so that it touches only the frames it captures or forgets:
     std::set<std::pair<uint64_t, uint64_t>> uncaptured_;   // (start, id) of the frames not captured yet
     std::set<std::pair<uint64_t, uint64_t>> by_end_;       // (end, id) of every frame
@@ -217,7 +234,9 @@ private:
     std::vector<LossWindow> windows_;
     std::map<std::tuple<size_t, int, int>, bool> bad_;   // Gilbert-Elliott: (window, from, to) in the bad state
     uint64_t next_id_ = 1;
-    uint64_t version_ = 0;   // changes whenever the frames on air do (energy_dbm's caches)
+    // Per channel: changes whenever its frames on air do (energy_dbm's caches); a frame on
+    // another channel leaves a receiver's energy as it was.
+    std::array<uint64_t, 256> version_{};
     struct Pcap;
     std::unique_ptr<Pcap> pcap_;
     std::function<void(const RadioEvent&)> log_;
