@@ -57,7 +57,7 @@ struct Medium::Pcap {
     }
 };
 
-Medium::Medium(MediumParams p) : p_(p) {}
+Medium::Medium(MediumParams p) : p_(p), faint_mw_(mw(p.noise_dbm - kFaintBelowNoiseDb)) {}
 Medium::~Medium() { flush(); }
 
 int Medium::attach(Cc2420Model* radio, Position pos) {
@@ -172,6 +172,7 @@ bool Medium::frame_view(uint64_t frame, FrameView& out) const {
 
 void Medium::post(uint64_t id, Frame& f, int node, uint64_t after) {
     f.told[size_t(node)] = true;
+    if (rx_mw(f.src, node, f.tx_dbm) < faint_mw_) return;   // in its sums, without events of its own
     Cc2420Model* r = nodes_[size_t(node)].radio;
     if (f.start >= after) r->post_air_event(f.start, kAirStart, id);
     if (f.start + kSyncNs >= after) r->post_air_event(f.start + kSyncNs, kAirSync, id);

@@ -196,6 +196,12 @@ private:
         uint8_t antenna_channel = 0;
         uint8_t tuned = 0;   // a radio's place in tuned_
     };
+    // A frame that reaches a receiver this far below the noise (beyond 2.2 km from a 0 dBm
+    // sender at the default path loss; alleys side by side on one channel stand 16 km apart)
+    // is not posted to it: it can be neither locked on (nor counted below sensitivity) and
+    // moves the energy there by under 0.0005 dB. It is in every sum (CCA, RSSI, SINR), but
+    // the receiver evaluates them at its other events, not at that frame's start and end.
+    static constexpr double kFaintBelowNoiseDb = 40.0;
     uint8_t channel_of(size_t node) const;   // a model's channel, or an antenna's
     void retune_index(int node, uint8_t channel);   // moves a radio to its channel's tuned_
     uint64_t announce(Frame f);   // a new frame on air: posted to the receivers tuned to it
@@ -221,6 +227,7 @@ private:
     Position sniffer_position() const;
 
     MediumParams p_;
+    double faint_mw_;   // kFaintBelowNoiseDb under the noise, mW
     std::vector<Node> nodes_;
     std::map<uint64_t, Frame> frames_;
     std::map<uint8_t, ChannelAir> by_channel_;
