@@ -199,6 +199,25 @@ TEST(Medium, HiddenTerminalsCollideAtTheMiddle) {
     EXPECT_EQ(l.m.counters().rx_ok, 2u);
 }
 
+// A sender 5 km off reaches a listener at -151 dBm, 51 dB under the noise: the frame is in its
+// energy but brings it no air events (nothing to lock on, not counted below sensitivity). At
+// 300 m (-114 dBm) it is counted.
+TEST(Medium, AFaintFrameIsInTheEnergyButBringsNoEvents) {
+    Bench b;
+    Model& tx = b.add_peer({0, 0});
+    Model& far = b.add_peer({5000, 0});
+    Model& near = b.add_peer({300, 0});
+    listen(b, far);
+    listen(b, near);
+    const double quiet = b.medium.energy_dbm(2, radio_test::ticks_to_ns(b.dev.now()));
+    b.peer_send(tx, frame(1, 20));
+    b.advance_us(400);   // on air, past the SFD
+    EXPECT_GT(b.medium.energy_dbm(2, radio_test::ticks_to_ns(b.dev.now())), quiet);
+    b.advance_us(3000);
+    EXPECT_EQ(b.medium.counters(2).below_sensitivity, 0u);
+    EXPECT_EQ(b.medium.counters(3).below_sensitivity, 1u);
+}
+
 TEST(Medium, AStrongFrameCapturesTheReceiver) {
     Bench b;
     Model& near = b.add_peer({0, 0});
