@@ -14,6 +14,21 @@ namespace {
 constexpr uint16_t kMcucsr = 0x54, kWdtcr = 0x41;
 constexpr uint8_t kPorf = 0x01, kWdrf = 0x08, kResetFlags = 0x1F;
 constexpr uint8_t kWde = 0x08, kWdce = 0x10;
+
+// Every WDR instruction is an avr_ioctl, which asks each module in the list in turn; the
+// watchdog's is near the end of it. This module at the head passes WDR straight to the
+// watchdog (the only module that answers it) and answers nothing else: the same result
+// without the walk (the robot kicks the watchdog at each wake-up).
+struct WdrFirst {
+    avr_io_t io{};
+    avr_io_t* watchdog = nullptr;
+};
+
+int wdr_first_ioctl(avr_io_t* io, uint32_t ctl, void* param) {
+    if (ctl != AVR_IOCTL_WATCHDOG_RESET) return -1;
+    avr_io_t* watchdog = reinterpret_cast<WdrFirst*>(io)->watchdog;
+    return watchdog->ioctl ? watchdog->ioctl(watchdog, ctl, param) : -1;
+}
 }  // namespace
 
 // A module of our own, linked into simavr's list right after the watchdog's, so that its
@@ -21,6 +36,7 @@ constexpr uint8_t kWde = 0x08, kWdce = 0x10;
 struct WatchdogFix::Module {
     avr_io_t io{};
     WatchdogFix* self = nullptr;
+    WdrFirst wdr_first;
 };
 
 WatchdogFix::WatchdogFix(avr_t* avr, uint8_t efuse, uint8_t power_on_flags)
@@ -33,6 +49,10 @@ WatchdogFix::WatchdogFix(avr_t* avr, uint8_t efuse, uint8_t power_on_flags)
     module_->io.reset = &WatchdogFix::on_reset;
     module_->io.next = watchdog_->next;
     watchdog_->next = &module_->io;
+    module_->wdr_first.io.kind = "alley-wdr-first";
+    module_->wdr_first.io.ioctl = &wdr_first_ioctl;
+    module_->wdr_first.watchdog = watchdog_;
+    avr_register_io(avr_, &module_->wdr_first.io);   // at the list's head
 
     wdtcr_before_ = wrap_io_write(avr_, kWdtcr, &WatchdogFix::wdtcr_write, this);
     auto& mcucsr = avr_->io[AVR_DATA_TO_IO(kMcucsr)].w;
