@@ -42,15 +42,27 @@ constexpr uint16_t kTimsk = 0x57, kEtimsk = 0x7D, kTccr1b = 0x4E;
 // timer, far past the quantum (seen as radio frames delivered 0.4 s late).
 avr_cycle_count_t stop_timer(avr_t*, avr_cycle_count_t when, void*) { return when + 1; }
 
+// simavr's avr_run_one runs on to the next instruction itself while the CPU runs, no
+// interrupt is due (interrupt_state 0) and run_cycle_count says no cycle timer falls due
+// after it; every cycle timer registered or cancelled recomputes run_cycle_count, capped
+// at run_cycle_limit. simavr 1.6 leaves that cap at 1 (one instruction a call, set again
+// at every reset); the stepping loop raises it for its own run: between instructions it
+// would only find no timer due and no interrupt to serve, so the instructions, their
+// cycles and every event stay the same, with one call per stretch instead of one per
+// instruction. The gdb path keeps 1 (a breakpoint is checked per call).
+constexpr avr_cycle_count_t kRunOnCycles = avr_cycle_count_t(1) << 40;
+
 // One step of simavr 1.6's avr_callback_run_raw (sim_avr.c), the same operations
 // in the same order, without the two calls per instruction and with the cycle
 // timer pass left out while the CPU runs and no timer is due (the pass would
 // only compute the sleep time and run_cycle_count, done here the same way).
 // An awake robot spends most of the simulator's time in this loop.
+// `started` is set to the PC of the last instruction started (a crash's own).
 // Returns the cycles the CPU slept in this step (the jump of a SLEEP).
-inline avr_cycle_count_t run_one_step(avr_t* avr) {
+inline avr_cycle_count_t run_one_step(avr_t* avr, avr_flashaddr_t& started) {
     avr_flashaddr_t new_pc = avr->pc;
-    if (avr->state == cpu_Running) new_pc = avr_run_one(avr);
+    if (avr->state == cpu_Running) new_pc = avr_run_one(avr);   // leaves avr->pc at the last one it ran
+    started = avr->pc;
     avr_cycle_count_t sleep;
     const avr_cycle_timer_slot_t* head = avr->cycle_timers.timer;
     if (avr->state == cpu_Running && head && head->when > avr->cycle) {
@@ -172,6 +184,8 @@ void AvrNode::restart(uint8_t mcucsr_flags) {
         avr_ioctl(avr_, AVR_IOCTL_IOPORT_SET_EXTERNAL('A' + i), &ext);
     }
     clock_.anchor(now, avr_->cycle, clock_.rate());
+    timer1_may_run_ = true;
+    outputs_changed();   // the registers are at their reset values
     state_ = State::Running;
     stop_reason_.clear();
     last_error_.clear();
@@ -193,6 +207,7 @@ void AvrNode::set_powered(bool on, uint8_t mcucsr_flags) {
         off_global_ = global_cycle();
         leds_->power_off(off_global_);
         powered_ = false;
+        outputs_changed();   // the H-bridge unpowered
         return;
     }
     powered_ = true;
@@ -283,7 +298,11 @@ void AvrNode::deliver_uart_input() {
 // module's cycle timers are dropped at each quantum: the firmware sees the same
 // registers, only TCNT1 and the Timer1 flags in TIFR stand still. Not while a
 // Timer1 interrupt is enabled (TIMSK TICIE1/OCIE1A/OCIE1B/TOIE1, ETIMSK OCIE1C).
+// Only the firmware's writes (or a reset) start Timer1's events again: after a quantum the
+// node slept through without running, there is nothing new to drop.
 void AvrNode::drop_timer1_events() {
+    if (!timer1_may_run_) return;
+    timer1_may_run_ = false;
     if (!timer1_ || timer1_waveform_ || !(avr_->data[kTccr1b] & 0x07)) return;   // CS1: stopped, no events
     if ((avr_->data[kTimsk] & 0x3C) || (avr_->data[kEtimsk] & 0x01)) return;
     for (avr_cycle_timer_slot_t* t = avr_->cycle_timers.timer; t;) {
@@ -314,19 +333,25 @@ void AvrNode::run_until(uint64_t target_global) {
             return;
         }
     }
+    timer1_may_run_ = true;
+    outputs_changed();
     // A cycle timer at the quantum's end caps how far a SLEEP may jump.
     avr_cycle_timer_register(avr_, target - avr_->cycle, stop_timer, this);
     const SimavrErrors errors(avr_, last_error_);
     avr_flashaddr_t pc = avr_->pc;   // of the instruction last started (a crash's own)
     if (avr_->run == avr_callback_run_raw) {   // not under gdb (avr_callback_run_gdb)
         avr_t* const avr = avr_;
+        avr->run_cycle_limit = kRunOnCycles;
         while (avr->cycle < target) {
-            pc = avr->pc;
-            sleep_cycles_ += run_one_step(avr);
+            sleep_cycles_ += run_one_step(avr, pc);
             if (avr->state == cpu_Done || avr->state == cpu_Crashed) break;
             // A watchdog timeout swaps in simavr's reset as avr->run: do it now, not a quantum late.
-            if (avr->run != avr_callback_run_raw) avr->run(avr);
+            if (avr->run != avr_callback_run_raw) {
+                avr->run(avr);
+                avr->run_cycle_limit = kRunOnCycles;   // the reset put it back to 1
+            }
         }
+        avr->run_cycle_limit = 1;   // as simavr has it, for anything run outside this loop
     } else {
         while (avr_->cycle < target) {
             const avr_cycle_count_t before = avr_->cycle;

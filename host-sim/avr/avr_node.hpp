@@ -64,6 +64,13 @@ public:
 
     // The robot I/O read from and fed into simavr's registers and IRQs.
     MotorOutputs motor_outputs() const override;
+    // The world reads motor_outputs() only after the firmware ran (or a reset or a power change).
+    bool flag_outputs(uint64_t* word, uint64_t bit) override {
+        outputs_word_ = word;
+        outputs_bit_ = bit;
+        outputs_changed();
+        return true;
+    }
     void set_adc_millivolts(uint8_t channel, uint16_t mv) override;
 
     // Faults (timeline/node.hpp): simavr's reset with the flags in MCUCSR, power, the crystal.
@@ -77,7 +84,10 @@ public:
     MicazLeds& leds() { return *leds_; }   // PA0-PA2 as the MicaZ LEDs (avr/micaz_leds.hpp)
     // Simulate Timer1's output waveform (off by default: see drop_timer1_events), e.g.
     // for a VCD trace of PB5/PB6 or a debugger looking at TCNT1.
-    void simulate_timer1_waveform(bool on) { timer1_waveform_ = on; }
+    void simulate_timer1_waveform(bool on) {
+        timer1_waveform_ = on;
+        timer1_may_run_ = true;
+    }
 
 private:
     static void uart_out_hook(avr_irq_t* irq, uint32_t value, void* param);
@@ -86,6 +96,9 @@ private:
     void deliver_uart_input();
     void restart(uint8_t mcucsr_flags);
     void drop_timer1_events();
+    void outputs_changed() {
+        if (outputs_word_) *outputs_word_ |= outputs_bit_;
+    }
     std::string crash_reason(uint32_t pc) const;
 
     int index_;
@@ -98,6 +111,11 @@ private:
     std::unique_ptr<TimerHold> timer_hold_;       // a stopped timer keeps its count
     std::unique_ptr<Timer0Async> timer0_async_;   // Timer0's asynchronous busy flags
     bool timer1_waveform_ = false;
+    // The firmware ran (or the node was reset) since Timer1's events were last dropped: only
+    // then can it have started them again (drop_timer1_events).
+    bool timer1_may_run_ = true;
+    uint64_t* outputs_word_ = nullptr;   // flagged when the firmware runs (not the fast path): flag_outputs
+    uint64_t outputs_bit_ = 0;
     State state_ = State::Running;
     std::string stop_reason_;
     std::string last_error_;   // simavr's latest error line for this core (avr/simavr_errors.hpp)
