@@ -222,6 +222,17 @@ void AvrNode::set_clock_ppm(double ppm) {
 
 void AvrNode::sleep_hook(avr_t*, uint64_t) {}
 
+bool AvrNode::flag_outputs(uint64_t* word, uint64_t bit) {
+    outputs_word_ = word;
+    outputs_bit_ = bit;
+    outputs_changed();
+    return true;
+}
+
+void AvrNode::outputs_changed() {
+    if (outputs_word_) *outputs_word_ |= outputs_bit_;
+}
+
 void AvrNode::spdr_write_hook(avr_t* avr, uint16_t, uint8_t, void* param) {
     auto* self = static_cast<AvrNode*>(param);
     // Our hook runs after the SPI module's own write handler, which has just
@@ -341,14 +352,16 @@ void AvrNode::run_until(uint64_t target_global) {
     avr_flashaddr_t pc = avr_->pc;   // of the instruction last started (a crash's own)
     if (avr_->run == avr_callback_run_raw) {   // not under gdb (avr_callback_run_gdb)
         avr_t* const avr = avr_;
-        avr->run_cycle_limit = kRunOnCycles;
+        const avr_cycle_count_t limit = run_on_ ? kRunOnCycles : 1;
+        avr->run_cycle_limit = limit;
         while (avr->cycle < target) {
             sleep_cycles_ += run_one_step(avr, pc);
+            ++steps_;
             if (avr->state == cpu_Done || avr->state == cpu_Crashed) break;
             // A watchdog timeout swaps in simavr's reset as avr->run: do it now, not a quantum late.
             if (avr->run != avr_callback_run_raw) {
                 avr->run(avr);
-                avr->run_cycle_limit = kRunOnCycles;   // the reset put it back to 1
+                avr->run_cycle_limit = limit;   // the reset put it back to 1
             }
         }
         avr->run_cycle_limit = 1;   // as simavr has it, for anything run outside this loop

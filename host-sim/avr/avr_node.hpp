@@ -59,18 +59,19 @@ public:
     uint64_t sleep_cycles() const { return sleep_cycles_; }
     // The most cycles a quantum ran past its end (an instruction's worth at most).
     uint64_t max_overshoot() const { return max_overshoot_; }
+    // Calls into simavr's core (avr_run_one or a sleep's jump) so far.
+    uint64_t steps() const { return steps_; }
+    // On (the default): avr_run_one runs on from one instruction to the next up to the next
+    // cycle timer or interrupt; off: one instruction a call, as simavr 1.6 has it. The run is
+    // the same either way (avr_node.cpp, kRunOnCycles).
+    void set_run_on(bool on) { run_on_ = on; }
 
     const char* kind() const { return "simavr"; }
 
     // The robot I/O read from and fed into simavr's registers and IRQs.
     MotorOutputs motor_outputs() const override;
     // The world reads motor_outputs() only after the firmware ran (or a reset or a power change).
-    bool flag_outputs(uint64_t* word, uint64_t bit) override {
-        outputs_word_ = word;
-        outputs_bit_ = bit;
-        outputs_changed();
-        return true;
-    }
+    bool flag_outputs(uint64_t* word, uint64_t bit) override;
     void set_adc_millivolts(uint8_t channel, uint16_t mv) override;
 
     // Faults (timeline/node.hpp): simavr's reset with the flags in MCUCSR, power, the crystal.
@@ -96,9 +97,7 @@ private:
     void deliver_uart_input();
     void restart(uint8_t mcucsr_flags);
     void drop_timer1_events();
-    void outputs_changed() {
-        if (outputs_word_) *outputs_word_ |= outputs_bit_;
-    }
+    void outputs_changed();
     std::string crash_reason(uint32_t pc) const;
 
     int index_;
@@ -121,6 +120,8 @@ private:
     std::string last_error_;   // simavr's latest error line for this core (avr/simavr_errors.hpp)
     uint64_t sleep_cycles_ = 0;
     uint64_t max_overshoot_ = 0;
+    uint64_t steps_ = 0;
+    bool run_on_ = true;
     std::deque<std::pair<uint64_t, std::string>> uart_input_;
     uint8_t external_mask_[7] = {}, external_value_[7] = {};
     LocalClock clock_;              // the node's cycles (avr_->cycle) against the global timeline

@@ -200,6 +200,40 @@ TEST(Boot, SameInputsSameLogs) {
     }
 }
 
+// simavr's core runs on from one instruction to the next up to the next cycle timer or
+// interrupt (AvrNode::set_run_on): the same run as one instruction a call, in far fewer calls.
+TEST(Boot, InstructionsRunOnWithTheSameRunAsOneByOne) {
+    struct Run {
+        std::vector<sim::LogLine> lines;
+        std::vector<uint64_t> sleep, cycle;
+        uint64_t steps = 0;
+    };
+    auto run_with = [](bool run_on) {
+        const std::vector<sim::NodeSetup> nodes = {robot(1, game::Group::kEast, 123), robot(2, game::Group::kWest, 4567)};
+        sim::Simulation s(nodes, 1000);
+        Run r;
+        s.on_line = [&](const sim::LogLine& l) { r.lines.push_back(l); };
+        for (size_t i = 0; i < nodes.size(); ++i) s.node(i).set_run_on(run_on);
+        s.run(3.0);
+        for (size_t i = 0; i < nodes.size(); ++i) {
+            r.sleep.push_back(s.node(i).sleep_cycles());
+            r.cycle.push_back(s.node(i).global_cycle());
+            r.steps += s.node(i).steps();
+        }
+        return r;
+    };
+    const Run one = run_with(false), on = run_with(true);
+    ASSERT_GE(one.lines.size(), 4u);
+    ASSERT_EQ(one.lines.size(), on.lines.size());
+    for (size_t i = 0; i < one.lines.size(); ++i) {
+        EXPECT_EQ(one.lines[i].cycle, on.lines[i].cycle) << i;
+        EXPECT_EQ(one.lines[i].text, on.lines[i].text) << i;
+    }
+    EXPECT_EQ(one.sleep, on.sleep);   // every cycle awake and asleep the same
+    EXPECT_EQ(one.cycle, on.cycle);
+    EXPECT_LT(on.steps * 2, one.steps) << "run-on: " << on.steps << " calls, one by one: " << one.steps;
+}
+
 TEST(Boot, LinesComeOutInTimeOrderAcrossNodes) {
     // A banner takes ~9 ms to send; a node that starts one just before another's
     // short line must still come first.
