@@ -89,6 +89,7 @@ public:
     // Each robot's turn on air: room for its state and its decision back to back (two ~1.5 ms
     // frames with CSMA); 5 ms let a queued robot's decision collide with the next robot's state.
     static constexpr uint16_t kSendSpacingMs = 10;
+    static constexpr uint16_t kRepeatMs = 5;                // the decision's second copy (robot/messages.hpp)
     static constexpr uint16_t kFirstSendMs = 100;           // a waiting robot's accounting, into the 3 s phase
     static constexpr uint8_t kMaxReturnBumps = 2;           // then it stays where it was stopped
     static constexpr uint8_t kMaxRobots = 32;
@@ -133,7 +134,7 @@ private:
     enum class Phase : uint8_t { Idle, Sampling, Deciding, Decided, Moving, Settling, Returning, Standing, Done };
     enum class Result : uint8_t { Ok, Collision, Blocked };
     enum : uint8_t { kDueWork = 0, kDuePoll, kDueMove, kDueSend, kDueJournal, kDueCount };
-    enum : uint8_t { kSendState = 1, kSendDecision = 2 };
+    enum : uint8_t { kSendState = 1, kSendDecision = 2, kSendRepeat = 4 };
 
     // All zero until heard (boot() clears them; on_state() sets every field). No default
     // member values: with them avr-g++ keeps a 350 B initial image of peers_ in .data.

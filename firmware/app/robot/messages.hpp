@@ -42,9 +42,18 @@ inline void RobotBehavior<Board>::queue_send(uint8_t what) {
                                            : first + ticks_ms(uint32_t(kSendSpacingMs) * self_));
 }
 
+// The decision goes on air twice: one frame may collide with another robot's (two that start
+// within a CCA time of each other), and with one hop nothing else repeats it (no forwards). The
+// copy follows kRepeatMs + 3 ms per game index later: two robots whose decisions collided
+// repeat them apart. A robot that heard the first copy drops the second as a duplicate.
 template <class Board>
 inline void RobotBehavior<Board>::try_send(uint32_t now) {
-    while (pending_send_) {
+    if (pending_send_ == kSendRepeat) {
+        if (radio_.repeat_state(now)) pending_send_ = 0;
+        else arm(kDueSend, now + ticks_ms(5));   // the previous message is still going out
+        return;
+    }
+    while (pending_send_ & (kSendState | kSendDecision)) {
         const bool state = pending_send_ & kSendState;
         net::StateMsg m;
         m.id = self_;
@@ -60,6 +69,12 @@ inline void RobotBehavior<Board>::try_send(uint32_t now) {
         }
         pending_send_ &= uint8_t(state ? ~kSendState : ~kSendDecision);
         if (escaped_) reported_ = true;
+        if (!state && acting_ && exp_.state_hops == 1) {
+            pending_send_ = kSendRepeat;
+            const uint32_t round_end = window_start_ + ticks_ms(kFirstSendMs + uint32_t(kSendSpacingMs) * n_);
+            arm(kDueSend, (int32_t(now - round_end) > 0 ? now : round_end) + ticks_ms(kRepeatMs + 3u * self_));
+            return;
+        }
     }
 }
 
