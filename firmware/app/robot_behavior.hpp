@@ -8,6 +8,7 @@
 //   can            level; TYPES/STATE wait for every robot's state and, when a mate is
 //                  sensed, for that mate's decision (it decides first, front to back),
 //                  at most until kDecideDeadlineMs; then broadcast the decision
+//                  (twice: a lost frame must not leave a mate behind)
 //   movement phase execute with drivers::CellMove; IR every 10 ms while going forward
 //   move ends      account: ok -> x += a; collision -> back to the start cell, t_e += k;
 //                  blocked -> back to the start cell at no cost; t_e += 1 every slot
@@ -89,7 +90,11 @@ public:
     // Each robot's turn on air: room for its state and its decision back to back (two ~1.5 ms
     // frames with CSMA); 5 ms let a queued robot's decision collide with the next robot's state.
     static constexpr uint16_t kSendSpacingMs = 10;
-    static constexpr uint16_t kRepeatMs = 5;                // the decision's second copy (robot/messages.hpp)
+    // The decision's second copy (robot/messages.hpp): in the robot's turn of a round from
+    // kRepeatRoundMs into the window (kSendSpacingMs apart, before the decision deadline), or,
+    // decided after its turn, kRepeatMs + 2 ms per game index after the first copy.
+    static constexpr uint16_t kRepeatRoundMs = 400;
+    static constexpr uint16_t kRepeatMs = 5;
     static constexpr uint16_t kFirstSendMs = 100;           // a waiting robot's accounting, into the 3 s phase
     static constexpr uint8_t kMaxReturnBumps = 2;           // then it stays where it was stopped
     static constexpr uint8_t kMaxRobots = 32;
