@@ -16,7 +16,6 @@
 //   next_wake(t)                   when the radio timer must fire next
 //   probe(now) / report()          console: originate a test flood / print the counters
 //   send_state(m, now, hops)       originate this robot's state message (kMsgState) by flooding
-//   repeat_state(now)              send the last state message once more, as the same message
 //   pop_state(m)                   the next state message heard from another robot
 //   states_sent() / states_heard() state messages originated / heard, for the escape report
 //   shutdown()                     radio off for good (an escaped robot)
@@ -287,17 +286,6 @@ public:
         if (!orig_len_) return false;
         ++states_sent_;
         pump(now);
-        return true;
-    }
-    // The last originated message once more, if it is a state message: the same flood sequence
-    // number, so a robot that heard the first copy drops this one as a duplicate. False while the
-    // previous originated message has not gone out yet (the caller retries).
-    bool repeat_state(uint32_t now) {
-        if (orig_len_) return false;
-        if (ok_ && radio_.is_on() && orig_[net::kTypeOffset] == net::kMsgState) {
-            orig_len_ = uint8_t(net::kNetHeaderSize + net::kStateBodySize);
-            pump(now);
-        }
         return true;
     }
     // The next state heard, oldest first. kStateQueue wait at most; one heard while the queue is
