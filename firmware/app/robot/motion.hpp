@@ -161,8 +161,9 @@ inline void RobotBehavior<Board>::finish(uint32_t now) {
     const bool advanced = result_ == Result::Ok && moved_;
     if (advanced) x_ = int16_t(x_ + move_dir_);
     // Off its cell's centre (a bump, a way back cut short): the next move ends at the centre.
-    centre_um_ = displacement_um();
-    if (advanced) centre_um_ -= move_dir_ > 0 ? int32_t(Board::kCellMm) * 1000 : -int32_t(Board::kCellMm) * 1000;
+    int32_t centre = displacement_um();
+    if (advanced) centre -= move_dir_ > 0 ? int32_t(Board::kCellMm) * 1000 : -int32_t(Board::kCellMm) * 1000;
+    centre_um_ = centre;
     t_e_ += 1;
     const uint8_t ends = result_ != Result::Collision ? 0 : hit_ == (hal::kEventBumper | hal::kEventBumperRear) ? 2 : 1;
     t_e_ += int32_t(params_.k) * ends;
