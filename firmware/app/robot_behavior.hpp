@@ -27,7 +27,11 @@
 // travel, its coast or its way back short (hit on the way back, it stops, then goes on).
 // Collisions are counted per end of the body: hit at both ends in one slot (backing into a
 // mate that comes forward while the mate in front backs into it), it was in two collisions,
-// as the contract counts them; an IR-detected collision is at the front.
+// as the contract counts them; an IR-detected collision is at the front. What the robot in the
+// cell ahead decided (heard by radio) settles a hit at the front: a robot not going forward is
+// in a collision there only when the mate ahead backs into it (an opponent that came forward
+// into its cell is blocked at no cost), and one going forward into a cell whose occupant moved
+// away is blocked at no cost when that occupant comes back (docs/game-model.md, chains).
 //
 // Queues (the contract's x = -(q+1) outside the entrance, only the head acts): with more
 // than one robot in a group, every robot broadcasts its state and decision at every level
@@ -134,6 +138,7 @@ private:
     enum class Result : uint8_t { Ok, Collision, Blocked };
     enum : uint8_t { kDueWork = 0, kDuePoll, kDueMove, kDueSend, kDueJournal, kDueCount };
     enum : uint8_t { kSendState = 1, kSendDecision = 2 };
+    enum : uint8_t { kMateBacksIn = 1, kAheadLeaves = 2 };
 
     // All zero until heard (boot() clears them; on_state() sets every field). No default
     // member values: with them avr-g++ keeps a 350 B initial image of peers_ in .data.
@@ -201,6 +206,7 @@ private:
     // Messages: the peers table (on_state) and this robot's state out (robot/messages.hpp).
     void queue_send(uint8_t what);
     void try_send(uint32_t now);
+    void note_ahead(const net::StateMsg& m);
 
     RadioLink<Board>& radio_;
     core::Log<typename Board::LogUart> log_;
@@ -216,6 +222,9 @@ private:
     game::Group group_ = game::Group::kEast;
     bool configured_ = false, escaped_ = false, reported_ = false, radio_off_ = false;
     bool acting_ = false, moved_ = false, queue_move_ = false, occupant_back_ = false;
+    // What the robot in the cell ahead decided this slot, heard by radio (robot/messages.hpp):
+    // kMateBacksIn, a mate backing into this robot's cell; kAheadLeaves, moving away from it.
+    uint8_t ahead_ = 0;
     int8_t move_dir_ = 0;
     uint8_t return_bumps_ = 0;
     uint8_t hit_ = 0;   // the body's ends hit this slot: hal::kEventBumper (front) | kEventBumperRear

@@ -90,6 +90,21 @@ add_test(NAME robots.match-model-3v3-random
 set_tests_properties(robots.match-model-3v3 robots.match-model-3v3-nocomm robots.match-model-3v3-random-c
                      robots.match-model-3v3-random PROPERTIES LABELS integration TIMEOUT 900)
 
+# The chain rule (docs/game-model.md): three robots meet in one slot and an opponent comes
+# forward into the cell the first one left (3v1 RANDOM seed 5 slot 35, 4v1 RANDOM seed 1 slots
+# 18-19); each run is capped before its first difference of another class (docs/compare.md).
+foreach(chain 3v1:5 4v1:1)
+  string(REPLACE ":" ";" chain_case ${chain})
+  list(GET chain_case 0 chain_shape)
+  list(GET chain_case 1 chain_seed)
+  add_test(NAME robots.match-model-chain-${chain_shape}
+           COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/compare/alley_compare.py --sim $<TARGET_FILE:alley-sim>
+                   --model $<TARGET_FILE:alley-model> --scenario ${CMAKE_CURRENT_SOURCE_DIR}/chain_${chain_shape}.toml
+                   --levels RANDOM --seeds ${chain_seed} -j 1 --quiet
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/robots-compare-chain-${chain_shape})
+  set_tests_properties(robots.match-model-chain-${chain_shape} PROPERTIES LABELS integration TIMEOUT 300)
+endforeach()
+
 # ./alley compare --matrix: CI keeps 2v2 and 3v1 at NOCOMM and STATE, simavr and native (8 cases).
 add_test(NAME compare.matrix COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_matrix_test.sh
          $<TARGET_FILE:alley-sim> $<TARGET_FILE:alley-model> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/compare-matrix)

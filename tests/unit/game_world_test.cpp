@@ -152,6 +152,46 @@ TEST(GameWorld, ChainBehindABlockedHeadIsBlocked) {
     EXPECT_EQ(a.w.collision_events(), 0u);
 }
 
+// The chain rule (docs/game-model.md): E0 backs into E1, which backs into cell 4 as E2 comes
+// forward into it, while W3 comes forward into the cell E0 leaves. E1 is in two collisions (the
+// shared cell with E2, E0's bump), E0 and E2 in one each; W3's move is blocked at no cost, so
+// it is no collision for E0 either.
+TEST(GameWorld, ChainOfThreeCountsEachCollisionForBothAndTheBlockedMoverForNone) {
+    Alley a(3, 1);
+    a.at_cell(0, 6);
+    a.at_cell(1, 5);
+    a.at_cell(2, 3);
+    a.at_cell(3, 7);
+    a.act[0] = a.act[1] = kBack;
+    a.act[2] = a.act[3] = kForward;
+    a.go();
+    const int cells[] = {6, 5, 3, 7}, collided[] = {1, 2, 1, 0};
+    for (uint8_t i = 0; i < 4; ++i) {
+        EXPECT_EQ(a.cell(i), cells[i]) << "vehicle " << int(i);
+        EXPECT_EQ(a.w.record(i).collided, collided[i]) << "vehicle " << int(i);
+        EXPECT_EQ(a.t_e(i), 1 + 10 * collided[i]) << "vehicle " << int(i);
+    }
+    EXPECT_EQ(a.w.collision_events(), 2u);
+}
+
+// A longer chain backing into a waiter: every link is one bump, for the two bodies it joins,
+// so no vehicle is in more than two collisions in a slot.
+TEST(GameWorld, ChainOfFourBackingIntoAWaiterIsOneBumpPerLink) {
+    Alley a(4, 1);
+    for (uint8_t i = 0; i < 4; ++i) a.at_cell(i, 6 - i);
+    a.at_cell(4, 7);
+    a.act[0] = a.act[1] = a.act[2] = kBack;
+    a.act[3] = kWait;
+    a.act[4] = kForward;
+    a.go();
+    const int collided[] = {1, 2, 2, 1, 0};
+    for (uint8_t i = 0; i < 5; ++i) {
+        EXPECT_EQ(a.cell(i), i < 4 ? 6 - i : 7) << "vehicle " << int(i);
+        EXPECT_EQ(a.w.record(i).collided, collided[i]) << "vehicle " << int(i);
+    }
+    EXPECT_EQ(a.w.collision_events(), 3u);
+}
+
 TEST(GameWorld, ForwardBehindACollidingVehicleIsBlocked) {
     Alley a(2, 1);
     a.at_cell(0, 4);
