@@ -138,7 +138,8 @@ private:
     enum class Result : uint8_t { Ok, Collision, Blocked };
     enum : uint8_t { kDueWork = 0, kDuePoll, kDueMove, kDueSend, kDueJournal, kDueCount };
     enum : uint8_t { kSendState = 1, kSendDecision = 2 };
-    enum : uint8_t { kMateBacksIn = 1, kAheadLeaves = 2 };
+    // ahead_: kMateBacksIn is the front bumper's bit, the front hit it makes a collision (robot/bumpers.hpp).
+    enum : uint8_t { kMateBacksIn = hal::kEventBumper, kAheadLeaves = 1 };
 
     // All zero until heard (boot() clears them; on_state() sets every field). No default
     // member values: with them avr-g++ keeps a 350 B initial image of peers_ in .data.

@@ -10,8 +10,9 @@ inline void RobotBehavior<Board>::on_bumper(uint32_t now, uint8_t ends) {
     if (!configured_ || escaped_) return;
     // Going forward into a cell whose occupant moved away (heard by radio, robot/messages.hpp),
     // hit at the front: the occupant came back, as below.
-    const bool back_ahead = phase_ == Phase::Moving && move_dir_ > 0 && (ahead_ & kAheadLeaves);
-    if ((phase_ == Phase::Standing && moved_) || (back_ahead && (ends & travel_end()))) {
+    const bool back_ahead = phase_ == Phase::Moving && (ends & hal::kEventBumper) && dir_ == drivers::Direction::Forward &&
+                            (ahead_ & kAheadLeaves);
+    if ((phase_ == Phase::Standing && moved_) || back_ahead) {
         // Its move done, hit at the end it moved towards: that cell's occupant came back (its
         // own move failed), so this one failed too, and it drives back to its start cell: a
         // forward move is blocked at no cost, a backward one was a bump (a collision). Hit at
@@ -32,7 +33,7 @@ inline void RobotBehavior<Board>::on_bumper(uint32_t now, uint8_t ends) {
     if (move_dir_ >= 0) cost &= hal::kEventBumper;
     // Not going forward, its front is in a collision only when the mate ahead backs into it: an
     // opponent there came forward into the cell this one left, blocked at no cost (messages.hpp).
-    if (move_dir_ <= 0 && !(ahead_ & kMateBacksIn)) cost &= uint8_t(~hal::kEventBumper);
+    if (move_dir_ <= 0) cost &= uint8_t(ahead_ | hal::kEventBumperRear);   // kMateBacksIn: the front
     if (occupant_back_) cost &= uint8_t(~travel_end());
     if (phase_ == Phase::Moving) {
         if (!cost) {   // pushed from behind: it drives on
