@@ -10,8 +10,8 @@ inline void RobotBehavior<Board>::on_bumper(uint32_t now, uint8_t ends) {
     if (!configured_ || escaped_) return;
     // Going forward into a cell whose occupant moved away (heard by radio, robot/messages.hpp),
     // hit at the front: the occupant came back, as below.
-    const bool back_ahead = phase_ == Phase::Moving && (ends & hal::kEventBumper) && dir_ == drivers::Direction::Forward &&
-                            (ahead_ & kAheadLeaves);
+    const bool back_ahead = phase_ == Phase::Moving && (ends & hal::kEventBumper) &&
+                            dir_ == drivers::Direction::Forward && (ahead_ & kAheadLeaves);
     if ((phase_ == Phase::Standing && moved_) || back_ahead) {
         // Its move done, hit at the end it moved towards: that cell's occupant came back (its
         // own move failed), so this one failed too, and it drives back to its start cell: a
