@@ -138,7 +138,7 @@ private:
     enum class Result : uint8_t { Ok, Collision, Blocked };
     enum : uint8_t { kDueWork = 0, kDuePoll, kDueMove, kDueSend, kDueJournal, kDueCount };
     enum : uint8_t { kSendState = 1, kSendDecision = 2 };
-    // ahead_: kMateBacksIn is the front bumper's bit, the front hit it makes a collision (robot/bumpers.hpp).
+    // ahead(): kMateBacksIn is the front bumper's bit, the front hit it makes a collision (robot/bumpers.hpp).
     enum : uint8_t { kMateBacksIn = hal::kEventBumper, kAheadLeaves = 1 };
 
     // All zero until heard (boot() clears them; on_state() sets every field). No default
@@ -184,6 +184,7 @@ private:
     uint8_t travel_end() const;
     uint8_t leading_end() const;
     bool leading_pressed() const;
+    uint8_t ahead() const;
     void track(uint32_t now);
     void cut_drive();
     void move_step(uint32_t at, uint32_t now);
@@ -207,7 +208,6 @@ private:
     // Messages: the peers table (on_state) and this robot's state out (robot/messages.hpp).
     void queue_send(uint8_t what);
     void try_send(uint32_t now);
-    void note_ahead(const net::StateMsg& m);
 
     RadioLink<Board>& radio_;
     core::Log<typename Board::LogUart> log_;
@@ -223,9 +223,6 @@ private:
     game::Group group_ = game::Group::kEast;
     bool configured_ = false, escaped_ = false, reported_ = false, radio_off_ = false;
     bool acting_ = false, moved_ = false, queue_move_ = false, occupant_back_ = false;
-    // What the robot in the cell ahead decided this slot, heard by radio (robot/messages.hpp):
-    // kMateBacksIn, a mate backing into this robot's cell; kAheadLeaves, moving away from it.
-    uint8_t ahead_ = 0;
     int8_t move_dir_ = 0;
     uint8_t return_bumps_ = 0;
     uint8_t hit_ = 0;   // the body's ends hit this slot: hal::kEventBumper (front) | kEventBumperRear

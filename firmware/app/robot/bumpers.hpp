@@ -8,10 +8,11 @@ namespace app {
 template <class Board>
 inline void RobotBehavior<Board>::on_bumper(uint32_t now, uint8_t ends) {
     if (!configured_ || escaped_) return;
-    // Going forward into a cell whose occupant moved away (heard by radio, robot/messages.hpp),
-    // hit at the front: the occupant came back, as below.
+    const uint8_t ahead = this->ahead();
+    // Going forward into a cell whose occupant moved away, hit at the front: the occupant came
+    // back, as below.
     const bool back_ahead = phase_ == Phase::Moving && (ends & hal::kEventBumper) &&
-                            dir_ == drivers::Direction::Forward && (ahead_ & kAheadLeaves);
+                            dir_ == drivers::Direction::Forward && (ahead & kAheadLeaves);
     if ((phase_ == Phase::Standing && moved_) || back_ahead) {
         // Its move done, hit at the end it moved towards: that cell's occupant came back (its
         // own move failed), so this one failed too, and it drives back to its start cell: a
@@ -33,7 +34,7 @@ inline void RobotBehavior<Board>::on_bumper(uint32_t now, uint8_t ends) {
     if (move_dir_ >= 0) cost &= hal::kEventBumper;
     // Not going forward, its front is in a collision only when the mate ahead backs into it: an
     // opponent there came forward into the cell this one left, blocked at no cost (messages.hpp).
-    if (move_dir_ <= 0) cost &= uint8_t(ahead_ | hal::kEventBumperRear);   // kMateBacksIn: the front
+    if (move_dir_ <= 0) cost &= uint8_t(ahead | hal::kEventBumperRear);   // kMateBacksIn: the front
     if (occupant_back_) cost &= uint8_t(~travel_end());
     if (phase_ == Phase::Moving) {
         if (!cost) {   // pushed from behind: it drives on
@@ -71,6 +72,24 @@ inline void RobotBehavior<Board>::on_bumper(uint32_t now, uint8_t ends) {
             arm(kDueWork, now + ticks_ms(kPauseMs));
         }
     }
+}
+
+// What the robot in the cell ahead (a mate at x + 1, an opponent at L - 2 - x) decided this
+// slot, heard by radio: kMateBacksIn, a mate backing into this robot's cell; kAheadLeaves,
+// moving away from it; 0, neither or not heard. Asked at a contact or a ranger stop only, so
+// the radio window runs the same instructions with or without it.
+template <class Board>
+__attribute__((noinline)) uint8_t RobotBehavior<Board>::ahead() const {
+    const bool east = group_ == game::Group::kEast;
+    const int16_t mate_x = int16_t(x_ + 1), opponent_x = int16_t(exp_.L - 2 - x_);
+    for (uint8_t i = 0; i < n_; ++i) {   // its own entry is never heard
+        const Peer& p = peers_[i];
+        const bool mate = (i < exp_.n_east) == east;
+        if (!p.heard || p.slot != slot_ || p.x != (mate ? mate_x : opponent_x)) continue;
+        if (p.decision == (mate ? game::kForward : game::kBack)) return kAheadLeaves;
+        return mate && p.decision == game::kBack ? kMateBacksIn : 0;
+    }
+    return 0;
 }
 
 // The end of the body the move goes towards (hal::kEventBumper: front), and the one the

@@ -20,18 +20,6 @@ inline void RobotBehavior<Board>::on_state(const net::StateMsg& m) {
     p.decision = m.decision;
     p.slot = m.slot;
     if (m.x >= int16_t(exp_.L)) p.escaped = true;
-    note_ahead(m);
-}
-
-// The robot in the cell ahead (a mate at x + 1, an opponent at L - 2 - x): whether it backs
-// into this robot's cell or moves away from it (robot/bumpers.hpp). Out of line, the image is
-// smaller than with it inlined into the radio loop.
-template <class Board>
-__attribute__((noinline)) void RobotBehavior<Board>::note_ahead(const net::StateMsg& m) {
-    const bool mate = m.group == uint8_t(group_);
-    if (m.x != int8_t(mate ? x_ + 1 : exp_.L - 2 - x_)) return;
-    const int8_t away = mate ? game::kForward : game::kBack;
-    ahead_ |= m.decision == away ? kAheadLeaves : mate && m.decision == int8_t(-away) ? kMateBacksIn : 0;
 }
 
 template <class Board>

@@ -16,7 +16,6 @@ inline void RobotBehavior<Board>::on_comm_start(uint16_t beacon_slot, uint32_t w
     if (beacon_slot < exp_.start_slot) return;
     slot_ = uint16_t(beacon_slot - exp_.start_slot + 1);
     window_start_ = window_start;
-    ahead_ = 0;
     if (escaped_) {
         if (!reported_) queue_send(kSendState);
         return;
