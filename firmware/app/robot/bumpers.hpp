@@ -33,7 +33,7 @@ inline void RobotBehavior<Board>::on_bumper(uint32_t now, uint8_t ends) {
     uint8_t cost = uint8_t(ends & (hal::kEventBumper | hal::kEventBumperRear));
     if (move_dir_ >= 0) cost &= hal::kEventBumper;
     // Not going forward, its front is in a collision only when the mate ahead backs into it: an
-    // opponent there came forward into the cell this one left, blocked at no cost (messages.hpp).
+    // opponent there came forward into the cell this one left, blocked at no cost (ahead()).
     if (move_dir_ <= 0) cost &= uint8_t(ahead | hal::kEventBumperRear);   // kMateBacksIn: the front
     if (occupant_back_) cost &= uint8_t(~travel_end());
     if (phase_ == Phase::Moving) {
@@ -85,7 +85,7 @@ __attribute__((noinline)) uint8_t RobotBehavior<Board>::ahead() const {
     for (uint8_t i = 0; i < n_; ++i) {   // its own entry is never heard
         const Peer& p = peers_[i];
         const bool mate = (i < exp_.n_east) == east;
-        if (!p.heard || p.slot != slot_ || p.x != (mate ? mate_x : opponent_x)) continue;
+        if (!p.heard || p.escaped || p.slot != slot_ || p.x != (mate ? mate_x : opponent_x)) continue;
         if (p.decision == (mate ? game::kForward : game::kBack)) return kAheadLeaves;
         return mate && p.decision == game::kBack ? kMateBacksIn : 0;
     }
