@@ -28,7 +28,11 @@
 // travel, its coast or its way back short (hit on the way back, it stops, then goes on).
 // Collisions are counted per end of the body: hit at both ends in one slot (backing into a
 // mate that comes forward while the mate in front backs into it), it was in two collisions,
-// as the contract counts them; an IR-detected collision is at the front.
+// as the contract counts them; an IR-detected collision is at the front. What the robot in the
+// cell ahead decided (heard by radio) settles a hit at the front: a robot not going forward is
+// in a collision there only when the mate ahead backs into it (an opponent that came forward
+// into its cell is blocked at no cost), and one going forward into a cell whose occupant moved
+// away is blocked at no cost when that occupant comes back (docs/game-model.md, chains).
 //
 // Queues (the contract's x = -(q+1) outside the entrance, only the head acts): with more
 // than one robot in a group, every robot broadcasts its state and decision at every level
@@ -140,6 +144,8 @@ private:
     enum class Result : uint8_t { Ok, Collision, Blocked };
     enum : uint8_t { kDueWork = 0, kDuePoll, kDueMove, kDueSend, kDueJournal, kDueCount };
     enum : uint8_t { kSendState = 1, kSendDecision = 2, kSendRepeat = 4 };
+    // ahead(): kMateBacksIn is the front bumper's bit, the front hit it makes a collision (robot/bumpers.hpp).
+    enum : uint8_t { kMateBacksIn = hal::kEventBumper, kAheadLeaves = 1 };
 
     // All zero until heard (boot() clears them; on_state() sets every field). No default
     // member values: with them avr-g++ keeps a 350 B initial image of peers_ in .data.
@@ -184,6 +190,7 @@ private:
     uint8_t travel_end() const;
     uint8_t leading_end() const;
     bool leading_pressed() const;
+    uint8_t ahead() const;
     void track(uint32_t now);
     void cut_drive();
     uint32_t move_ticks() const;
