@@ -3,7 +3,9 @@
 10 to 1,000 native robots (the firmware built for the host HAL) and 10 to 100 simavr robots, in
 alleys of 5 E vs 5 W side by side (alley-sim --alleys N: one process, one timeline, one radio
 medium; alleys 1 km apart on channels 11-26 in turn), at STATE, ideal radio, a fixed stretch of
-simulated time from power-on while every alley is still playing. Prints one row per robot count,
+simulated time from power-on while every alley is still playing (default 100 s: boot, the slot
+clock and some 23 slots of play; the first 10 s are mostly boot and run about twice as fast, so a
+short stretch overstates the speed of a fleet at play). Prints one row per robot count,
 the goals (1,000 native robots >= 20x real time, 100 simavr robots >= 10x: met / NOT met) and, with
 --plot, draws the growth curve. --core N pins every run to one core (taskset -c N).
 Usage: scale_bench.py BUILD_DIR [--duration S] [--core N] [--plot PNG]"""
@@ -70,14 +72,14 @@ def plot(rows, path, title):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("build")
-    ap.add_argument("--duration", type=float, default=20.0, help="simulated seconds per run (default 20)")
+    ap.add_argument("--duration", type=float, default=100.0, help="simulated seconds per run (default 100)")
     ap.add_argument("--core", type=int, help="pin every run to this core (taskset -c N)")
     ap.add_argument("--plot", help="draw the growth curve into this PNG")
     ap.add_argument("--native-only", action="store_true", help="the native rows alone")
     version.add_argument(ap, "alley bench scale")
     a = ap.parse_args()
     if a.duration <= 0:
-        ap.error(f"--duration {a.duration}: must be above 0 (try --duration 20)")
+        ap.error(f"--duration {a.duration}: must be above 0 (try --duration 100)")
     if a.core is not None:
         try:
             os.sched_setaffinity(0, {a.core})   # inherited by every alley-sim run
