@@ -125,9 +125,12 @@ std::shared_ptr<const Firmware> load_hex(const std::string& path, const std::vec
     std::vector<uint8_t> flash(last + 1, 0xFF);   // gaps read as erased flash
     for (const auto& [addr, b] : image) flash[addr] = b;
     auto fw = std::const_pointer_cast<Firmware>(Firmware::from_bytes(path, flash, {}));
-    const size_t dot = path.rfind('.');
-    if (dot != std::string::npos && path.compare(dot, std::string::npos, ".hex") == 0)
-        fw->log_text = Firmware::log_text_if_same(path.substr(0, dot) + ".elf", flash);
+    const std::string hex_suffix = ".hex";
+    if (path.size() > hex_suffix.size() &&
+        path.compare(path.size() - hex_suffix.size(), hex_suffix.size(), hex_suffix) == 0) {
+        const std::string stem = path.substr(0, path.size() - hex_suffix.size());
+        fw->log_text = Firmware::log_text_if_same(stem + ".elf", flash);
+    }
     return fw;
 }
 
@@ -177,7 +180,7 @@ std::shared_ptr<const LogText> Firmware::log_text_if_same(const std::string& elf
         // The same bytes, and only erased flash past the shorter (a programmer's part is all of
         // the flash; a read-back leaves out the erased end).
         const std::vector<uint8_t> image(elf->flash, elf->flash + elf->flashsize);
-        const size_t n = std::min(image.size(), flash.size());
+        const auto n = static_cast<std::ptrdiff_t>(std::min(image.size(), flash.size()));
         const auto erased = [](uint8_t b) { return b == 0xFF; };
         const bool same = std::equal(image.begin(), image.begin() + n, flash.begin()) &&
                           std::all_of(image.begin() + n, image.end(), erased) &&

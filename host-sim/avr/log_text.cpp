@@ -8,7 +8,8 @@ LogText::LogText(const std::vector<uint8_t>& section) {
     size_t start = 0;
     for (size_t i = 0; i < section.size() && i <= core::log_token::kMaxOffset; ++i) {
         if (section[i]) continue;
-        strings_.emplace(uint16_t(start), std::string(section.begin() + start, section.begin() + i));
+        const auto* text = reinterpret_cast<const char*>(section.data());
+        strings_.emplace(uint16_t(start), std::string(text + start, text + i));
         start = i + 1;
     }
 }
