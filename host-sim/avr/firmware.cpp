@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 
@@ -124,14 +125,12 @@ std::shared_ptr<const Firmware> load_hex(const std::string& path, const std::vec
                                    "(0x0-0x{:x})", path, last, kFlashBytes, kFlashBytes - 1));
     std::vector<uint8_t> flash(last + 1, 0xFF);   // gaps read as erased flash
     for (const auto& [addr, b] : image) flash[addr] = b;
-    auto fw = std::const_pointer_cast<Firmware>(Firmware::from_bytes(path, flash, {}));
-    const std::string hex_suffix = ".hex";
-    if (path.size() > hex_suffix.size() &&
-        path.compare(path.size() - hex_suffix.size(), hex_suffix.size(), hex_suffix) == 0) {
-        const std::string stem = path.substr(0, path.size() - hex_suffix.size());
-        fw->log_text = Firmware::log_text_if_same(stem + ".elf", flash);
-    }
-    return fw;
+    // The log text of the ELF built with it (alley-robot.hex beside alley-robot.elf).
+    std::filesystem::path elf_path(path);
+    std::shared_ptr<const LogText> log_text;
+    if (elf_path.extension() == ".hex")
+        log_text = Firmware::log_text_if_same(elf_path.replace_extension(".elf").string(), flash);
+    return Firmware::from_bytes(path, flash, {}, std::move(log_text));
 }
 
 uint8_t* malloc_copy(const std::vector<uint8_t>& bytes) {
@@ -151,7 +150,8 @@ std::shared_ptr<const Firmware> Firmware::load(const std::string& path) {
 }
 
 std::shared_ptr<const Firmware> Firmware::from_bytes(const std::string& label, const std::vector<uint8_t>& flash,
-                                                     const std::vector<uint8_t>& eeprom) {
+                                                     const std::vector<uint8_t>& eeprom,
+                                                     std::shared_ptr<const LogText> log_text) {
     if (flash.empty()) throw SimError(label + ": no program (an empty flash image)");
     if (flash.size() > kFlashBytes)
         throw SimError(fmt::format("{}: {} bytes of program: more than the ATmega128's {}-byte flash", label,
@@ -167,13 +167,13 @@ std::shared_ptr<const Firmware> Firmware::from_bytes(const std::string& label, c
         elf->eeprom = malloc_copy(eeprom);
         elf->eesize = uint32_t(eeprom.size());
     }
-    return finish(label, std::move(elf));
+    return finish(label, std::move(elf), std::move(log_text));
 }
 
 std::shared_ptr<const LogText> Firmware::log_text_if_same(const std::string& elf_path,
                                                           const std::vector<uint8_t>& flash) {
-    struct stat st;
-    if (stat(elf_path.c_str(), &st) != 0) return nullptr;
+    std::error_code missing;
+    if (!std::filesystem::is_regular_file(elf_path, missing)) return nullptr;
     try {
         const auto fw = Firmware::load(elf_path);
         const auto* elf = static_cast<const elf_firmware_t*>(fw->elf.get());

@@ -41,10 +41,12 @@ struct Firmware {
     // character). Throws SimError "<path>: <reason>" for anything an atmega128 cannot run.
     static std::shared_ptr<const Firmware> load(const std::string& path);
     // A flash image (from address 0) and EEPROM contents (empty: left erased) on the MicaZ
-    // defaults; `label` stands for the file in messages. Throws SimError if either is
-    // larger than the ATmega128's.
+    // defaults; `label` stands for the file in messages; `log_text` expands its log tokens
+    // (none: its UART bytes pass through). Throws SimError if either is larger than the
+    // ATmega128's.
     static std::shared_ptr<const Firmware> from_bytes(const std::string& label, const std::vector<uint8_t>& flash,
-                                                      const std::vector<uint8_t>& eeprom);
+                                                      const std::vector<uint8_t>& eeprom,
+                                                      std::shared_ptr<const LogText> log_text = nullptr);
     // The log text of the ELF at `elf_path` if that image's flash is `flash` (what a HEX or a
     // programmer wrote), else none: a token of another image would expand to the wrong text.
     static std::shared_ptr<const LogText> log_text_if_same(const std::string& elf_path,

@@ -171,17 +171,22 @@ TEST(Medium, OqpskBitErrorModel) {
     EXPECT_LT(sim::Medium::packet_error_rate(4.0, 30), 1e-7);
 }
 
-// A - B - C: A and C cannot hear each other; B hears both. (Node 0 is the bench's own chip.)
+// Three peers on a line at x = xa, xm, xc metres (nodes 1, 2, 3; node 0 is the bench's own
+// chip), the middle one listening.
 struct Line {
     Bench b;
-    Model& a = b.add_peer({0, 0});
-    Model& m = b.add_peer({40, 0});
-    Model& c = b.add_peer({80, 0});
-    Line() { listen(b, m); }
+    Model& a;
+    Model& m;
+    Model& c;
+    Line(double xa, double xm, double xc)
+        : a(b.add_peer({xa, 0})), m(b.add_peer({xm, 0})), c(b.add_peer({xc, 0})) {
+        listen(b, m);
+    }
 };
 
+// A - B - C: A and C cannot hear each other; B hears both.
 TEST(Medium, HiddenTerminalsCollideAtTheMiddle) {
-    Line l;
+    Line l(0, 40, 80);
     EXPECT_LT(l.b.medium.rx_power_dbm(1, 3, 0), -95);   // out of range
     EXPECT_GT(l.b.medium.rx_power_dbm(1, 2, 0), -95);
     l.b.peer_send(l.a, frame(1, 20));
@@ -203,33 +208,26 @@ TEST(Medium, HiddenTerminalsCollideAtTheMiddle) {
 // energy but brings it no air events (nothing to lock on, not counted below sensitivity). At
 // 300 m (-114 dBm) it is counted.
 TEST(Medium, AFaintFrameIsInTheEnergyButBringsNoEvents) {
-    Bench b;
-    Model& tx = b.add_peer({0, 0});
-    Model& far = b.add_peer({5000, 0});
-    Model& near = b.add_peer({300, 0});
-    listen(b, far);
-    listen(b, near);
-    const double quiet = b.medium.energy_dbm(2, radio_test::ticks_to_ns(b.dev.now()));
-    b.peer_send(tx, frame(1, 20));
+    Line l(0, 300, 5000);   // a sends; m (node 2) is near, c (node 3) far
+    Bench& b = l.b;
+    listen(b, l.c);
+    const double quiet = b.medium.energy_dbm(3, radio_test::ticks_to_ns(b.dev.now()));
+    b.peer_send(l.a, frame(1, 20));
     b.advance_us(400);   // on air, past the SFD
-    EXPECT_GT(b.medium.energy_dbm(2, radio_test::ticks_to_ns(b.dev.now())), quiet);
+    EXPECT_GT(b.medium.energy_dbm(3, radio_test::ticks_to_ns(b.dev.now())), quiet);
     b.advance_us(3000);
-    EXPECT_EQ(b.medium.counters(2).below_sensitivity, 0u);
-    EXPECT_EQ(b.medium.counters(3).below_sensitivity, 1u);
+    EXPECT_EQ(b.medium.counters(3).below_sensitivity, 0u);
+    EXPECT_EQ(b.medium.counters(2).below_sensitivity, 1u);
 }
 
 TEST(Medium, AStrongFrameCapturesTheReceiver) {
-    Bench b;
-    Model& near = b.add_peer({0, 0});
-    Model& rx = b.add_peer({3, 0});
-    Model& far = b.add_peer({60, 0});
-    listen(b, rx);
-    b.peer_send(near, frame(1, 20));
-    b.advance_us(100);
-    b.peer_send(far, frame(2, 20));
-    b.advance_us(3000);
-    EXPECT_EQ(rx.counters().rx_ok, 1u);
-    EXPECT_EQ(b.medium.counters(2).collisions, 0u);
+    Line l(0, 3, 60);   // m listens 3 m from a, 57 m from c
+    l.b.peer_send(l.a, frame(1, 20));
+    l.b.advance_us(100);
+    l.b.peer_send(l.c, frame(2, 20));
+    l.b.advance_us(3000);
+    EXPECT_EQ(l.m.counters().rx_ok, 1u);
+    EXPECT_EQ(l.b.medium.counters(2).collisions, 0u);
 }
 
 TEST(Medium, ExtraLossIsSeededAndNearItsRate) {

@@ -285,6 +285,42 @@ TEST(GameWorld, LoneVehicleEscapesAtLPlusOne) {
     EXPECT_EQ(w.slot(), 21);
 }
 
+namespace {
+
+// The same game state: slot, clocks, places, memories and random streams of every vehicle.
+void expect_same_states(const World& a, const World& b) {
+    ASSERT_EQ(a.slot(), b.slot());
+    ASSERT_EQ(a.done(), b.done());
+    ASSERT_EQ(a.collision_events(), b.collision_events());
+    for (uint8_t i = 0; i < a.size(); ++i) {
+        const Vehicle &va = a.vehicle(i), &vb = b.vehicle(i);
+        ASSERT_EQ(va.x, vb.x);
+        ASSERT_EQ(va.t_e, vb.t_e);
+        ASSERT_EQ(va.collisions, vb.collisions);
+        ASSERT_EQ(va.escaped, vb.escaped);
+        ASSERT_EQ(va.memory.flags, vb.memory.flags);
+        ASSERT_EQ(va.memory.game_x, vb.memory.game_x);
+        ASSERT_EQ(va.memory.yield_x, vb.memory.yield_x);
+        ASSERT_EQ(va.rng.state(), vb.rng.state());
+    }
+}
+
+// The same state and the same record of the last slot played.
+void expect_same_worlds(const World& a, const World& b) {
+    expect_same_states(a, b);
+    for (uint8_t i = 0; i < a.size(); ++i) {
+        const SlotRecord &ra = a.record(i), &rb = b.record(i);
+        ASSERT_EQ(ra.active, rb.active);
+        ASSERT_EQ(ra.acted, rb.acted);
+        ASSERT_EQ(ra.action, rb.action);
+        ASSERT_EQ(ra.sensed_d, rb.sensed_d);
+        ASSERT_EQ(ra.collided, rb.collided);
+        ASSERT_EQ(ra.moved, rb.moved);
+    }
+}
+
+}  // namespace
+
 TEST(GameWorld, StepManyIsStepRepeated) {
     // The free-flow shortcut must change nothing: final states, clocks, streams, memories.
     const Policy policies[] = {Policy::kRandom, Policy::kRandomC, Policy::kNoComm,
@@ -302,46 +338,10 @@ TEST(GameWorld, StepManyIsStepRepeated) {
                         ASSERT_TRUE(b.reset(p, n[0], n[1], seed));
                         while (!a.done() && a.slot() < 600) a.step();
                         b.step_many(600);
-                        ASSERT_EQ(a.slot(), b.slot());
-                        ASSERT_EQ(a.collision_events(), b.collision_events());
-                        for (uint8_t i = 0; i < a.size(); ++i) {
-                            const Vehicle &va = a.vehicle(i), &vb = b.vehicle(i);
-                            ASSERT_EQ(va.x, vb.x);
-                            ASSERT_EQ(va.t_e, vb.t_e);
-                            ASSERT_EQ(va.escaped, vb.escaped);
-                            ASSERT_EQ(va.memory.flags, vb.memory.flags);
-                            ASSERT_EQ(va.rng.state(), vb.rng.state());
-                        }
+                        expect_same_states(a, b);  // step_many() keeps no records
                     }
 }
 
-namespace {
-
-void expect_same_worlds(const World& a, const World& b) {
-    ASSERT_EQ(a.slot(), b.slot());
-    ASSERT_EQ(a.done(), b.done());
-    ASSERT_EQ(a.collision_events(), b.collision_events());
-    for (uint8_t i = 0; i < a.size(); ++i) {
-        const Vehicle &va = a.vehicle(i), &vb = b.vehicle(i);
-        ASSERT_EQ(va.x, vb.x);
-        ASSERT_EQ(va.t_e, vb.t_e);
-        ASSERT_EQ(va.collisions, vb.collisions);
-        ASSERT_EQ(va.escaped, vb.escaped);
-        ASSERT_EQ(va.memory.flags, vb.memory.flags);
-        ASSERT_EQ(va.memory.game_x, vb.memory.game_x);
-        ASSERT_EQ(va.memory.yield_x, vb.memory.yield_x);
-        ASSERT_EQ(va.rng.state(), vb.rng.state());
-        const SlotRecord &ra = a.record(i), &rb = b.record(i);
-        ASSERT_EQ(ra.active, rb.active);
-        ASSERT_EQ(ra.acted, rb.acted);
-        ASSERT_EQ(ra.action, rb.action);
-        ASSERT_EQ(ra.sensed_d, rb.sensed_d);
-        ASSERT_EQ(ra.collided, rb.collided);
-        ASSERT_EQ(ra.moved, rb.moved);
-    }
-}
-
-}  // namespace
 
 TEST(GameWorld, PairPathResolvesAsTheGeneralRules) {
     // Every place of the two (queue head, alley, escaped) and every pair of actions.
