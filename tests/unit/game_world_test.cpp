@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <tuple>
 
 #include "game/world.hpp"
 
@@ -287,36 +288,30 @@ TEST(GameWorld, LoneVehicleEscapesAtLPlusOne) {
 
 namespace {
 
+// What a vehicle's game state is: place, clock, collisions, memory and random stream.
+auto state_of(const Vehicle& v) {
+    return std::make_tuple(v.x, v.t_e, v.collisions, v.escaped, v.memory.flags, v.memory.game_x,
+                           v.memory.yield_x, v.rng.state());
+}
+
+auto fields_of(const SlotRecord& r) {
+    return std::make_tuple(r.active, r.acted, r.action, r.sensed_d, r.collided, r.moved);
+}
+
 // The same game state: slot, clocks, places, memories and random streams of every vehicle.
 void expect_same_states(const World& a, const World& b) {
     ASSERT_EQ(a.slot(), b.slot());
     ASSERT_EQ(a.done(), b.done());
     ASSERT_EQ(a.collision_events(), b.collision_events());
-    for (uint8_t i = 0; i < a.size(); ++i) {
-        const Vehicle &va = a.vehicle(i), &vb = b.vehicle(i);
-        ASSERT_EQ(va.x, vb.x);
-        ASSERT_EQ(va.t_e, vb.t_e);
-        ASSERT_EQ(va.collisions, vb.collisions);
-        ASSERT_EQ(va.escaped, vb.escaped);
-        ASSERT_EQ(va.memory.flags, vb.memory.flags);
-        ASSERT_EQ(va.memory.game_x, vb.memory.game_x);
-        ASSERT_EQ(va.memory.yield_x, vb.memory.yield_x);
-        ASSERT_EQ(va.rng.state(), vb.rng.state());
-    }
+    for (uint8_t i = 0; i < a.size(); ++i)
+        ASSERT_EQ(state_of(a.vehicle(i)), state_of(b.vehicle(i))) << "vehicle " << int(i);
 }
 
 // The same state and the same record of the last slot played.
 void expect_same_worlds(const World& a, const World& b) {
     expect_same_states(a, b);
-    for (uint8_t i = 0; i < a.size(); ++i) {
-        const SlotRecord &ra = a.record(i), &rb = b.record(i);
-        ASSERT_EQ(ra.active, rb.active);
-        ASSERT_EQ(ra.acted, rb.acted);
-        ASSERT_EQ(ra.action, rb.action);
-        ASSERT_EQ(ra.sensed_d, rb.sensed_d);
-        ASSERT_EQ(ra.collided, rb.collided);
-        ASSERT_EQ(ra.moved, rb.moved);
-    }
+    for (uint8_t i = 0; i < a.size(); ++i)
+        ASSERT_EQ(fields_of(a.record(i)), fields_of(b.record(i))) << "record of vehicle " << int(i);
 }
 
 }  // namespace
