@@ -8,6 +8,7 @@
 #include <new>
 
 #include "avr/micaz_leds.hpp"
+#include "avr/shared_flash.hpp"
 #include "avr/simavr_errors.hpp"
 #include "avr/simavr_io.hpp"
 #include "avr/timer0_async.hpp"
@@ -107,6 +108,7 @@ AvrNode::AvrNode(int index, std::shared_ptr<const Firmware> fw, uint64_t boot_cy
     }
     // simavr loads .mmcu settings from the ELF (frequency, voltages), flash and .eeprom.
     avr_load_firmware(avr_, static_cast<elf_firmware_t*>(fw_->elf.get()));
+    shared_flash_ = std::make_unique<SharedFlash>(avr_);   // one copy of the same program for every node
     if (!avr_->aref) avr_->aref = fw_->vcc ? fw_->vcc : 3300;  // unset AREF would read as 3.3 V silently
 
     // Workaround: the default sleep callback usleep()s to keep pace with the
@@ -150,6 +152,7 @@ AvrNode::~AvrNode() {
     leds_.reset();
     // avr_terminate empties the module list
     auto* watchdog = reinterpret_cast<avr_watchdog_t*>(find_io_module(avr_, "watchdog"));
+    shared_flash_.reset();   // the node's own flash array, which avr_terminate frees
     avr_terminate(avr_);   // the modules' own IRQs, gdb, VCD, flash and data memory
     // What simavr 1.6's avr_terminate leaves allocated (LeakSanitizer, ./alley test --sanitize):
     // the IRQs of I/O registers made on demand (avr_iomem_getirq) and the hooks on them, the
@@ -168,6 +171,8 @@ AvrNode::~AvrNode() {
 }
 
 uint64_t AvrNode::global_cycle() const { return powered_ ? clock_.global(avr_->cycle) : off_global_; }
+
+void AvrNode::own_flash() { shared_flash_->unshare(); }
 
 // simavr's reset (registers, I/O modules, timers; the EEPROM stays), MCUCSR as the chip leaves
 // it, the pins the world drives driven again, the clock anchored at the node's time now.

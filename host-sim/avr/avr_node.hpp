@@ -20,6 +20,7 @@ struct avr_irq_t;
 namespace sim {
 
 class MicazLeds;
+class SharedFlash;
 class Timer0Async;
 class TimerHold;
 class WatchdogFix;
@@ -82,6 +83,9 @@ public:
     uint64_t local_cycle(uint64_t global) const override;
 
     avr_t* avr() { return avr_; }
+    // The node's own flash array in avr()->flash, not the one it shares with the nodes that run
+    // the same program (avr/shared_flash.hpp): before anything may write the flash (gdb).
+    void own_flash();
     MicazLeds& leds() { return *leds_; }   // PA0-PA2 as the MicaZ LEDs (avr/micaz_leds.hpp)
     // Simulate Timer1's output waveform (off by default: see drop_timer1_events), e.g.
     // for a VCD trace of PB5/PB6 or a debugger looking at TCNT1.
@@ -106,6 +110,7 @@ private:
     avr_t* avr_ = nullptr;
     void* spi_module_ = nullptr;
     void* timer1_ = nullptr;   // simavr's Timer1 module (avr_io_t)
+    std::unique_ptr<SharedFlash> shared_flash_;   // avr_->flash: the program's one copy
     std::unique_ptr<WatchdogFix> watchdog_fix_;   // the reset flags and watchdog as on the chip
     std::unique_ptr<TimerHold> timer_hold_;       // a stopped timer keeps its count
     std::unique_ptr<Timer0Async> timer0_async_;   // Timer0's asynchronous busy flags

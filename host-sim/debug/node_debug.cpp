@@ -20,6 +20,7 @@ namespace sim {
 
 int open_gdb_server(AvrNode& node, const std::string& address, int port) {
     node.simulate_timer1_waveform(true);   // TCNT1 counts as on the chip
+    node.own_flash();   // gdb's memory writes (load) go into the flash
     avr_t* avr = node.avr();
     const std::set<int> before = tcp_listeners();
     avr->gdb_port = port;

@@ -1,7 +1,8 @@
 # tests/integration: the real AVR images under simavr, alley-sim end to end, the compares with the model; may include hal, firmware, host-sim and tools.
 # Integration tests: the real AVR firmware images under simavr (host-sim libraries).
 add_executable(alley-integration-tests boot_test.cpp native_test.cpp native_alley_test.cpp radio_test.cpp clock_test.cpp
-               game_avr_decisions_test.cpp firmware_image_test.cpp avr_reset_test.cpp micaz_leds_test.cpp)
+               game_avr_decisions_test.cpp firmware_image_test.cpp avr_reset_test.cpp micaz_leds_test.cpp
+               shared_flash_test.cpp)
 target_link_libraries(alley-integration-tests PRIVATE alley_run alley_debug alley_model_avr GTest::gtest_main)
 target_compile_definitions(alley-integration-tests PRIVATE ALLEY_FIRMWARE_DIR="${ALLEY_FIRMWARE_DIR}"
                            ALLEY_PROBES_DIR="${ALLEY_PROBES_DIR}")
