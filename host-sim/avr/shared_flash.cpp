@@ -25,7 +25,8 @@ std::shared_ptr<const std::vector<uint8_t>> shared_copy(const uint8_t* flash, si
         if (copy->size() == bytes && std::memcmp(copy->data(), flash, bytes) == 0) return copy;
         ++it;
     }
-    auto copy = std::make_shared<const std::vector<uint8_t>>(flash, flash + bytes);
+    // Not make_shared: an expired entry would keep the array's memory until it is erased.
+    std::shared_ptr<const std::vector<uint8_t>> copy(new std::vector<uint8_t>(flash, flash + bytes));
     registry.push_back(copy);
     return copy;
 }
