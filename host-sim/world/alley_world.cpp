@@ -15,6 +15,9 @@ constexpr double kSensorReachMm = 800.0;   // beyond 80 cm the GP2Y0A21 output i
 // series (< 0.1 um), is added at once instead of over the next thousands of steps.
 constexpr double kRestMmS = 1e-3;
 constexpr double kHeadOnTrackMm = 10.0;  // a queue head this far out of its bay is on the track
+// What a skipped look keeps in hand (mm): far above the rounding of the slack's sums and a
+// stopping side's run-out (< 0.1 um).
+constexpr double kSlackMarginMm = 1.0;
 }  // namespace
 
 AlleyWorld::AlleyWorld(const WorldParams& p) : p_(p), rng_(p.seed), fault_rng_(p.seed ^ 0x6661756C74ull) {
@@ -140,6 +143,7 @@ void AlleyWorld::step(double dt) {
         response_ = 1.0 - std::exp(-dt / m.time_constant_s);
     }
     if (resting()) return;
+    if (touched_ != slack_touched_ || look_every_step_) contact_slack_mm_ = queue_slack_mm_ = -1;
     contact_ = false;
     const double a = response_;
     bool at_rest = true;
@@ -167,8 +171,16 @@ void AlleyWorld::step(double dt) {
     std::vector<Place> places_before;
     if (at_rest)
         for (const auto& r : robots_) places_before.push_back(r.place);
-    resolve_contacts();
-    update_queues();
+    const double moved_mm = speed_bound_ * dt;   // no body went further this step
+    contact_slack_mm_ -= 2 * moved_mm;
+    queue_slack_mm_ -= moved_mm;
+    const bool look = contact_slack_mm_ < 0 || queue_slack_mm_ < 0;
+    if (contact_slack_mm_ < 0) resolve_contacts();   // else no two bodies are within a body length
+    if (queue_slack_mm_ < 0 || contact_) update_queues();   // else nobody crossed a line
+    if (look) {
+        speed_bound_ = speed_bound();
+        slack_touched_ = touched_;
+    }
     rest_.clear();
     if (!at_rest) return;
     for (size_t i = 0; i < robots_.size(); ++i) {
@@ -223,6 +235,7 @@ void AlleyWorld::resolve_contacts() {
     double closest = std::numeric_limits<double>::infinity();
     for (int k = 1; k < n; ++k)
         closest = std::min(closest, robots_[size_t(by_x_[size_t(k)])].x_mm - robots_[size_t(by_x_[size_t(k - 1)])].x_mm);
+    contact_slack_mm_ = closest - p_.body_mm - kSlackMarginMm;
     if (closest > p_.body_mm) return;   // every pair's overlap below is negative
     for (int i = 0; i < size(); ++i) {
         for (int j = i + 1; j < size(); ++j) {
@@ -252,7 +265,22 @@ void AlleyWorld::resolve_contacts() {
     }
 }
 
+// No side of a body is faster than this until something is changed from outside: each side's
+// speed moves towards its target (or stops), so it stays within the larger of the two.
+double AlleyWorld::speed_bound() const {
+    double bound = 0;
+    for (const Robot& r : robots_) {
+        if (r.place == Place::Escaped) continue;
+        const double grip = std::max({1.0, 1.0 - r.faults.slip[0], 1.0 - r.faults.slip[1]});
+        const double target = std::max(std::abs(r.drive.dir_left) * speed_of_duty_[r.drive.duty_left],
+                                       std::abs(r.drive.dir_right) * speed_of_duty_[r.drive.duty_right]);
+        bound = std::max(bound, grip * std::max({target, std::fabs(r.speed_left), std::fabs(r.speed_right)}));
+    }
+    return bound;
+}
+
 void AlleyWorld::update_queues() {
+    queue_slack_mm_ = std::numeric_limits<double>::infinity();
     for (int i = 0; i < size(); ++i) {
         Robot& r = robots_[size_t(i)];
         const double along = int(r.heading) * r.x_mm;                   // progress along the heading
@@ -267,7 +295,13 @@ void AlleyWorld::update_queues() {
         } else if (r.place == Place::Queued && along >= start) {
             r.place = Place::InAlley;
         }
+        // How far it may still go without crossing a line of its place.
+        if (r.place == Place::InAlley)
+            queue_slack_mm_ = std::min({queue_slack_mm_, end - p_.cell_mm / 4 - along, along - start});
+        else if (r.place == Place::Queued)
+            queue_slack_mm_ = std::min(queue_slack_mm_, start - along);
     }
+    queue_slack_mm_ -= kSlackMarginMm;
 }
 
 }  // namespace world

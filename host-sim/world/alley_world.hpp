@@ -120,6 +120,7 @@ public:
         robots_[size_t(i)].faults = f;
         ++faults_version_;
         rest_.clear();
+        contact_slack_mm_ = queue_slack_mm_ = -1;
         noisy_ir_ = 0;
         for (const auto& r : robots_) noisy_ir_ += r.faults.ir == BodyFaults::Ir::Noisy ? 1 : 0;
     }
@@ -129,6 +130,10 @@ public:
     bool noisy_ir() const { return noisy_ir_ > 0; }
     // The bumper contact robot i's switch shows (its faults applied): bit 0 front, bit 1 rear.
     int bumper_switches(int i) const;
+
+    // Contacts and place changes are looked for at every step (a reference for tests: the
+    // results are the same as with the looks skipped while none can happen).
+    void look_every_step(bool on) { look_every_step_ = on; }
 
     // The speed a side reaches at a steady duty (mm/s): the calibration target of the firmware's move.
     double steady_speed_mm_s(uint8_t duty) const;
@@ -162,7 +167,16 @@ private:
     mutable uint64_t rest_touched_ = 0;   // touched_ when rest_ was last seen unchanged
     bool unchanged_since_rest() const;
     double speed_of_duty_[256];   // steady_speed_mm_s per duty, for the parameters
-    std::vector<int> by_x_;       // robot indices by position at the last step (resolve_contacts)
+    std::vector<int> by_x_;       // robot indices by position at the last look (resolve_contacts)
+    // Looks for contacts and place changes only when one can happen: after a look, how far (mm)
+    // the bodies may still close in on each other before two could touch, and how far any may
+    // still go before it could cross an entrance or exit line, at no more than speed_bound_
+    // mm/s each, which holds until something is changed from outside (slack_touched_).
+    double contact_slack_mm_ = -1, queue_slack_mm_ = -1;
+    double speed_bound_ = 0;
+    uint64_t slack_touched_ = 0;
+    bool look_every_step_ = false;
+    double speed_bound() const;
     double start_[2], end_[2];    // per heading (West, East): the entrance and exit lines along it (update_queues)
 };
 

@@ -2,6 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <random>
+#include <utility>
+#include <vector>
 
 #include "board.hpp"
 #include "drivers/gp2y0a21_curve.hpp"
@@ -253,4 +257,55 @@ TEST(AlleyWorld, ACoastingRobotComesToRestWhereItsRunOutEnds) {
     EXPECT_EQ(w.robot(a).speed_left, 0.0);
     // The discrete steps' run-out, sum of v (1-a)^n dt, differs from v tau by under 1 %.
     EXPECT_NEAR(w.robot(a).x_mm, ahead, 0.01 * 300.0 * tau);
+}
+
+TEST(AlleyWorld, LooksSkippedWhileNoContactOrLineCanComeGiveTheSameBodies) {
+    // Contacts and place changes are looked for only when a body may have come within reach;
+    // random drives for 40 simulated s in a 5-cell alley (heads-on meetings, queues entering,
+    // escapes, backing out) must give, at every step, the bodies of a world that looks every step.
+    WorldParams p;
+    p.cells = 5;
+    AlleyWorld skipping(p), looking(p);
+    looking.look_every_step(true);
+    for (AlleyWorld* w : {&skipping, &looking})
+        for (int k = 0; k < 5; ++k) w->add_robot(k + 1, k < 3 ? Heading::East : Heading::West);
+    std::mt19937 rng(7);
+    const double dt = 160e-6;
+    unsigned contacts = 0, escapes = 0, place_changes = 0;
+    for (int step = 0; step < 250000; ++step) {
+        if (step % 400 == 0 && step < 190000) {   // a new drive for one robot every 64 ms: forwards half the time
+            const int i = int(rng() % 5);
+            const int pick = int(rng() % 10);
+            const int dir = pick < 5 ? 1 : pick < 8 ? -1 : 0;
+            const uint8_t duty = uint8_t(rng() % 256);
+            drive(skipping.robot(i), dir, duty);
+            drive(looking.robot(i), dir, duty);
+        }
+        if (step == 190000)   // the last 9.6 s: W backs out of the way, E drives out at the east end
+            for (int i = 0; i < 5; ++i)
+                for (AlleyWorld* w : {&skipping, &looking}) drive(w->robot(i), i < 3 ? 1 : -1, 200);
+        std::vector<Place> before;
+        for (int i = 0; i < 5; ++i) before.push_back(looking.robot(i).place);
+        skipping.step(dt);
+        looking.step(dt);
+        for (int i = 0; i < 5; ++i) {
+            const Robot& a = std::as_const(skipping).robot(i);
+            const Robot& b = std::as_const(looking).robot(i);
+            ASSERT_EQ(a.x_mm, b.x_mm) << "robot " << i << " step " << step;
+            ASSERT_EQ(a.speed_left, b.speed_left) << "robot " << i << " step " << step;
+            ASSERT_EQ(a.speed_right, b.speed_right) << "robot " << i << " step " << step;
+            ASSERT_EQ(a.place, b.place) << "robot " << i << " step " << step;
+            ASSERT_EQ(skipping.bumper_switches(i), looking.bumper_switches(i)) << "robot " << i << " step " << step;
+            ASSERT_EQ(a.contacts, b.contacts) << "robot " << i << " step " << step;
+            place_changes += b.place != before[size_t(i)] ? 1 : 0;
+            escapes += b.place == Place::Escaped && before[size_t(i)] != Place::Escaped ? 1 : 0;
+        }
+        ASSERT_EQ(skipping.contact(), looking.contact()) << "step " << step;
+        contacts += looking.contact() ? 1 : 0;
+    }
+    // The run has what the looks are for.
+    std::printf("%u contact steps, %u place changes, %u escapes\n", contacts, place_changes, escapes);
+    EXPECT_GT(contacts, 0u);
+    EXPECT_GT(escapes, 0u);
+    EXPECT_GT(place_changes, escapes);
 }
