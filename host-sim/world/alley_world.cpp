@@ -136,6 +136,16 @@ uint16_t AlleyWorld::ir_millivolts(int i) {
     return uint16_t(std::clamp(mv, 0.0, 5000.0));
 }
 
+// Each side's target speed and grip follow from the drive and the faults alone.
+void AlleyWorld::work_out_sides() {
+    for (const Robot& r : robots_) {
+        const BodyFaults& f = r.faults;
+        sides_.push_back(Sides{f.stall[0] ? 0.0 : r.drive.dir_left * speed_of_duty_[r.drive.duty_left],
+                               f.stall[1] ? 0.0 : r.drive.dir_right * speed_of_duty_[r.drive.duty_right],
+                               1.0 - f.slip[0], 1.0 - f.slip[1]});   // wheel slip
+    }
+}
+
 void AlleyWorld::step(double dt) {
     const MotorParams& m = p_.motor;
     if (dt != response_dt_) {   // the same quantum every step: exp() once
@@ -143,18 +153,21 @@ void AlleyWorld::step(double dt) {
         response_ = 1.0 - std::exp(-dt / m.time_constant_s);
     }
     if (resting()) return;
-    if (touched_ != slack_touched_ || look_every_step_) contact_slack_mm_ = queue_slack_mm_ = -1;
+    const bool changed = touched_ != slack_touched_ || look_every_step_;   // from outside, since the last look
+    if (changed) contact_slack_mm_ = queue_slack_mm_ = -1;
+    if (changed || int(sides_.size()) != size()) sides_.clear();
+    if (sides_.empty()) work_out_sides();
+    const bool clear_bumpers = contact_ || changed;   // else every bumper is open since the last step
     contact_ = false;
     const double a = response_;
     bool at_rest = true;
     for (int i = 0; i < size(); ++i) {
         Robot& r = robots_[size_t(i)];
-        r.bumper = r.bumper_front = r.bumper_rear = false;
+        if (clear_bumpers) r.bumper = r.bumper_front = r.bumper_rear = false;
         if (r.place == Place::Escaped) continue;
-        const BodyFaults& f = r.faults;
-        const double target_l = f.stall[0] ? 0.0 : r.drive.dir_left * speed_of_duty_[r.drive.duty_left];
-        const double target_r = f.stall[1] ? 0.0 : r.drive.dir_right * speed_of_duty_[r.drive.duty_right];
-        const double grip_l = 1.0 - f.slip[0], grip_r = 1.0 - f.slip[1];   // wheel slip
+        const Sides& side = sides_[size_t(i)];
+        const double target_l = side.target_left, target_r = side.target_right;
+        const double grip_l = side.grip_left, grip_r = side.grip_right;
         if (target_l == 0 && target_r == 0 && r.speed_left == 0 && r.speed_right == 0) continue;   // adds nothing
         r.speed_left += (target_l - r.speed_left) * a;
         r.speed_right += (target_r - r.speed_right) * a;

@@ -120,6 +120,7 @@ public:
         robots_[size_t(i)].faults = f;
         ++faults_version_;
         rest_.clear();
+        sides_.clear();
         contact_slack_mm_ = queue_slack_mm_ = -1;
         noisy_ir_ = 0;
         for (const auto& r : robots_) noisy_ir_ += r.faults.ir == BodyFaults::Ir::Noisy ? 1 : 0;
@@ -176,7 +177,12 @@ private:
     double speed_bound_ = 0;
     uint64_t slack_touched_ = 0;
     bool look_every_step_ = false;
+    struct Sides {   // per robot: each side's target speed (mm/s) and grip, for its drive and faults
+        double target_left, target_right, grip_left, grip_right;
+    };
+    std::vector<Sides> sides_;   // empty: to be worked out again (a drive or a fault changed)
     double speed_bound() const;
+    void work_out_sides();
     double start_[2], end_[2];    // per heading (West, East): the entrance and exit lines along it (update_queues)
 };
 
