@@ -245,9 +245,16 @@ void AlleyWorld::resolve_contacts() {
         for (; m > 0 && robots_[size_t(by_x_[size_t(m - 1)])].x_mm > x; --m) by_x_[size_t(m)] = by_x_[size_t(m - 1)];
         by_x_[size_t(m)] = r;
     }
+    // Escaped robots touch nobody: they are left out (one that stands beside a waiting bay would
+    // keep the closest pair within a body length for the rest of the game).
     double closest = std::numeric_limits<double>::infinity();
-    for (int k = 1; k < n; ++k)
-        closest = std::min(closest, robots_[size_t(by_x_[size_t(k)])].x_mm - robots_[size_t(by_x_[size_t(k - 1)])].x_mm);
+    double prev_x = -std::numeric_limits<double>::infinity();
+    for (int k = 0; k < n; ++k) {
+        const Robot& r = robots_[size_t(by_x_[size_t(k)])];
+        if (r.place == Place::Escaped) continue;
+        closest = std::min(closest, r.x_mm - prev_x);
+        prev_x = r.x_mm;
+    }
     contact_slack_mm_ = closest - p_.body_mm - kSlackMarginMm;
     if (closest > p_.body_mm) return;   // every pair's overlap below is negative
     for (int i = 0; i < size(); ++i) {
