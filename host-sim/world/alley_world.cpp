@@ -15,6 +15,9 @@ constexpr double kSensorReachMm = 800.0;   // beyond 80 cm the GP2Y0A21 output i
 // series (< 0.1 um), is added at once instead of over the next thousands of steps.
 constexpr double kRestMmS = 1e-3;
 constexpr double kHeadOnTrackMm = 10.0;  // a queue head this far out of its bay is on the track
+// What a skipped look keeps in hand (mm): far above the rounding of the slack's sums and a
+// stopping side's run-out (< 0.1 um).
+constexpr double kSlackMarginMm = 1.0;
 }  // namespace
 
 AlleyWorld::AlleyWorld(const WorldParams& p) : p_(p), rng_(p.seed), fault_rng_(p.seed ^ 0x6661756C74ull) {
@@ -133,6 +136,16 @@ uint16_t AlleyWorld::ir_millivolts(int i) {
     return uint16_t(std::clamp(mv, 0.0, 5000.0));
 }
 
+// Each side's target speed and grip follow from the drive and the faults alone.
+void AlleyWorld::work_out_sides() {
+    for (const Robot& r : robots_) {
+        const BodyFaults& f = r.faults;
+        sides_.push_back(Sides{f.stall[0] ? 0.0 : r.drive.dir_left * speed_of_duty_[r.drive.duty_left],
+                               f.stall[1] ? 0.0 : r.drive.dir_right * speed_of_duty_[r.drive.duty_right],
+                               1.0 - f.slip[0], 1.0 - f.slip[1]});   // wheel slip
+    }
+}
+
 void AlleyWorld::step(double dt) {
     const MotorParams& m = p_.motor;
     if (dt != response_dt_) {   // the same quantum every step: exp() once
@@ -140,17 +153,21 @@ void AlleyWorld::step(double dt) {
         response_ = 1.0 - std::exp(-dt / m.time_constant_s);
     }
     if (resting()) return;
+    const bool changed = touched_ != slack_touched_ || look_every_step_;   // from outside, since the last look
+    if (changed) contact_slack_mm_ = queue_slack_mm_ = -1;
+    if (changed || int(sides_.size()) != size()) sides_.clear();
+    if (sides_.empty()) work_out_sides();
+    const bool clear_bumpers = contact_ || changed;   // else every bumper is open since the last step
     contact_ = false;
     const double a = response_;
     bool at_rest = true;
     for (int i = 0; i < size(); ++i) {
         Robot& r = robots_[size_t(i)];
-        r.bumper = r.bumper_front = r.bumper_rear = false;
+        if (clear_bumpers) r.bumper = r.bumper_front = r.bumper_rear = false;
         if (r.place == Place::Escaped) continue;
-        const BodyFaults& f = r.faults;
-        const double target_l = f.stall[0] ? 0.0 : r.drive.dir_left * speed_of_duty_[r.drive.duty_left];
-        const double target_r = f.stall[1] ? 0.0 : r.drive.dir_right * speed_of_duty_[r.drive.duty_right];
-        const double grip_l = 1.0 - f.slip[0], grip_r = 1.0 - f.slip[1];   // wheel slip
+        const Sides& side = sides_[size_t(i)];
+        const double target_l = side.target_left, target_r = side.target_right;
+        const double grip_l = side.grip_left, grip_r = side.grip_right;
         if (target_l == 0 && target_r == 0 && r.speed_left == 0 && r.speed_right == 0) continue;   // adds nothing
         r.speed_left += (target_l - r.speed_left) * a;
         r.speed_right += (target_r - r.speed_right) * a;
@@ -167,8 +184,16 @@ void AlleyWorld::step(double dt) {
     std::vector<Place> places_before;
     if (at_rest)
         for (const auto& r : robots_) places_before.push_back(r.place);
-    resolve_contacts();
-    update_queues();
+    const double moved_mm = speed_bound_ * dt;   // no body went further this step
+    contact_slack_mm_ -= 2 * moved_mm;
+    queue_slack_mm_ -= moved_mm;
+    const bool look = contact_slack_mm_ < 0 || queue_slack_mm_ < 0;
+    if (contact_slack_mm_ < 0) resolve_contacts();   // else no two bodies are within a body length
+    if (queue_slack_mm_ < 0 || contact_) update_queues();   // else nobody crossed a line
+    if (look) {
+        speed_bound_ = speed_bound();
+        slack_touched_ = touched_;
+    }
     rest_.clear();
     if (!at_rest) return;
     for (size_t i = 0; i < robots_.size(); ++i) {
@@ -220,9 +245,17 @@ void AlleyWorld::resolve_contacts() {
         for (; m > 0 && robots_[size_t(by_x_[size_t(m - 1)])].x_mm > x; --m) by_x_[size_t(m)] = by_x_[size_t(m - 1)];
         by_x_[size_t(m)] = r;
     }
+    // Escaped robots touch nobody: they are left out (one that stands beside a waiting bay would
+    // keep the closest pair within a body length for the rest of the game).
     double closest = std::numeric_limits<double>::infinity();
-    for (int k = 1; k < n; ++k)
-        closest = std::min(closest, robots_[size_t(by_x_[size_t(k)])].x_mm - robots_[size_t(by_x_[size_t(k - 1)])].x_mm);
+    double prev_x = -std::numeric_limits<double>::infinity();
+    for (int k = 0; k < n; ++k) {
+        const Robot& r = robots_[size_t(by_x_[size_t(k)])];
+        if (r.place == Place::Escaped) continue;
+        closest = std::min(closest, r.x_mm - prev_x);
+        prev_x = r.x_mm;
+    }
+    contact_slack_mm_ = closest - p_.body_mm - kSlackMarginMm;
     if (closest > p_.body_mm) return;   // every pair's overlap below is negative
     for (int i = 0; i < size(); ++i) {
         for (int j = i + 1; j < size(); ++j) {
@@ -252,7 +285,22 @@ void AlleyWorld::resolve_contacts() {
     }
 }
 
+// No side of a body is faster than this until something is changed from outside: each side's
+// speed moves towards its target (or stops), so it stays within the larger of the two.
+double AlleyWorld::speed_bound() const {
+    double bound = 0;
+    for (const Robot& r : robots_) {
+        if (r.place == Place::Escaped) continue;
+        const double grip = std::max({1.0, 1.0 - r.faults.slip[0], 1.0 - r.faults.slip[1]});
+        const double target = std::max(std::abs(r.drive.dir_left) * speed_of_duty_[r.drive.duty_left],
+                                       std::abs(r.drive.dir_right) * speed_of_duty_[r.drive.duty_right]);
+        bound = std::max(bound, grip * std::max({target, std::fabs(r.speed_left), std::fabs(r.speed_right)}));
+    }
+    return bound;
+}
+
 void AlleyWorld::update_queues() {
+    queue_slack_mm_ = std::numeric_limits<double>::infinity();
     for (int i = 0; i < size(); ++i) {
         Robot& r = robots_[size_t(i)];
         const double along = int(r.heading) * r.x_mm;                   // progress along the heading
@@ -267,7 +315,13 @@ void AlleyWorld::update_queues() {
         } else if (r.place == Place::Queued && along >= start) {
             r.place = Place::InAlley;
         }
+        // How far it may still go without crossing a line of its place.
+        if (r.place == Place::InAlley)
+            queue_slack_mm_ = std::min({queue_slack_mm_, end - p_.cell_mm / 4 - along, along - start});
+        else if (r.place == Place::Queued)
+            queue_slack_mm_ = std::min(queue_slack_mm_, start - along);
     }
+    queue_slack_mm_ -= kSlackMarginMm;
 }
 
 }  // namespace world
