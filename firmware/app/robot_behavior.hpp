@@ -187,6 +187,7 @@ private:
     uint8_t ahead() const;
     void track(uint32_t now);
     void cut_drive();
+    uint32_t move_ticks() const;
     void move_step(uint32_t at, uint32_t now);
     void poll(uint32_t now);
     void stop_and_return(uint32_t now, Result r, bool bumped = false);
@@ -248,7 +249,8 @@ private:
     bool have_saved_ = false, resume_checked_ = false, recovering_ = false;
     int8_t rec_finish_ = 0;      // the recovery finishes a cut move in this direction (0: back to its start)
     int32_t recover_um_ = 0;     // to drive back at the next movement phase (resumed off its cell's centre)
-    int32_t rec_offset_um_ = 0;  // the recovery's start displacement, added to the dead reckoning
+    int32_t rec_offset_um_ = 0;  // the slot's start displacement from its cell's centre, added to the dead reckoning
+    int32_t centre_um_ = 0;      // where it stands from its cell's centre (own frame), as its odometry knows it
 };
 
 }  // namespace app

@@ -250,6 +250,16 @@ add_test(NAME robots.resume-after-reset.native
                  --scenario ${CMAKE_SOURCE_DIR}/scenarios/testbed-3.toml --work ${CMAKE_CURRENT_BINARY_DIR}/robot-resume-native)
 set_tests_properties(robots.resume-after-reset robots.resume-after-reset.native PROPERTIES LABELS integration TIMEOUT 600)
 
+# A robot keeps its cell centre: robot 3 of 4v1 NOCOMM seed 1 stands off its centre after slot 16
+# (a bump); its move of slot 17 ends at the target cell's centre (under simavr and native).
+add_test(NAME robots.keep-centre
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/robot_centre_test.py --sim $<TARGET_FILE:alley-sim> --shape 4v1
+                 --level NOCOMM --seed 1 --slots 22 --work ${CMAKE_CURRENT_BINARY_DIR}/robot-centre)
+add_test(NAME robots.keep-centre.native
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/robot_centre_test.py --sim $<TARGET_FILE:alley-sim> --shape 4v1
+                 --level NOCOMM --seed 1 --slots 22 --native --work ${CMAKE_CURRENT_BINARY_DIR}/robot-centre-native)
+set_tests_properties(robots.keep-centre robots.keep-centre.native PROPERTIES LABELS integration TIMEOUT 120)
+
 # Graceful degradation: a robot missing states at the deadline decides at TYPES or NOCOMM and
 # logs it, once per slot; fault-free runs never do (native).
 add_test(NAME robots.degrade COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/robot_degrade_test.sh $<TARGET_FILE:alley-sim>

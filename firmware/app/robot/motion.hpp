@@ -48,6 +48,18 @@ inline void RobotBehavior<Board>::cut_drive() {
     odo_.advance(t, duty, dir);
 }
 
+// A move ends at the target cell's centre: a cell's travel less the offset it starts with
+// along its direction, at the cruise speed (the drive's distance, coast included, grows with
+// the cruise time at exactly that speed).
+template <class Board>
+__attribute__((noinline)) uint32_t RobotBehavior<Board>::move_ticks() const {
+    constexpr uint32_t cruise_mm_s = uint32_t(Board::kNoLoadSpeedMmS) * Board::kCruiseDuty / 255 - Board::kLoadSpeedMmS;
+    constexpr int32_t ticks_per_um_q12 = int32_t((kSecond * 4096u + cruise_mm_s * 500u) / (cruise_mm_s * 1000u));
+    int32_t ahead_um = dir_ == drivers::Direction::Forward ? centre_um_ : -centre_um_;
+    if (ahead_um > int32_t(Board::kCellMm) * 500) ahead_um = int32_t(Board::kCellMm) * 500;   // half a cell at most
+    return uint32_t(int32_t(ticks_ms(Board::kCellTravelMs)) - ((ahead_um * ticks_per_um_q12) >> 12));
+}
+
 template <class Board>
 inline void RobotBehavior<Board>::move_step(uint32_t at, uint32_t now) {
     if (!move_.moving()) return;
@@ -146,7 +158,12 @@ inline void RobotBehavior<Board>::stop_and_return(uint32_t now, Result r, bool b
 template <class Board>
 inline void RobotBehavior<Board>::finish(uint32_t now) {
     (void)now;
-    if (result_ == Result::Ok && moved_) x_ = int16_t(x_ + move_dir_);
+    const bool advanced = result_ == Result::Ok && moved_;
+    if (advanced) x_ = int16_t(x_ + move_dir_);
+    // Off its cell's centre (a bump, a way back cut short): the next move ends at the centre.
+    int32_t centre = displacement_um();
+    if (advanced) centre -= move_dir_ > 0 ? int32_t(Board::kCellMm) * 1000 : -int32_t(Board::kCellMm) * 1000;
+    centre_um_ = centre;
     t_e_ += 1;
     const uint8_t ends = result_ != Result::Collision ? 0 : hit_ == (hal::kEventBumper | hal::kEventBumperRear) ? 2 : 1;
     t_e_ += int32_t(params_.k) * ends;

@@ -135,7 +135,7 @@ inline void RobotBehavior<Board>::start_recovery(uint32_t now) {
 // A recovery driving forward stops on the ranger as any forward move does. Finishing a cut
 // move into the cell ahead, it takes its start cell back instead; else it stands where it is.
 template <class Board>
-inline bool RobotBehavior<Board>::recovery_blocked(uint32_t now) {
+__attribute__((always_inline)) inline bool RobotBehavior<Board>::recovery_blocked(uint32_t now) {
     if (!recovering_ || dir_ != drivers::Direction::Backward || gap_now_mm() >= int32_t(Board::kSafetyStopMm))
         return false;
     cut_drive();

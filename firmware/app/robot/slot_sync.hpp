@@ -25,7 +25,7 @@ inline void RobotBehavior<Board>::on_comm_start(uint16_t beacon_slot, uint32_t w
         // The last move overran its phase: stop and account for it now.
         log_ << HAL_FLASH_STR("slot ") << uint16_t(slot_ - 1) << HAL_FLASH_STR(": move overran the phase");
         log_.end();
-        move_.abort(now);
+        cut_drive();   // its odometry up to the cut: where it stands carries into the next move
         motors_.coast();
         due_mask_ &= uint8_t(1u << kDueJournal);
         const uint16_t s = slot_;
@@ -62,7 +62,8 @@ inline void RobotBehavior<Board>::on_move_start(uint32_t now) {
         return;
     }
     recovering_ = false;
-    rec_offset_um_ = 0;
+    odo_.reset(now);
+    rec_offset_um_ = centre_um_;   // its way back ends at its cell's centre
     result_ = Result::Ok;
     hit_ = 0;
     occupant_back_ = false;
@@ -83,9 +84,8 @@ inline void RobotBehavior<Board>::on_move_start(uint32_t now) {
     }
     dir_ = move_dir_ > 0 ? drivers::Direction::Forward : drivers::Direction::Backward;
     gap0_mm_ = gap_now_mm();
-    odo_.reset(now);
     return_bumps_ = 0;
-    arm(kDueMove, move_.start(dir_, now));
+    arm(kDueMove, move_.start_for(dir_, now, move_ticks()));
     arm(kDuePoll, now + ticks_ms(kPollMs));
     phase_ = Phase::Moving;
 }
