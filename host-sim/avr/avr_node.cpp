@@ -182,6 +182,13 @@ void AvrNode::restart(uint8_t mcucsr_flags) {
         ext.mask = external_mask_[i];
         ext.value = external_value_[i];
         avr_ioctl(avr_, AVR_IOCTL_IOPORT_SET_EXTERNAL('A' + i), &ext);
+        // The reset cleared the PIN register: without the levels put back a driven pin reads
+        // low (a bumper pressed) until the world next changes it.
+        for (avr_io_t* io = avr_->io_port; io; io = io->next) {
+            auto* p = reinterpret_cast<avr_ioport_t*>(io);
+            if (!io->kind || std::strcmp(io->kind, "port") != 0 || p->name != 'A' + i) continue;
+            avr_->data[p->r_pin] = uint8_t((avr_->data[p->r_pin] & ~external_mask_[i]) | external_value_[i]);
+        }
     }
     clock_.anchor(now, avr_->cycle, clock_.rate());
     timer1_may_run_ = true;

@@ -47,3 +47,19 @@ TEST(ResetFlags, AWatchdogResetKeepsTheFlagsNotCleared) {
     run_to(n, 25);   // reset once (the program enables it again: the next one is ~16 ms later)
     EXPECT_EQ(n.avr()->data[kMcucsr], 0x09);
 }
+
+TEST(ResetPins, APinTheWorldDrivesReadsItsLevelAfterAReset) {
+    constexpr uint16_t kPind = 0x30;   // PD0: the front bumper (pressed: low), PD1: the rear one
+    sim::AvrNode n(0, sim::Firmware::from_bytes("loop", {0xFF, 0xCF}, {}), 0, 0x01);
+    n.drive_pin('D', 0, true);    // released
+    n.drive_pin('D', 1, false);   // pressed
+    run_to(n, 2);
+    EXPECT_EQ(n.avr()->data[kPind] & 0x03, 0x01);
+    n.reset(0x02);   // simavr's reset clears PIND: a released bumper would read pressed
+    run_to(n, 4);
+    EXPECT_EQ(n.avr()->data[kPind] & 0x03, 0x01);
+    n.set_powered(false, 0);
+    run_to(n, 6);
+    n.set_powered(true, 0x01);
+    EXPECT_EQ(n.avr()->data[kPind] & 0x03, 0x01);
+}
