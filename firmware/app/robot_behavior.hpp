@@ -8,6 +8,7 @@
 //   can            level; TYPES/STATE wait for every robot's state and, when a mate is
 //                  sensed, for that mate's decision (it decides first, front to back),
 //                  at most until kDecideDeadlineMs; then broadcast the decision
+//                  (twice: a lost frame must not leave a mate behind)
 //   movement phase execute with drivers::CellMove; IR every 10 ms while going forward
 //   move ends      account: ok -> x += a; collision -> back to the start cell, t_e += k;
 //                  blocked -> back to the start cell at no cost; t_e += 1 every slot
@@ -93,6 +94,11 @@ public:
     // Each robot's turn on air: room for its state and its decision back to back (two ~1.5 ms
     // frames with CSMA); 5 ms let a queued robot's decision collide with the next robot's state.
     static constexpr uint16_t kSendSpacingMs = 10;
+    // The decision's second copy (robot/messages.hpp): in the robot's turn of a round from
+    // kRepeatRoundMs into the window (kSendSpacingMs apart, before the decision deadline), or,
+    // decided after its turn, kRepeatMs + 2 ms per game index after the first copy.
+    static constexpr uint16_t kRepeatRoundMs = 400;
+    static constexpr uint16_t kRepeatMs = 5;
     static constexpr uint16_t kFirstSendMs = 100;           // a waiting robot's accounting, into the 3 s phase
     static constexpr uint8_t kMaxReturnBumps = 2;           // then it stays where it was stopped
     static constexpr uint8_t kMaxRobots = 32;
@@ -137,7 +143,7 @@ private:
     enum class Phase : uint8_t { Idle, Sampling, Deciding, Decided, Moving, Settling, Returning, Standing, Done };
     enum class Result : uint8_t { Ok, Collision, Blocked };
     enum : uint8_t { kDueWork = 0, kDuePoll, kDueMove, kDueSend, kDueJournal, kDueCount };
-    enum : uint8_t { kSendState = 1, kSendDecision = 2 };
+    enum : uint8_t { kSendState = 1, kSendDecision = 2, kSendRepeat = 4 };
     // ahead(): kMateBacksIn is the front bumper's bit, the front hit it makes a collision (robot/bumpers.hpp).
     enum : uint8_t { kMateBacksIn = hal::kEventBumper, kAheadLeaves = 1 };
 

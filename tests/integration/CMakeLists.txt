@@ -266,6 +266,12 @@ add_test(NAME robots.degrade COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/robot_degr
          ${CMAKE_SOURCE_DIR}/scenarios ${CMAKE_CURRENT_BINARY_DIR}/robot-degrade)
 set_tests_properties(robots.degrade PROPERTIES LABELS integration TIMEOUT 300)
 
+# The decision sent twice: the test-bed's queued robot 2 follows its head although robot 1's
+# first decision frame of slot 1 is lost to it (a loss fault 1 ms wide), the trace unchanged.
+add_test(NAME robots.decision-copy COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/decision_copy_test.py
+         $<TARGET_FILE:alley-sim> ${CMAKE_SOURCE_DIR}/scenarios/testbed-3.toml ${CMAKE_CURRENT_BINARY_DIR}/decision-copy)
+set_tests_properties(robots.decision-copy PROPERTIES LABELS integration TIMEOUT 300)
+
 # ./alley bench's per-component size table (tools/size/size_table.py): the components of the
 # robot and beacon images add up to avr-size's flash and static RAM, none left "other".
 add_test(NAME size.table-matches-avr-size COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/size_table_test.sh

@@ -142,6 +142,7 @@ template <class Board>
 inline void RobotBehavior<Board>::try_decide(uint32_t now, bool deadline) {
     if (phase_ != Phase::Deciding) return;
     game::Observation o = base_observation();
+    uint8_t send = kSendDecision;
     if (acting_ && !recover_um_) {
         game::Params p = params_;
         if (radio_level()) {
@@ -150,6 +151,7 @@ inline void RobotBehavior<Board>::try_decide(uint32_t now, bool deadline) {
             const bool complete = radio_observation(o, sensed, missing);
             if (!complete && !deadline) return;
             if (!complete) degrade(o, p, sensed, missing);
+            if (exp_.state_hops == 1) send |= kSendRepeat;   // sent twice (robot/messages.hpp)
         }
         action_ = game::decide(p, o, memory_, rng_);
     } else {
@@ -157,7 +159,7 @@ inline void RobotBehavior<Board>::try_decide(uint32_t now, bool deadline) {
     }
     phase_ = Phase::Decided;
     disarm(kDueWork);
-    if (broadcasts()) queue_send(kSendDecision);
+    if (broadcasts()) queue_send(send);
     (void)now;
 }
 

@@ -42,10 +42,20 @@ inline void RobotBehavior<Board>::queue_send(uint8_t what) {
                                            : first + ticks_ms(uint32_t(kSendSpacingMs) * self_));
 }
 
+// At TYPES and STATE an acting robot's decision goes on air twice (try_decide asks for the copy
+// with kSendRepeat). The decisions of the two groups' chains (each robot's on its mate's) run
+// side by side: two frames that start within a CCA time of each other collide, and with one hop
+// nothing else repeats them (no forwards). The copy goes in the robot's own turn of a round
+// kRepeatRoundMs into the window, kSendSpacingMs apart in game order (no two copies at once,
+// before the decision deadline: a mate waiting for the decision still gets it); decided after
+// its turn, kRepeatMs + 2 ms per game index after the first. It is a message of its own with the
+// same fields: a robot that heard the first takes the second as the same decision.
+// At NOCOMM and RANDOM a decision goes out in its robot's own turn, behind its state.
 template <class Board>
 inline void RobotBehavior<Board>::try_send(uint32_t now) {
     while (pending_send_) {
-        const bool state = pending_send_ & kSendState;
+        const uint8_t sending = pending_send_;
+        const bool state = sending & kSendState;
         net::StateMsg m;
         m.id = self_;
         m.group = uint8_t(group_);
@@ -58,8 +68,14 @@ inline void RobotBehavior<Board>::try_send(uint32_t now) {
             arm(kDueSend, now + ticks_ms(5));   // the previous message is still going out
             return;
         }
-        pending_send_ &= uint8_t(state ? ~kSendState : ~kSendDecision);
+        pending_send_ &= uint8_t(state ? ~kSendState : ~(kSendDecision | kSendRepeat));
         if (escaped_) reported_ = true;
+        if (!state && (sending & kSendRepeat)) {
+            pending_send_ = kSendDecision;
+            const uint32_t turn = window_start_ + ticks_ms(kRepeatRoundMs) + ticks_ms(kSendSpacingMs) * self_;
+            arm(kDueSend, int32_t(now - turn) < 0 ? turn : now + ticks_ms(kRepeatMs) + ticks_ms(2) * self_);
+            return;
+        }
     }
 }
 
