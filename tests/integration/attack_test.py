@@ -83,6 +83,21 @@ def on_3v3(ctx, name):
     return path
 
 
+def replay_clear_of_the_fleet(ctx):
+    """3v3 with every frame replayed 0.5 s after it ended: in the same window, after the fleet's
+    last frame (about 0.46 s in, the decision copies' round) and before the radios go off at 1 s.
+    Replayed 2 ms after the frame, the copies (20 dBm) collide on air with the frames that
+    follow it in the flood and the chains of decisions, whatever security does with them: which
+    frames are lost then is the luck of the frames' timing, and any firmware change that moves a
+    frame by a millisecond changes the game. Here security alone decides: it must drop them all."""
+    path = on_3v3(ctx, "attack-replay-fast")
+    text = path.read_text()
+    if "delay = 0.002\n" not in text:
+        fail(f"{path}: no 'delay = 0.002' in its [[attacker]] table")
+    path.write_text(text.replace("delay = 0.002\n", "delay = 0.5\n"))
+    return path
+
+
 def case_forge(ctx, base="testbed-3", scenario=None):
     b_out, b = baseline(ctx, base)
     out, s = ctx.run("attack", scenario or ctx.scenario("attack-forge-slot"))
@@ -340,7 +355,7 @@ CASES = {
     "modify-3v3": lambda c: case_modify(c, "3v3", on_3v3(c, "attack-modify")),
     "secure-forge-3v3": lambda c: case_secure(c, "forging", on_3v3(c, "attack-forge-slot"), "forged", 1,
                                               c.scenario("3v3")),
-    "secure-replay-3v3": lambda c: case_secure(c, "replay", on_3v3(c, "attack-replay-fast"), "replayed", 100,
+    "secure-replay-3v3": lambda c: case_secure(c, "replay", replay_clear_of_the_fleet(c), "replayed", 100,
                                                c.scenario("3v3")),
     "secure-modify-3v3": lambda c: case_secure_modify(c, c.scenario("3v3")),
 }
