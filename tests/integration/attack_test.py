@@ -161,15 +161,18 @@ def case_replay_reboot(ctx):
 def case_replay_3v3(ctx):
     # Security off, 3v3: the same 2 ms replays of every frame. The duplicate filter drops them,
     # but each copy counts as a neighbour's forward and stops the origin's repeats, and the
-    # doubled air time collides with the robots' own messages: the game is disturbed (the run
-    # may not finish in its time). Measured and reported; security on keeps it as it was.
+    # doubled air time collides with the robots' own messages: states are lost, and the game
+    # may change (the run may not finish in its time) or hold, its decisions sent twice.
+    # Measured and reported; security on keeps it as it was.
     b_out, b = baseline(ctx, "3v3")
     out, s = ctx.run("attack", on_3v3(ctx, "attack-replay-fast"), expect=(0, NOT_FINISHED))
     report("3v3, replay 2 ms", b, s)
+    heard = [sum(r["states_heard"] for r in x["robots"]) for x in (b, s)]
+    print(f"  states heard without: {heard[0]}  with: {heard[1]}; trace {'differs' if differs(b_out, out) else 'the same'}")
     if attacker(s)["replayed"] < 100:
         fail(f"few frames replayed: {attacker(s)}")
-    if not differs(b_out, out):
-        fail("replaying every frame changed nothing on 3v3")
+    if not differs(b_out, out) and heard[1] >= heard[0]:
+        fail("replaying every frame changed nothing on 3v3: the same trace, no state lost")
 
 
 def case_modify(ctx, base="testbed-3", scenario=None):
