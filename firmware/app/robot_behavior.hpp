@@ -86,7 +86,12 @@ public:
     // two movers into one cell), up to kWatchMs; "still comes": closer by kStillMm per kPauseMs.
     static constexpr uint16_t kWatchMs = 500;
     static constexpr uint8_t kStillMm = 1;   // a mate still ramping up backs slowly
-    static constexpr uint16_t kStandMs = 2500;
+    // Accounted this far into the 3 s phase: a chain's contacts pass one link at a time and
+    // its last one lands up to ~2.8 s in (docs/compare.md, class 2).
+    static constexpr uint16_t kStandMs = 2900;
+    // A way back still going at the accounting goes on in the window up to this far into it,
+    // then the robot senses from where it stands (its state out before the decision deadline).
+    static constexpr uint16_t kLateBackMs = 600;
     static constexpr uint8_t kClosingMarginMm = 2;   // the rounding of closed and own travel
     // Beyond a swap (~30 mm to the stop) and two movers into one cell (~240 mm each).
     static constexpr uint16_t kFreeAheadMm = 320;
@@ -136,7 +141,7 @@ public:
 private:
     enum class Phase : uint8_t { Idle, Sampling, Deciding, Decided, Moving, Settling, Returning, Standing, Done };
     enum class Result : uint8_t { Ok, Collision, Blocked };
-    enum : uint8_t { kDueWork = 0, kDuePoll, kDueMove, kDueSend, kDueJournal, kDueCount };
+    enum : uint8_t { kDueWork = 0, kDuePoll, kDueMove, kDueSend, kDueJournal, kDueLateBack, kDueCount };
     enum : uint8_t { kSendState = 1, kSendDecision = 2 };
     // ahead(): kMateBacksIn is the front bumper's bit, the front hit it makes a collision (robot/bumpers.hpp).
     enum : uint8_t { kMateBacksIn = hal::kEventBumper, kAheadLeaves = 1 };
@@ -180,6 +185,9 @@ private:
     // Motion: the move, its polls, the way back, standing, the slot's accounting
     // (robot/motion.hpp); which end a bump is at (robot/bumpers.hpp).
     void end_return(uint32_t now);
+    void account_way_back(uint32_t now);
+    void back_in_window(uint32_t now);
+    void start_sensing(uint32_t now);
     void stand(uint32_t now);
     uint8_t travel_end() const;
     uint8_t leading_end() const;
@@ -224,6 +232,7 @@ private:
     game::Group group_ = game::Group::kEast;
     bool configured_ = false, escaped_ = false, reported_ = false, radio_off_ = false;
     bool acting_ = false, moved_ = false, queue_move_ = false, occupant_back_ = false;
+    bool late_back_ = false;   // accounted, its way back still going (robot/slot_sync.hpp)
     int8_t move_dir_ = 0;
     uint8_t return_bumps_ = 0;
     uint8_t hit_ = 0;   // the body's ends hit this slot: hal::kEventBumper (front) | kEventBumperRear

@@ -104,6 +104,15 @@ foreach(chain 3v1:5 4v1:1)
                    --work ${CMAKE_CURRENT_BINARY_DIR}/robots-compare-chain-${chain_shape})
   set_tests_properties(robots.match-model-chain-${chain_shape} PROPERTIES LABELS integration TIMEOUT 300)
 endforeach()
+# A chain whose last contact lands 2.8 s into the movement phase (5v5 NOCOMM seed 4 slot 15: four
+# robots back into a fifth): the slot is accounted after it (kStandMs), and the ways back still
+# going then go on into the window. Native: 15 slots of ten robots in seconds.
+add_test(NAME robots.match-model-chain-5v5-late.native
+         COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/compare/alley_compare.py --sim $<TARGET_FILE:alley-sim>
+                 --model $<TARGET_FILE:alley-model> --scenario ${CMAKE_CURRENT_SOURCE_DIR}/chain_5v5.toml
+                 --levels NOCOMM --seeds 4 --runners native -j 1 --quiet
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/robots-compare-chain-5v5-native)
+set_tests_properties(robots.match-model-chain-5v5-late.native PROPERTIES LABELS integration TIMEOUT 120)
 
 # ./alley compare --matrix: CI keeps 2v2 and 3v1 at NOCOMM and STATE, simavr and native (8 cases).
 add_test(NAME compare.matrix COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_matrix_test.sh

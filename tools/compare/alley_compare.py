@@ -100,7 +100,7 @@ def main():
     mx.add_argument("--matrix", action="store_true",
                     help="every shape (1v1..5v5, 2v1..5v1), level and seed (default 1-10), simavr and native")
     mx.add_argument("--shapes", help=f"comma list of EvW shapes (default {','.join(matrix.SHAPES)})")
-    mx.add_argument("--runners", help="simavr,native (default both)")
+    mx.add_argument("--runners", help="simavr,native (default: both with --matrix, simavr with --scenario)")
     st = ap.add_argument_group("--stat: noise and loss against the model's confidence intervals")
     st.add_argument("--stat", action="store_true", help="firmware means over the seeds against the model's CI")
     st.add_argument("--model-runs", type=int, default=10000, help="the model's Monte Carlo runs per level")
@@ -149,6 +149,9 @@ def main():
     for lv in a.levels.split(","):
         if lv not in LEVELS:
             ap.error(f"--levels: unknown level '{lv}' (one of {', '.join(LEVELS)})")
+    for r in (a.runners or "").split(","):
+        if r.strip() and r.strip() not in matrix.RUNNERS:
+            ap.error(f"--runners: unknown runner '{r.strip()}' (simavr, native)")
     if a.matrix:
         try:
             cases = matrix.plan(a, seeds, work)
@@ -191,20 +194,22 @@ def matrix_run(a, cases, work):
 def slot_by_slot(a, seeds, work):
     """Every (scenario, level, seed) case, a.jobs at a time, its line printed in case order."""
     plan = []   # a scenario that does not apply (its line), or a case
+    runners = [r.strip() for r in (a.runners or "simavr").split(",") if r.strip()]
     for scen in a.scenario:
         p = scenario_params(scen)
         if not p["ideal"] or p["noise"]:
             plan.append(f"{scen}: not an ideal-radio, noise-free scenario: the slot-by-slot match does not apply")
             continue
-        plan += [(scen, level, int(seed)) for level in a.levels.split(",") for seed in seeds]
+        plan += [(scen, level, int(seed), r) for level in a.levels.split(",") for seed in seeds for r in runners]
     cases = [c for c in plan if not isinstance(c, str)]
     skipped = differ = 0
     for item in plan:
         if isinstance(item, str):
             print(item)
             skipped += 1
-    for (scen, level, seed), ok, msg, progress in run_all(a, cases, work):
-        progress.print(f"{os.path.basename(scen):14} {level:9} seed {seed:>3}: {'MATCH' if ok else 'DIFFERS'}  {msg}")
+    for (scen, level, seed, runner), ok, msg, progress in run_all(a, cases, work):
+        name = os.path.basename(scen) + ("" if runner == "simavr" else f" {runner}")
+        progress.print(f"{name:14} {level:9} seed {seed:>3}: {'MATCH' if ok else 'DIFFERS'}  {msg}")
         differ += 0 if ok else 1
     print(f"{len(cases) - differ}/{len(cases)} cases match the model slot by slot (runs in {work})")
     return 1 if skipped or differ else 0

@@ -20,6 +20,7 @@ inline void RobotBehavior<Board>::on_comm_start(uint16_t beacon_slot, uint32_t w
         if (!reported_) queue_send(kSendState);
         return;
     }
+    if (late_back_) return;   // accounted, still on its way back: it senses once back (account_way_back)
     if (phase_ == Phase::Moving || phase_ == Phase::Settling || phase_ == Phase::Returning ||
         phase_ == Phase::Standing) {
         // The last move overran its phase: stop and account for it now.
@@ -33,9 +34,45 @@ inline void RobotBehavior<Board>::on_comm_start(uint16_t beacon_slot, uint32_t w
         finish(now);
         slot_ = s;
     }
+    start_sensing(now);
+}
+
+template <class Board>
+inline void RobotBehavior<Board>::start_sensing(uint32_t now) {
     ranger_.reset();
     phase_ = Phase::Sampling;
     arm(kDueWork, now);
+}
+
+// kStandMs into the phase, still on a way back (the move failed): the slot is accounted now,
+// and the way back goes on past the phase's end, into the window, where no robot moves; the
+// robot senses once back at its centre, or from where it stands kLateBackMs into the window.
+template <class Board>
+inline void RobotBehavior<Board>::account_way_back(uint32_t now) {
+    if (late_back_) {   // the window's cut-off
+        end_return(now);
+        return;
+    }
+    if ((phase_ != Phase::Settling && phase_ != Phase::Returning) || recovering_) return;
+    const Phase p = phase_;
+    const int32_t offset_um = rec_offset_um_;
+    finish(now);
+    phase_ = p;
+    rec_offset_um_ = offset_um;   // the way back still ends at its start cell's centre
+    late_back_ = true;
+    arm(kDueLateBack, window_start_ + kSlotTicks + ticks_ms(kLateBackMs));
+}
+
+// The way back accounted early ends (back at its centre, or cut off): where it stands is the
+// offset its next move starts from; in the window it senses from there at once.
+template <class Board>
+inline void RobotBehavior<Board>::back_in_window(uint32_t now) {
+    late_back_ = false;
+    disarm(kDueLateBack);
+    centre_um_ = displacement_um();
+    rec_offset_um_ = 0;
+    if (now - window_start_ < kSecond) start_sensing(now);
+    else phase_ = Phase::Done;   // still the movement phase: the window's opening senses
 }
 
 template <class Board>
@@ -82,6 +119,7 @@ inline void RobotBehavior<Board>::on_move_start(uint32_t now) {
         arm(kDueWork, now + ticks_ms(kStandMs));
         return;
     }
+    arm(kDueLateBack, window_start_ + kSecond + ticks_ms(kStandMs));   // account_way_back
     dir_ = move_dir_ > 0 ? drivers::Direction::Forward : drivers::Direction::Backward;
     gap0_mm_ = gap_now_mm();
     return_bumps_ = 0;
@@ -107,6 +145,7 @@ inline void RobotBehavior<Board>::on_timer(uint32_t now) {
             case kDueJournal:
                 if (journal_.pump()) arm(kDueJournal, now + ticks_ms(kJournalByteMs));
                 break;
+            case kDueLateBack: account_way_back(now); break;
         }
     }
 }
