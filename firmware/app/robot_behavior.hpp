@@ -87,8 +87,10 @@ public:
     static constexpr uint16_t kWatchMs = 500;
     static constexpr uint8_t kStillMm = 1;   // a mate still ramping up backs slowly
     // Accounted this far into the 3 s phase: a chain's contacts pass one link at a time and
-    // its last one lands up to ~2.8 s in (docs/compare.md, class 2).
-    static constexpr uint16_t kStandMs = 2900;
+    // its last one lands up to ~2.81 s in (docs/compare.md, class 2); the accounting's journal
+    // record (20 bytes, kJournalByteMs apart) is out 11 ms into the window, before the slot
+    // message's flood (50 ms in): EEPROM work there shifts the frames' timing under simavr.
+    static constexpr uint16_t kStandMs = 2840;
     // A way back still going at the accounting goes on in the window up to this far into it,
     // then the robot senses from where it stands (its state out before the decision deadline).
     static constexpr uint16_t kLateBackMs = 600;
