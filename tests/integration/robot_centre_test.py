@@ -4,7 +4,7 @@
 Runs alley-sim on the compare matrix's scenario of a shape (e.g. 4v1: ideal radio, noise-free
 sensors) at a level and seed for a number of slots, and reads the bodies' world positions
 (positions.csv) at the start of each movement phase and at each robot's accounting (its
-"slot S x=X ... res=ok" line, 3.9 s into the slot, the body at rest). At least one move that
+"slot S x=X ... res=ok" line, 3.84 s into the slot, the body at rest). At least one move that
 advanced its robot a cell must have started more than --min-start mm off its start cell's
 centre (a bump or a way back cut short before it), and every such move must end within
 --tolerance mm of the target cell's centre (a cell's length from where it stood would keep the
@@ -78,7 +78,7 @@ def main():
         before, last_x[rid] = last_x.get(rid), x
         if before is None or abs(x - before) != 1 or rid not in track:
             continue
-        start = offset_at(track[rid], t - 2.9, cell_mm)   # the movement phase's start (kStandMs before)
+        start = offset_at(track[rid], t - 2.84, cell_mm)   # the movement phase's start (kStandMs before)
         end = offset_at(track[rid], t, cell_mm)
         if start is None or end is None:
             continue

@@ -64,8 +64,8 @@ def main():
         return 1
     i, (t_line, slot, x_after, _, _) = pick
     x_before = rows[i - 1][2]
-    # The slot line comes 2.9 s into the 3 s movement phase (kStandMs): the phase began 2.9 s before it.
-    t_move = t_line - 2.9
+    # The slot line comes 2.84 s into the 3 s movement phase (kStandMs): the phase began 2.84 s before it.
+    t_move = t_line - 2.84
     at = round(t_move + 0.4, 3)
     base_col = sum(r["collisions"] for r in base["robots"])
     print(f"fault-free: robot {args.robot} moves {x_before} -> {x_after} in slot {slot} (phase at {t_move:.3f} s); "
