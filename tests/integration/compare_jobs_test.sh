@@ -24,7 +24,7 @@ diff <(lines "$work/cmp1.out") <(lines "$work/cmp2.out") || fail "compare -j 2 p
 diff <(lines "$work/nat1.out") <(lines "$work/nat2.out") || fail "compare-native -j 2 printed other lines than -j 1"
 # The progress (stderr is a file here: a line per tenth of the cases, and the last).
 for n in 1 2 3 4; do
-  grep -Eq "^alley compare: $n/4 cases, 1v1.toml (NOCOMM|STATE) seed [12], [0-9]+ s, ETA [0-9]+ s$" "$work/cmp2.err" \
+  grep -Eq "^alley compare: $n/4 cases, 1v1.toml (NOCOMM|STATE) seed [12] simavr, [0-9]+ s, ETA [0-9]+ s$" "$work/cmp2.err" \
     || fail "compare: no progress line $n/4: $(cat "$work/cmp2.err")"
 done
 grep -Eq "^alley compare: 4/4 cases, .* ETA 0 s$" "$work/cmp2.err" || fail "compare: ETA 0 at the end"
