@@ -153,6 +153,7 @@ private:
     enum : uint8_t { kSendState = 1, kSendDecision = 2, kSendRepeat = 4 };
     // ahead(): kMateBacksIn is the front bumper's bit, the front hit it makes a collision (robot/bumpers.hpp).
     enum : uint8_t { kMateBacksIn = hal::kEventBumper, kAheadLeaves = 1 };
+    enum : uint8_t { kLateBack = 1, kFrontTouched = 2 };   // back_'s bits
 
     // All zero until heard (boot() clears them; on_state() sets every field). No default
     // member values: with them avr-g++ keeps a 350 B initial image of peers_ in .data.
@@ -240,7 +241,9 @@ private:
     game::Group group_ = game::Group::kEast;
     bool configured_ = false, escaped_ = false, reported_ = false, radio_off_ = false;
     bool acting_ = false, moved_ = false, queue_move_ = false, occupant_back_ = false;
-    bool late_back_ = false;   // accounted, its way back still going (robot/slot_sync.hpp)
+    // kLateBack: accounted, its way back still going (robot/slot_sync.hpp); kFrontTouched: a
+    // body touched its front since it last moved (robot/sensing.hpp).
+    uint8_t back_ = 0;
     int8_t move_dir_ = 0;
     uint8_t return_bumps_ = 0;
     uint8_t hit_ = 0;   // the body's ends hit this slot: hal::kEventBumper (front) | kEventBumperRear

@@ -8,6 +8,7 @@ namespace app {
 template <class Board>
 inline void RobotBehavior<Board>::on_bumper(uint32_t now, uint8_t ends) {
     if (!configured_ || escaped_) return;
+    if (ends & hal::kEventBumper) back_ |= kFrontTouched;
     const uint8_t ahead = this->ahead();
     // Going forward into a cell whose occupant moved away, hit at the front: the occupant came
     // back, as below.

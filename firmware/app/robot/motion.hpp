@@ -15,7 +15,7 @@ inline void RobotBehavior<Board>::end_return(uint32_t now) {
     cut_drive();
     disarm(kDueMove);
     disarm(kDuePoll);
-    if (late_back_) {   // accounted at the window's opening (robot/slot_sync.hpp)
+    if (back_ & kLateBack) {   // accounted at the window's opening (robot/slot_sync.hpp)
         back_in_window(now);
         return;
     }

@@ -7,8 +7,14 @@ namespace app {
 
 template <class Board>
 inline void RobotBehavior<Board>::finish_sensing(uint32_t now) {
-    uint8_t d = drivers::cells_ahead(ranger_.range(), Board::kCellMm, Board::kBodyLengthMm);
+    const drivers::Range range = ranger_.range();
+    uint8_t d = drivers::cells_ahead(range, Board::kCellMm, Board::kBodyLengthMm);
     if (d > params_.D) d = 0;
+    // A body its front touched since it last moved, and nothing in reach: the body still
+    // touches it, under the ranger's 10 cm floor, where the GP2Y0A21 reads as nothing (a body
+    // that backed off from the touch to its own centre stands within reach). It is the cell ahead.
+    if (range.status != drivers::RangeStatus::TooFar) back_ &= uint8_t(~kFrontTouched);
+    else if (back_ & kFrontTouched) d = 1;
     d_ = d;
     acting_ = x_ >= -1 && x_ < params_.L;
     // The type as the vehicle computes it from its own view (TYPES' view; STATE does not use types).

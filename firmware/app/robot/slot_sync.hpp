@@ -20,7 +20,7 @@ inline void RobotBehavior<Board>::on_comm_start(uint16_t beacon_slot, uint32_t w
         if (!reported_) queue_send(kSendState);
         return;
     }
-    if (late_back_) return;   // accounted, still on its way back: it senses once back (account_way_back)
+    if (back_ & kLateBack) return;   // accounted, still on its way back: it senses once back (account_way_back)
     if (phase_ == Phase::Moving || phase_ == Phase::Settling || phase_ == Phase::Returning ||
         phase_ == Phase::Standing) {
         // The last move overran its phase: stop and account for it now.
@@ -49,7 +49,7 @@ inline void RobotBehavior<Board>::start_sensing(uint32_t now) {
 // robot senses once back at its centre, or from where it stands kLateBackMs into the window.
 template <class Board>
 inline void RobotBehavior<Board>::account_way_back(uint32_t now) {
-    if (late_back_) {   // the window's cut-off
+    if (back_ & kLateBack) {   // the window's cut-off
         end_return(now);
         return;
     }
@@ -59,7 +59,7 @@ inline void RobotBehavior<Board>::account_way_back(uint32_t now) {
     finish(now);
     phase_ = p;
     rec_offset_um_ = offset_um;   // the way back still ends at its start cell's centre
-    late_back_ = true;
+    back_ |= kLateBack;
     arm(kDueLateBack, window_start_ + kSlotTicks + ticks_ms(kLateBackMs));
 }
 
@@ -67,7 +67,7 @@ inline void RobotBehavior<Board>::account_way_back(uint32_t now) {
 // offset its next move starts from; in the window it senses from there at once.
 template <class Board>
 inline void RobotBehavior<Board>::back_in_window(uint32_t now) {
-    late_back_ = false;
+    back_ &= uint8_t(~kLateBack);
     disarm(kDueLateBack);
     centre_um_ = displacement_um();
     rec_offset_um_ = 0;
@@ -120,6 +120,7 @@ inline void RobotBehavior<Board>::on_move_start(uint32_t now) {
         return;
     }
     arm(kDueLateBack, window_start_ + kSecond + ticks_ms(kStandMs));   // account_way_back
+    back_ &= uint8_t(~kFrontTouched);
     dir_ = move_dir_ > 0 ? drivers::Direction::Forward : drivers::Direction::Backward;
     gap0_mm_ = gap_now_mm();
     return_bumps_ = 0;
