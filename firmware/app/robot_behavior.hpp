@@ -3,7 +3,8 @@
 // on the robot's own sensors, motors and radio, one slot at a time.
 //
 //   window opens   5 IR samples 2 ms apart -> median -> sensed distance d; own type;
-//                  TYPES/STATE: broadcast own state (decision undecided)
+//                  TYPES/STATE: broadcast own state (decision undecided); RANDOM, RANDOM-C
+//                  and NOCOMM with one hop sense kQuietSenseMs in, after the ways back
 //   as soon as it  decide (game::decide) from what the robot knows at its information
 //   can            level; TYPES/STATE wait for every robot's state and, when a mate is
 //                  sensed, for that mate's decision (it decides first, front to back),
@@ -93,8 +94,17 @@ public:
     // message's flood (50 ms in): EEPROM work there shifts the frames' timing under simavr.
     static constexpr uint16_t kStandMs = 2840;
     // A way back still going at the accounting goes on in the window up to this far into it,
-    // then the robot senses from where it stands (its state out before the decision deadline).
+    // then the robot senses from where it stands (its state out before the decision deadline;
+    // kQuietLateBackMs at the levels that sense late).
     static constexpr uint16_t kLateBackMs = 600;
+    // Where no robot's decision waits on a peer's state (RANDOM, RANDOM-C, NOCOMM: a queue's
+    // followers take their head's decision) and the states go one hop (no flood to wait for),
+    // every robot senses this far into the window, once the late ways back are over (cut
+    // kQuietLateBackMs in), as the model senses with every move done; the robots' turns on air
+    // start kQuietFirstSendMs in (16 turns end by 960 ms).
+    static constexpr uint16_t kQuietSenseMs = 780;
+    static constexpr uint16_t kQuietLateBackMs = 760;
+    static constexpr uint16_t kQuietFirstSendMs = 800;
     static constexpr uint8_t kClosingMarginMm = 2;   // the rounding of closed and own travel
     // Beyond a swap (~30 mm to the stop) and two movers into one cell (~240 mm each).
     static constexpr uint16_t kFreeAheadMm = 320;
@@ -107,7 +117,9 @@ public:
     static constexpr uint16_t kRepeatRoundMs = 400;
     static constexpr uint16_t kRepeatMs = 5;
     static constexpr uint16_t kFirstSendMs = 100;           // a waiting robot's accounting, into the 3 s phase
-    static constexpr uint8_t kMaxReturnBumps = 2;           // then it stays where it was stopped
+    // A way back hit at its leading end stops, waits while the contact holds and goes on, up to
+    // this many bumps (a chain's middle robot is hit by both neighbours); then it stays there.
+    static constexpr uint8_t kMaxReturnBumps = 4;
     static constexpr uint8_t kMaxRobots = 32;
     // The journal's byte pace: one byte per 9 ms, over the ATmega128's 8.5 ms write time, so
     // a byte never waits on EEWE and the cadence is the same natively and under simavr.
@@ -152,7 +164,7 @@ private:
     enum : uint8_t { kDueWork = 0, kDuePoll, kDueMove, kDueSend, kDueJournal, kDueLateBack, kDueCount };
     enum : uint8_t { kSendState = 1, kSendDecision = 2, kSendRepeat = 4 };
     // ahead(): kMateBacksIn is the front bumper's bit, the front hit it makes a collision (robot/bumpers.hpp).
-    enum : uint8_t { kMateBacksIn = hal::kEventBumper, kAheadLeaves = 1 };
+    enum : uint8_t { kMateBacksIn = hal::kEventBumper, kAheadLeaves = 1, kAheadWaits = 2 };
     enum : uint8_t { kLateBack = 1, kFrontTouched = 2 };   // back_'s bits
 
     // All zero until heard (boot() clears them; on_state() sets every field). No default
@@ -181,6 +193,7 @@ private:
 
     // The game step: observations, deciding, the queue shift (robot/game_step.hpp).
     bool radio_level() const;
+    bool senses_late() const;
     bool queues() const;
     bool broadcasts() const;
     bool member(uint8_t i, int16_t& x, int8_t& decision) const;
@@ -202,6 +215,7 @@ private:
     uint8_t leading_end() const;
     bool leading_pressed() const;
     uint8_t ahead() const;
+    bool cell_ahead_empty() const;
     void track(uint32_t now);
     void cut_drive();
     uint32_t move_ticks() const;

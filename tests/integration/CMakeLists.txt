@@ -114,6 +114,37 @@ add_test(NAME robots.match-model-chain-5v5-late.native
                  --levels NOCOMM --seeds 4 --runners native -j 1 --quiet
                  --work ${CMAKE_CURRENT_BINARY_DIR}/robots-compare-chain-5v5-native)
 set_tests_properties(robots.match-model-chain-5v5-late.native PROPERTIES LABELS integration TIMEOUT 120)
+# Late sensing: in 4v4 RANDOM-C seed 1, slot 15, robot 1 drives back into the window after a
+# chain's last contact; every robot senses 780 ms in (kQuietSenseMs), robot 1 back at its centre,
+# and robot 5 senses it at d = 2 as the model does (at the window's opening it reads 828 mm: d = 0).
+# Ways back after bumps: in 3v3 RANDOM seed 2, slot 346, robot 5's way back is hit by both
+# neighbours and goes on to its centre after the second (kMaxReturnBumps), so robot 6's move of
+# slot 347 into the cell behind it is not stopped by its ranger. A robot heard to wait: in 3v3
+# RANDOM seed 9, slot 557, robot 2 starts 160 mm off its centre, 17 mm behind robot 1, under its
+# ranger's floor; its move into robot 1's cell ends at the bump, blocked at no cost as the model
+# has it, since robot 1 was heard to wait. Native: seconds.
+foreach(late IN ITEMS late-sensing:4v4:RANDOM-C:1 return-bumps:3v3:RANDOM:2 ahead-waits:3v3:RANDOM:9)
+  string(REPLACE ":" ";" late_case ${late})
+  list(GET late_case 0 late_name)
+  list(GET late_case 1 late_shape)
+  list(GET late_case 2 late_level)
+  list(GET late_case 3 late_seed)
+  add_test(NAME robots.match-model-${late_name}.native
+           COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/compare/alley_compare.py --sim $<TARGET_FILE:alley-sim>
+                   --model $<TARGET_FILE:alley-model> --matrix --shapes ${late_shape} --levels ${late_level}
+                   --seeds ${late_seed} --runners native -j 1 --quiet
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/robots-compare-${late_name}-native)
+  set_tests_properties(robots.match-model-${late_name}.native PROPERTIES LABELS integration TIMEOUT 120)
+endforeach()
+# Two movers into one empty cell: in 5v5 NOCOMM seed 7, slot 17, robot 1 backs from 165 mm off its
+# centre into the cell robot 2 enters; robot 2 meets it after 322 mm of its own travel, and as
+# every robot's state says the cell was empty, it is a collision, not the cell's occupant coming
+# back. Under simavr: 10 s.
+add_test(NAME robots.match-model-empty-cell
+         COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/compare/alley_compare.py --sim $<TARGET_FILE:alley-sim>
+                 --model $<TARGET_FILE:alley-model> --matrix --shapes 5v5 --levels NOCOMM --seeds 7
+                 --runners simavr -j 1 --quiet --work ${CMAKE_CURRENT_BINARY_DIR}/robots-compare-empty-cell)
+set_tests_properties(robots.match-model-empty-cell PROPERTIES LABELS integration TIMEOUT 300)
 
 # ./alley compare --matrix: CI keeps 2v2 and 3v1 at NOCOMM and STATE, simavr and native (8 cases).
 add_test(NAME compare.matrix COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare_matrix_test.sh
@@ -260,14 +291,15 @@ add_test(NAME robots.resume-after-reset.native
                  --scenario ${CMAKE_SOURCE_DIR}/scenarios/testbed-3.toml --work ${CMAKE_CURRENT_BINARY_DIR}/robot-resume-native)
 set_tests_properties(robots.resume-after-reset robots.resume-after-reset.native PROPERTIES LABELS integration TIMEOUT 600)
 
-# A robot keeps its cell centre: robot 3 of 4v1 NOCOMM seed 1 stands off its centre after slot 16
-# (a bump); its move of slot 17 ends at the target cell's centre (under simavr and native).
+# A robot keeps its cell centre: robots 1 and 2 of 5v5 NOCOMM seed 4 stand 160 mm and 30 mm off
+# their centres after slot 16 (a chain's ways back); their moves of slot 17 end at the target
+# cells' centres (under simavr and native).
 add_test(NAME robots.keep-centre
-         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/robot_centre_test.py --sim $<TARGET_FILE:alley-sim> --shape 4v1
-                 --level NOCOMM --seed 1 --slots 22 --work ${CMAKE_CURRENT_BINARY_DIR}/robot-centre)
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/robot_centre_test.py --sim $<TARGET_FILE:alley-sim> --shape 5v5
+                 --level NOCOMM --seed 4 --slots 20 --work ${CMAKE_CURRENT_BINARY_DIR}/robot-centre)
 add_test(NAME robots.keep-centre.native
-         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/robot_centre_test.py --sim $<TARGET_FILE:alley-sim> --shape 4v1
-                 --level NOCOMM --seed 1 --slots 22 --native --work ${CMAKE_CURRENT_BINARY_DIR}/robot-centre-native)
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/robot_centre_test.py --sim $<TARGET_FILE:alley-sim> --shape 5v5
+                 --level NOCOMM --seed 4 --slots 20 --native --work ${CMAKE_CURRENT_BINARY_DIR}/robot-centre-native)
 set_tests_properties(robots.keep-centre robots.keep-centre.native PROPERTIES LABELS integration TIMEOUT 120)
 
 # Graceful degradation: a robot missing states at the deadline decides at TYPES or NOCOMM and

@@ -37,6 +37,14 @@ inline void RobotBehavior<Board>::on_bumper(uint32_t now, uint8_t ends) {
     // opponent there came forward into the cell this one left, blocked at no cost (ahead()).
     if (move_dir_ <= 0) cost &= uint8_t(ahead | hal::kEventBumperRear);   // kMateBacksIn: the front
     if (occupant_back_) cost &= uint8_t(~travel_end());
+    // Going forward, hit at the front by the robot of the cell ahead, heard to wait there: the
+    // contract blocks a move into a waiting robot's cell at no cost, also when the ranger could
+    // not stop it short (a body under its 10 cm floor reads as far: docs/compare.md, class 1).
+    if (phase_ == Phase::Moving && dir_ == drivers::Direction::Forward && (ends & hal::kEventBumper) &&
+        (ahead & kAheadWaits)) {
+        stop_and_return(now, Result::Blocked, true);
+        return;
+    }
     if (phase_ == Phase::Moving) {
         if (!cost) {   // pushed from behind: it drives on
             track(now);
@@ -77,7 +85,7 @@ inline void RobotBehavior<Board>::on_bumper(uint32_t now, uint8_t ends) {
 
 // What the robot in the cell ahead (a mate at x + 1, an opponent at L - 2 - x) decided this
 // slot, heard by radio: kMateBacksIn, a mate backing into this robot's cell; kAheadLeaves,
-// moving away from it; 0, neither or not heard. Asked at a contact or a ranger stop only, so
+// moving away from it; kAheadWaits, staying in its cell; 0, coming at it or not heard. Asked at a contact or a ranger stop only, so
 // the radio window runs the same instructions with or without it.
 template <class Board>
 __attribute__((noinline)) uint8_t RobotBehavior<Board>::ahead() const {
@@ -88,9 +96,25 @@ __attribute__((noinline)) uint8_t RobotBehavior<Board>::ahead() const {
         const bool mate = (i < exp_.n_east) == east;
         if (!p.heard || p.escaped || p.slot != slot_ || p.x != (mate ? mate_x : opponent_x)) continue;
         if (p.decision == (mate ? game::kForward : game::kBack)) return kAheadLeaves;
+        if (p.decision == game::kWait) return kAheadWaits;
         return mate && p.decision == game::kBack ? kMateBacksIn : 0;
     }
     return 0;
+}
+
+// Every other robot heard this slot, and none in the cell ahead: what stops this robot's move
+// into it is a mover into the same cell, not its occupant coming back. Asked at a ranger stop.
+template <class Board>
+__attribute__((noinline)) bool RobotBehavior<Board>::cell_ahead_empty() const {
+    const bool east = group_ == game::Group::kEast;
+    const int16_t mate_x = int16_t(x_ + 1), opponent_x = int16_t(exp_.L - 2 - x_);
+    for (uint8_t i = 0; i < n_; ++i) {
+        const Peer& p = peers_[i];
+        if (i == self_ || p.escaped) continue;
+        if (!p.heard || p.slot != slot_) return false;
+        if (p.x == ((i < exp_.n_east) == east ? mate_x : opponent_x)) return false;
+    }
+    return true;
 }
 
 // The end of the body the move goes towards (hal::kEventBumper: front), and the one the

@@ -11,6 +11,10 @@ inline bool RobotBehavior<Board>::radio_level() const {
     return params_.policy == game::Policy::kTypes || params_.policy == game::Policy::kState;
 }
 
+// RANDOM, RANDOM-C and NOCOMM with one hop sense late in the window (kQuietSenseMs).
+template <class Board>
+inline bool RobotBehavior<Board>::senses_late() const { return !radio_level() && exp_.state_hops == 1; }
+
 template <class Board>
 inline bool RobotBehavior<Board>::queues() const { return exp_.n_east > 1 || exp_.n_west > 1; }
 

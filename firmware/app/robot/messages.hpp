@@ -37,7 +37,8 @@ inline void RobotBehavior<Board>::queue_send(uint8_t what) {
     // Not before the slot message's flood has settled (sent 50 ms in, forwards within ~30 ms).
     // Ready later (a decision on a frame just heard): wait out that frame's sender, which may
     // send its own decision right behind it, and stagger the robots the same frame made ready.
-    const uint32_t now = Clock::now(), first = window_start_ + ticks_ms(kFirstSendMs);
+    const uint32_t now = Clock::now();
+    const uint32_t first = window_start_ + ticks_ms(senses_late() ? kQuietFirstSendMs : kFirstSendMs);
     arm(kDueSend, int32_t(now - first) > 0 ? now + ticks_ms(kSendSpacingMs + 2u * self_)
                                            : first + ticks_ms(uint32_t(kSendSpacingMs) * self_));
 }

@@ -132,8 +132,9 @@ inline void RobotBehavior<Board>::poll(uint32_t now) {
             // figures are whole mm: a stop a millimetre from the start (the robots stand a
             // little closer than nominal) is not taken for an oncoming object. Stopped after
             // most of a cell, the cell ahead was free: what comes now is its occupant coming
-            // back (its own move failed), and the contract blocks this move at no cost.
-            occupant_back_ = own >= int32_t(kFreeAheadMm) || (ahead() & kAheadLeaves);
+            // back (its own move failed), and the contract blocks this move at no cost; a cell
+            // every robot's state says empty has no occupant to come back (two movers into it).
+            occupant_back_ = (own >= int32_t(kFreeAheadMm) && !cell_ahead_empty()) || (ahead() & kAheadLeaves);
             const bool coming = 2 * closed > 3 * own + 2 * int32_t(kClosingMarginMm) && !occupant_back_;
             stop_and_return(now, !queue_move_ && coming ? Result::Collision : Result::Blocked);
             return;

@@ -40,13 +40,15 @@ inline void RobotBehavior<Board>::on_comm_start(uint16_t beacon_slot, uint32_t w
 template <class Board>
 inline void RobotBehavior<Board>::start_sensing(uint32_t now) {
     ranger_.reset();
-    phase_ = Phase::Sampling;
-    arm(kDueWork, now);
+    phase_ = Phase::Sampling;   // (RANDOM, RANDOM-C, NOCOMM: late in the window, kQuietSenseMs)
+    const uint32_t quiet = window_start_ + ticks_ms(kQuietSenseMs);
+    arm(kDueWork, !senses_late() || int32_t(now - quiet) > 0 ? now : quiet);
 }
 
 // kStandMs into the phase, still on a way back (the move failed): the slot is accounted now,
 // and the way back goes on past the phase's end, into the window, where no robot moves; the
-// robot senses once back at its centre, or from where it stands kLateBackMs into the window.
+// robot senses once back at its centre, or from where it stands kLateBackMs (kQuietLateBackMs)
+// into the window.
 template <class Board>
 inline void RobotBehavior<Board>::account_way_back(uint32_t now) {
     if (back_ & kLateBack) {   // the window's cut-off
@@ -60,7 +62,7 @@ inline void RobotBehavior<Board>::account_way_back(uint32_t now) {
     phase_ = p;
     rec_offset_um_ = offset_um;   // the way back still ends at its start cell's centre
     back_ |= kLateBack;
-    arm(kDueLateBack, window_start_ + kSlotTicks + ticks_ms(kLateBackMs));
+    arm(kDueLateBack, window_start_ + kSlotTicks + ticks_ms(senses_late() ? kQuietLateBackMs : kLateBackMs));
 }
 
 // The way back accounted early ends (back at its centre, or cut off): where it stands is the
