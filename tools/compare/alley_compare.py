@@ -17,6 +17,7 @@ over many seeds against the model's confidence interval, per level (alley_stat.p
 import argparse
 import concurrent.futures
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -51,6 +52,8 @@ def scenario_params(path):
 
 def run_case(a, scenario, level, seed, work, runner="simavr"):
     p = scenario_params(scenario)
+    if a.cap:
+        p["cap"] = a.cap   # both sides: the firmware's run time (4 s a slot) and the model's slot cap
     out = os.path.join(work, f"{os.path.basename(scenario)[:-5]}-{level}-s{seed}" + ("-native" if runner == "native" else ""))
     sim = [a.sim, "--scenario", scenario, "--level", level, "--seed", str(seed), "--run", str(a.run), "-q",
            "--out", out, "--duration", str(4 * (p["cap"] + 4))] + (["--native"] if runner == "native" else [])
@@ -67,6 +70,9 @@ def run_case(a, scenario, level, seed, work, runner="simavr"):
         return False, f"alley-model failed: {r2.stderr.strip()}", None
     fw = open(os.path.join(out, "trace.csv")).read().splitlines()
     mo = open(model_trace).read().splitlines()
+    if a.cap:   # the first cap slots of each (the firmware runs on for the slot clock's last slots)
+        fw, mo = ([re.sub(r" cap=\d+", "", l) if j == 0 else l
+                   for j, l in enumerate(t) if j < 2 or int(l.split(",")[0]) <= a.cap] for t in (fw, mo))
     slots = max((int(l.split(",")[0]) for l in mo[2:]), default=0)
 
     def elapsed(lines):   # t_e of each robot's last row (its escape time once escaped), in trace order
@@ -105,8 +111,9 @@ def main():
     st.add_argument("--stat", action="store_true", help="firmware means over the seeds against the model's CI")
     st.add_argument("--model-runs", type=int, default=10000, help="the model's Monte Carlo runs per level")
     st.add_argument("--model-seed", type=int, default=20260101, help="the model's base seed")
-    st.add_argument("--cap", type=int, default=0,
-                    help="slot cap for both the firmware (run time 4 s a slot) and the model (default: the scenario's)")
+    ap.add_argument("--cap", type=int, default=0,
+                    help="compare the first CAP slots: the slot cap for both the firmware (run time 4 s a slot) "
+                         "and the model (default: the scenario's)")
     st.add_argument("--report-only", action="store_true",
                     help="make the report again from the runs already in --work (no simulation)")
     version.add_argument(ap, "alley compare")
@@ -121,6 +128,8 @@ def main():
         ap.error("--matrix makes its own scenarios: give no --scenario or --stat with it")
     if a.jobs < 1:
         ap.error("--jobs must be at least 1")
+    if a.cap < 0:
+        ap.error("--cap must be a slot count (0: the scenario's cap)")
     a.work_given = bool(a.work)
     work = a.work or tempfile.mkdtemp(prefix="alley-compare-")
     os.makedirs(work, exist_ok=True)
