@@ -164,7 +164,8 @@ private:
     enum : uint8_t { kDueWork = 0, kDuePoll, kDueMove, kDueSend, kDueJournal, kDueLateBack, kDueCount };
     enum : uint8_t { kSendState = 1, kSendDecision = 2, kSendRepeat = 4 };
     // ahead(): kMateBacksIn is the front bumper's bit, the front hit it makes a collision (robot/bumpers.hpp).
-    enum : uint8_t { kMateBacksIn = hal::kEventBumper, kAheadLeaves = 1, kAheadWaits = 2 };
+    enum : uint8_t { kMateBacksIn = hal::kEventBumper, kAheadLeaves = 1, kAheadWaits = 2, kAheadEmpty = 4,
+                   kOpponentComes = 32, kSwaps = kMateBacksIn | kOpponentComes };
     enum : uint8_t { kLateBack = 1, kFrontTouched = 2 };   // back_'s bits
 
     // All zero until heard (boot() clears them; on_state() sets every field). No default
@@ -208,6 +209,8 @@ private:
     // (robot/motion.hpp); which end a bump is at (robot/bumpers.hpp).
     void end_return(uint32_t now);
     void account_way_back(uint32_t now);
+    void start_drive(uint32_t now);
+    void wait_contact_open(uint32_t now);
     void back_in_window(uint32_t now);
     void start_sensing(uint32_t now);
     void stand(uint32_t now);
@@ -215,7 +218,6 @@ private:
     uint8_t leading_end() const;
     bool leading_pressed() const;
     uint8_t ahead() const;
-    bool cell_ahead_empty() const;
     void track(uint32_t now);
     void cut_drive();
     uint32_t move_ticks() const;

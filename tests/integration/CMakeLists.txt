@@ -122,8 +122,13 @@ set_tests_properties(robots.match-model-chain-5v5-late.native PROPERTIES LABELS 
 # slot 347 into the cell behind it is not stopped by its ranger. A robot heard to wait: in 3v3
 # RANDOM seed 9, slot 557, robot 2 starts 160 mm off its centre, 17 mm behind robot 1, under its
 # ranger's floor; its move into robot 1's cell ends at the bump, blocked at no cost as the model
-# has it, since robot 1 was heard to wait. Native: seconds.
-foreach(late IN ITEMS late-sensing:4v4:RANDOM-C:1 return-bumps:3v3:RANDOM:2 ahead-waits:3v3:RANDOM:9)
+# has it, since robot 1 was heard to wait. A swap heard: in 4v4 RANDOM seed 8, slot 649, two
+# opponents in neighbouring cells, each heard to come at the other, are stopped by their rangers
+# after 1-3 mm, a collision for both as the model's swap; in 4v4 RANDOM seed 9, slot 673, two
+# opponents start touching front to front and each is heard to come at the other: the swap's
+# contact is made before either moves. Native: seconds.
+foreach(late IN ITEMS late-sensing:4v4:RANDOM-C:1 return-bumps:3v3:RANDOM:2 ahead-waits:3v3:RANDOM:9
+                      swap-heard:4v4:RANDOM:8 swap-touching:4v4:RANDOM:9)
   string(REPLACE ":" ";" late_case ${late})
   list(GET late_case 0 late_name)
   list(GET late_case 1 late_shape)
@@ -136,6 +141,16 @@ foreach(late IN ITEMS late-sensing:4v4:RANDOM-C:1 return-bumps:3v3:RANDOM:2 ahea
                    --work ${CMAKE_CURRENT_BINARY_DIR}/robots-compare-${late_name}-native)
   set_tests_properties(robots.match-model-${late_name}.native PROPERTIES LABELS integration TIMEOUT 120)
 endforeach()
+# Touching a robot that leaves: in 3v3 RANDOM seed 4, slot 426, robot 2 starts touching robot 1,
+# which goes forward and is stopped 170 mm in; robot 2 drives once the contact opens, so robot 1's
+# stop is a new contact and robot 2's move is blocked as the model has it (driving at once it
+# pushed robot 1's stopped body, its odometry counted the cell, and it accounted the move ok).
+# The first 861 slots (slot 862 differs: a chain's last contact, docs/compare.md, class 2).
+add_test(NAME robots.match-model-touch-leaves.native
+         COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/compare/alley_compare.py --sim $<TARGET_FILE:alley-sim>
+                 --model $<TARGET_FILE:alley-model> --matrix --shapes 3v3 --levels RANDOM --seeds 4 --cap 861
+                 --runners native -j 1 --quiet --work ${CMAKE_CURRENT_BINARY_DIR}/robots-compare-touch-leaves-native)
+set_tests_properties(robots.match-model-touch-leaves.native PROPERTIES LABELS integration TIMEOUT 120)
 # Two movers into one empty cell: in 5v5 NOCOMM seed 7, slot 17, robot 1 backs from 165 mm off its
 # centre into the cell robot 2 enters; robot 2 meets it after 322 mm of its own travel, and as
 # every robot's state says the cell was empty, it is a collision, not the cell's occupant coming

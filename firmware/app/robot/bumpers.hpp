@@ -84,38 +84,32 @@ inline void RobotBehavior<Board>::on_bumper(uint32_t now, uint8_t ends) {
 }
 
 // What the robot in the cell ahead (a mate at x + 1, an opponent at L - 2 - x) decided this
-// slot, heard by radio: kMateBacksIn, a mate backing into this robot's cell; kAheadLeaves,
-// moving away from it; kAheadWaits, staying in its cell; 0, coming at it or not heard. Asked
-// at a contact or a ranger stop only, so the radio window runs the same instructions with or
-// without it.
+// slot, heard by radio: kMateBacksIn, a mate backing into this robot's cell; kOpponentComes,
+// an opponent coming forward into it; kAheadLeaves, moving away from it; kAheadWaits, staying
+// in its cell; 0, not heard or undecided; and
+// kAheadEmpty, every other robot heard this slot and none in that cell (what stops a move
+// into it is a mover into the same cell, not its occupant coming back). Asked at a contact
+// or a ranger stop only, so the radio window runs the same instructions with or without it.
 template <class Board>
 __attribute__((noinline)) uint8_t RobotBehavior<Board>::ahead() const {
     const bool east = group_ == game::Group::kEast;
     const int16_t mate_x = int16_t(x_ + 1), opponent_x = int16_t(exp_.L - 2 - x_);
-    for (uint8_t i = 0; i < n_; ++i) {   // its own entry is never heard
-        const Peer& p = peers_[i];
-        const bool mate = (i < exp_.n_east) == east;
-        if (!p.heard || p.escaped || p.slot != slot_ || p.x != (mate ? mate_x : opponent_x)) continue;
-        if (p.decision == (mate ? game::kForward : game::kBack)) return kAheadLeaves;
-        if (p.decision == game::kWait) return kAheadWaits;
-        return mate && p.decision == game::kBack ? kMateBacksIn : 0;
-    }
-    return 0;
-}
-
-// Every other robot heard this slot, and none in the cell ahead: what stops this robot's move
-// into it is a mover into the same cell, not its occupant coming back. Asked at a ranger stop.
-template <class Board>
-__attribute__((noinline)) bool RobotBehavior<Board>::cell_ahead_empty() const {
-    const bool east = group_ == game::Group::kEast;
-    const int16_t mate_x = int16_t(x_ + 1), opponent_x = int16_t(exp_.L - 2 - x_);
+    uint8_t empty = kAheadEmpty;
     for (uint8_t i = 0; i < n_; ++i) {
         const Peer& p = peers_[i];
         if (i == self_ || p.escaped) continue;
-        if (!p.heard || p.slot != slot_) return false;
-        if (p.x == ((i < exp_.n_east) == east ? mate_x : opponent_x)) return false;
+        if (!p.heard || p.slot != slot_) {
+            empty = 0;
+            continue;
+        }
+        const bool mate = (i < exp_.n_east) == east;
+        if (p.x != (mate ? mate_x : opponent_x)) continue;
+        if (p.decision == (mate ? game::kForward : game::kBack)) return kAheadLeaves;
+        if (p.decision == game::kWait) return kAheadWaits;
+        if (p.decision == (mate ? game::kBack : game::kForward)) return mate ? kMateBacksIn : kOpponentComes;
+        return 0;
     }
-    return true;
+    return empty;
 }
 
 // The end of the body the move goes towards (hal::kEventBumper: front), and the one the

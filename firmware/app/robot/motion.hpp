@@ -134,8 +134,12 @@ inline void RobotBehavior<Board>::poll(uint32_t now) {
             // most of a cell, the cell ahead was free: what comes now is its occupant coming
             // back (its own move failed), and the contract blocks this move at no cost; a cell
             // every robot's state says empty has no occupant to come back (two movers into it).
-            occupant_back_ = (own >= int32_t(kFreeAheadMm) && !cell_ahead_empty()) || (ahead() & kAheadLeaves);
-            const bool coming = 2 * closed > 3 * own + 2 * int32_t(kClosingMarginMm) && !occupant_back_;
+            const uint8_t ahead = this->ahead();
+            occupant_back_ = (own >= int32_t(kFreeAheadMm) && !(ahead & kAheadEmpty)) || (ahead & kAheadLeaves);
+            // The robot of the cell ahead heard to come at it: the two swap places, a collision
+            // for both, however few millimetres they closed before their rangers stopped them.
+            const bool coming =
+                !occupant_back_ && ((ahead & kSwaps) || 2 * closed > 3 * own + 2 * int32_t(kClosingMarginMm));
             stop_and_return(now, !queue_move_ && coming ? Result::Collision : Result::Blocked);
             return;
         }

@@ -90,7 +90,7 @@ inline void RobotBehavior<Board>::on_comm_end() {
 }
 
 template <class Board>
-inline void RobotBehavior<Board>::on_move_start(uint32_t now) {
+__attribute__((noinline)) void RobotBehavior<Board>::on_move_start(uint32_t now) {
     if (!configured_ || escaped_ || slot_ == 0) return;
 
     if (phase_ == Phase::Sampling) finish_sensing(now);   // cannot happen with a 1 s window; safe anyway
@@ -124,11 +124,46 @@ inline void RobotBehavior<Board>::on_move_start(uint32_t now) {
     arm(kDueLateBack, window_start_ + kSecond + ticks_ms(kStandMs));   // account_way_back
     back_ &= uint8_t(~kFrontTouched);
     dir_ = move_dir_ > 0 ? drivers::Direction::Forward : drivers::Direction::Backward;
-    gap0_mm_ = gap_now_mm();
     return_bumps_ = 0;
+    phase_ = Phase::Moving;
+    const uint8_t ahead =
+        dir_ == drivers::Direction::Forward && !queue_move_ && !Board::Bumper::read() ? this->ahead() : 0;
+    // Going forward from touching the robot of the cell ahead, heard to come at it: the swap's
+    // contact is already made (the pressed bumper gives no new edge, and the ranger reads
+    // nothing at 0 mm), a collision for both.
+    if (ahead & kSwaps) {
+        hit_ |= hal::kEventBumper;
+        stop_and_return(now, Result::Collision, true);
+        return;
+    }
+    // Touching a robot that leaves the cell ahead: it drives once the contact opens, so that a
+    // stop of the robot ahead is a new contact (pushing, its odometry would count the cell).
+    if (ahead & kAheadLeaves) {
+        arm(kDueWork, now + ticks_ms(kPollMs));
+        return;
+    }
+    start_drive(now);
+}
+
+template <class Board>
+__attribute__((noinline)) void RobotBehavior<Board>::start_drive(uint32_t now) {
+    gap0_mm_ = gap_now_mm();
     arm(kDueMove, move_.start_for(dir_, now, move_ticks()));
     arm(kDuePoll, now + ticks_ms(kPollMs));
-    phase_ = Phase::Moving;
+}
+
+// Waiting to drive, touching the robot ahead as it leaves (on_move_start): still touching at
+// the accounting, the move is blocked.
+template <class Board>
+inline void RobotBehavior<Board>::wait_contact_open(uint32_t now) {
+    if (Board::Bumper::read()) {
+        start_drive(now);
+    } else if (int32_t(now - (window_start_ + kSecond + ticks_ms(kStandMs))) < 0) {
+        arm(kDueWork, now + ticks_ms(kPollMs));
+    } else {
+        result_ = Result::Blocked;
+        finish(now);
+    }
 }
 
 template <class Board>
@@ -196,6 +231,8 @@ inline void RobotBehavior<Board>::work(uint32_t at, uint32_t now) {
             dir_ == drivers::Direction::Forward ? drivers::Direction::Backward : drivers::Direction::Forward;
         arm(kDueMove, move_.start_for(back, now, ticks_ms(Board::kCellTravelMs), Board::kReturnDuty));
         arm(kDuePoll, now + ticks_ms(kPollMs));
+    } else if (phase_ == Phase::Moving) {
+        if (!move_.moving()) wait_contact_open(now);
     } else if (phase_ == Phase::Standing) {
         finish(now);
     } else if (phase_ == Phase::Returning) {
