@@ -213,6 +213,7 @@ private:
     void wait_contact_open(uint32_t now);
     void back_in_window(uint32_t now);
     void start_sensing(uint32_t now);
+    uint32_t stand_end() const;
     void stand(uint32_t now);
     uint8_t travel_end() const;
     uint8_t leading_end() const;

@@ -35,7 +35,9 @@ LEVELS = ["RANDOM", "RANDOM-C", "NOCOMM", "TYPES", "STATE"]
 STAT_LEVELS = ["RANDOM-C", "NOCOMM", "TYPES", "STATE"]
 
 
-def scenario_params(path):
+def scenario_params(path, cap=0):
+    """The scenario's game and fleet; cap (if not 0) replaces its slot cap: the firmware's run
+    time (4 s a slot) and the model's slot cap, both."""
     import tomllib
     with open(path, "rb") as f:
         s = tomllib.load(f)
@@ -45,15 +47,13 @@ def scenario_params(path):
     east = sum(1 for r in robots if r.get("group") == "E")
     return dict(L=L, k=g.get("k", 10), D=g.get("D", 2), tau=g.get("tau", 3 * L), w=g.get("w", 2 * L),
                 east=east, west=len(robots) - east, ids=alley_stat.model_ids(robots), seed=s.get("seed", 1),
-                cap=s.get("slot_cap", 2000),
+                cap=cap or s.get("slot_cap", 2000),
                 ideal=s.get("radio", {}).get("ideal", True), noise=s.get("sensors", {}).get("ir_noise_mv", 0),
                 extra_loss=s.get("radio", {}).get("extra_loss", 0))
 
 
 def run_case(a, scenario, level, seed, work, runner="simavr"):
-    p = scenario_params(scenario)
-    if a.cap:
-        p["cap"] = a.cap   # both sides: the firmware's run time (4 s a slot) and the model's slot cap
+    p = scenario_params(scenario, a.cap)
     out = os.path.join(work, f"{os.path.basename(scenario)[:-5]}-{level}-s{seed}" + ("-native" if runner == "native" else ""))
     sim = [a.sim, "--scenario", scenario, "--level", level, "--seed", str(seed), "--run", str(a.run), "-q",
            "--out", out, "--duration", str(4 * (p["cap"] + 4))] + (["--native"] if runner == "native" else [])

@@ -306,9 +306,7 @@ def explain(level, fw, model, overlap, paired, runs, noise):
 
 
 def run_stat(a, scenario_params):
-    p = scenario_params(a.scenario)
-    if a.cap:
-        p["cap"] = a.cap   # both sides: the firmware's run time (4 s a slot) and the model's slot cap
+    p = scenario_params(a.scenario, a.cap)   # with --cap: both sides' slot cap
     seeds = parse_seeds(a.seeds)
     levels = [l.strip().upper() for l in a.levels.split(",") if l.strip()]
     work = a.work

@@ -22,12 +22,17 @@ inline void RobotBehavior<Board>::end_return(uint32_t now) {
     stand(now);
 }
 
+// The slot's accounting, kStandMs into the movement phase.
+template <class Board>
+inline uint32_t RobotBehavior<Board>::stand_end() const {
+    return window_start_ + kSecond + ticks_ms(kStandMs);
+}
+
 template <class Board>
 inline void RobotBehavior<Board>::stand(uint32_t now) {
-    const uint32_t stand_end = window_start_ + kSecond + ticks_ms(kStandMs);
-    if (int32_t(stand_end - now) > 0) {
+    if (int32_t(stand_end() - now) > 0) {
         phase_ = Phase::Standing;
-        arm(kDueWork, stand_end);
+        arm(kDueWork, stand_end());
     } else {
         disarm(kDueWork);
         finish(now);

@@ -121,7 +121,7 @@ __attribute__((noinline)) void RobotBehavior<Board>::on_move_start(uint32_t now)
         arm(kDueWork, now + ticks_ms(kStandMs));
         return;
     }
-    arm(kDueLateBack, window_start_ + kSecond + ticks_ms(kStandMs));   // account_way_back
+    arm(kDueLateBack, stand_end());   // account_way_back
     back_ &= uint8_t(~kFrontTouched);
     dir_ = move_dir_ > 0 ? drivers::Direction::Forward : drivers::Direction::Backward;
     return_bumps_ = 0;
@@ -158,7 +158,7 @@ template <class Board>
 inline void RobotBehavior<Board>::wait_contact_open(uint32_t now) {
     if (Board::Bumper::read()) {
         start_drive(now);
-    } else if (int32_t(now - (window_start_ + kSecond + ticks_ms(kStandMs))) < 0) {
+    } else if (int32_t(now - stand_end()) < 0) {
         arm(kDueWork, now + ticks_ms(kPollMs));
     } else {
         result_ = Result::Blocked;
