@@ -89,7 +89,7 @@ public:
             if (power_on) fresh_clock();   // (before the radio is on: slot 0's line as ever)
             timers_.arm_at(kSlotTimer, power_on ? slots_.next_boundary() : now + kRejoinListenTicks);
         }
-        radio_.search();
+        radio_.listen();
         rearm_radio();
         rearm_robot();
         Board::Watchdog::enable();
@@ -126,6 +126,9 @@ public:
                 fresh_clock();
             } else if (slots_.advance() == core::SlotPhase::Comm) {
                 log_slot();
+                // A robot that moved listened through the movement phase: every robot opens the
+                // window from a radio that was off.
+                if (image_role_ == core::Role::Robot) radio_.sleep();
                 radio_comm_start();
                 if (image_role_ == core::Role::Robot) robot_.on_comm_start(slots_.slot(), slots_.phase_start(), Clock::now());
             } else {
@@ -220,7 +223,7 @@ private:
         radio_.comm_end();
         if (provisional_) {
             provisional_ = int32_t(Clock::now() - (boot_at_ + kRejoinListenTicks)) < 0;
-            if (provisional_) radio_.search();   // listening on for a running clock
+            if (provisional_) radio_.listen();   // listening on for a running clock
         }
         const uint16_t s = slots_.slot();
         const core::ClockKeeper::WindowEnd e = keeper_.window_end(radio_.ok() && !escaped());
@@ -246,7 +249,7 @@ private:
             take_over_ = true;
             return;
         }
-        radio_.search();   // listen on until the next slot message: a clock gone astray re-acquires it
+        radio_.listen();   // listen on until the next slot message: a clock gone astray re-acquires it
     }
     // A slot message heard (from the node that leads the clock, or one standing in for it).
     void on_slot_heard(const SlotHeard& h) {

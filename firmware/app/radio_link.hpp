@@ -3,7 +3,9 @@
 // and the slot messages, behind a few hooks NodeApp calls:
 //   set_boot_count(n)              this boot's count (core/boot_record.hpp): the flooding epoch
 //   boot(cfg)                      power-up and configure the radio (logs the outcome)
-//   search()                       robot without a slot clock: listen until a beacon is heard
+//   listen() / sleep()             radio on / off out of the window: a robot without a slot clock,
+//                                  until a beacon is heard; a robot that moves, for a failed move
+//                                  ahead, until the next window
 //   comm_start(start, slot, ...)   the communication window opened: radio on; a node that
 //                                  leads the clock queues its slot message
 //   set_slot_timing(delay, standin) when a leader's slot message goes out into the window, and
@@ -131,8 +133,12 @@ public:
     // A state message the robot application found to be from no robot of its game.
     void reject_state() { ++bad_origin_; }
 
-    void search() {
+    void listen() {
         if (ok_) radio_.on();
+    }
+    // Radio off out of the window: the end of listen().
+    void sleep() {
+        if (ok_) radio_.off();
     }
 
     void comm_start(uint32_t start, uint16_t slot, bool beacon, uint16_t comm_ms, uint16_t move_ms) {

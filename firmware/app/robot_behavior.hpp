@@ -219,6 +219,7 @@ private:
     uint8_t leading_end() const;
     bool leading_pressed() const;
     uint8_t ahead() const;
+    void move_failed_heard(uint8_t id);
     void track(uint32_t now);
     void cut_drive();
     uint32_t move_ticks() const;
@@ -243,6 +244,7 @@ private:
     // Messages: the peers table (on_state) and this robot's state out (robot/messages.hpp).
     void queue_send(uint8_t what);
     void try_send(uint32_t now);
+    net::StateMsg state_msg(int8_t decision) const;
 
     RadioLink<Board>& radio_;
     core::Log<typename Board::LogUart> log_;

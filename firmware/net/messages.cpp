@@ -79,7 +79,7 @@ MsgError decode_state(const uint8_t* body, uint8_t len, StateMsg& m) {
     m.t_e = le::get16(body + 5);
     m.decision = int8_t(body[7]);
     m.slot = le::get16(body + 8);
-    if (m.group > 1 || type > 1 || ((m.decision < -1 || m.decision > 1) && m.decision != kUndecided)) return MsgError::BadField;
+    if (m.group > 1 || type > 1 || ((m.decision < -1 || m.decision > 1) && m.decision != kUndecided && m.decision != kMoveFailed)) return MsgError::BadField;
     m.type = VehicleType(type);
     return MsgError::Ok;
 }

@@ -59,11 +59,13 @@ struct StateMsg {
     VehicleType type;
     int8_t x;              // passed distance in cells; -(q+1) while queued
     uint16_t t_e;          // elapsed time in slots
-    int8_t decision;       // the slot's action: +1, 0, -1; kUndecided before the robot decided
+    int8_t decision;       // the slot's action: +1, 0, -1; kUndecided before the robot decided;
+                           // kMoveFailed in the movement phase: its move failed, it drives back
     uint16_t slot;         // the slot the decision belongs to
 };
 constexpr uint8_t kStateBodySize = 10;
 constexpr int8_t kUndecided = 0x7F;   // "not decided yet" (TYPES/STATE first message of a slot)
+constexpr int8_t kMoveFailed = 0x7E;  // "my move of this slot failed": sent once, in the movement phase
 constexpr uint8_t kProbeMaxBody = 16;
 
 enum class MsgError : uint8_t { Ok = 0, TooShort, BadVersion, BadType, BadLength, BadField, kCount };

@@ -46,7 +46,7 @@ int main() {
 #elif ALLEY_RADIO_PROBE == 2
     core::NodeConfig cfg = core::default_config(core::Role::Robot);
     link.boot(cfg);
-    link.search();
+    link.listen();
     link.comm_start(B::Clock::now(), 1, x & 1, 1000, 3000);
     link.probe(B::Clock::now());
     for (uint8_t i = 0; i < 10; ++i) {

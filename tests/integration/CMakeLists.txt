@@ -126,9 +126,13 @@ set_tests_properties(robots.match-model-chain-5v5-late.native PROPERTIES LABELS 
 # opponents in neighbouring cells, each heard to come at the other, are stopped by their rangers
 # after 1-3 mm, a collision for both as the model's swap; in 4v4 RANDOM seed 9, slot 673, two
 # opponents start touching front to front and each is heard to come at the other: the swap's
-# contact is made before either moves. Native: seconds.
+# contact is made before either moves. A move failed, heard: in 4v4 RANDOM seed 6, slot 59, a
+# westbound chain backs into a collision and its last contact sends robot 1 back 2.77 s into the
+# phase, a whole cell from its start cell, where robot 2 has followed it; robot 1 says so by radio
+# (kMoveFailed) and robot 2 drives back at once, blocked as the model has it (the contact would
+# reach it 0.42 s into the window, after the slot's accounting). Native: seconds.
 foreach(late IN ITEMS late-sensing:4v4:RANDOM-C:1 return-bumps:3v3:RANDOM:2 ahead-waits:3v3:RANDOM:9
-                      swap-heard:4v4:RANDOM:8 swap-touching:4v4:RANDOM:9)
+                      swap-heard:4v4:RANDOM:8 swap-touching:4v4:RANDOM:9 move-failed:4v4:RANDOM:6)
   string(REPLACE ":" ";" late_case ${late})
   list(GET late_case 0 late_name)
   list(GET late_case 1 late_shape)
@@ -145,10 +149,9 @@ endforeach()
 # which goes forward and is stopped 170 mm in; robot 2 drives once the contact opens, so robot 1's
 # stop is a new contact and robot 2's move is blocked as the model has it (driving at once it
 # pushed robot 1's stopped body, its odometry counted the cell, and it accounted the move ok).
-# The first 861 slots (slot 862 differs: a chain's last contact, docs/compare.md, class 2).
 add_test(NAME robots.match-model-touch-leaves.native
          COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/compare/alley_compare.py --sim $<TARGET_FILE:alley-sim>
-                 --model $<TARGET_FILE:alley-model> --matrix --shapes 3v3 --levels RANDOM --seeds 4 --cap 861
+                 --model $<TARGET_FILE:alley-model> --matrix --shapes 3v3 --levels RANDOM --seeds 4
                  --runners native -j 1 --quiet --work ${CMAKE_CURRENT_BINARY_DIR}/robots-compare-touch-leaves-native)
 set_tests_properties(robots.match-model-touch-leaves.native PROPERTIES LABELS integration TIMEOUT 120)
 # Two movers into one empty cell: in 5v5 NOCOMM seed 7, slot 17, robot 1 backs from 165 mm off its

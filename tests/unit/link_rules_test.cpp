@@ -32,7 +32,7 @@ struct Rig {
         c.node_id = 5;
         link.set_robot(true);
         link.boot(c);
-        link.search();
+        link.listen();
         b.advance_us(500);
         b.dev.take();
     }

@@ -40,7 +40,7 @@ struct Rig {
         core::NodeConfig c = core::default_config(core::Role::Robot);
         c.node_id = 5;
         link.boot(c);
-        link.search();
+        link.listen();
         b.advance_us(500);
         b.dev.take();
     }

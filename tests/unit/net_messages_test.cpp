@@ -50,6 +50,13 @@ TEST(Messages, StateRoundTripAndFieldChecks) {
     EXPECT_EQ(d.slot, 99);
     b[7] = 2;   // decision +2
     EXPECT_EQ(net::decode_state(b, sizeof b, d), net::MsgError::BadField);
+    for (const int8_t v : {net::kUndecided, net::kMoveFailed}) {   // the two values that are not actions
+        b[7] = uint8_t(v);
+        ASSERT_EQ(net::decode_state(b, sizeof b, d), net::MsgError::Ok);
+        EXPECT_EQ(d.decision, v);
+    }
+    b[7] = 0x7D;
+    EXPECT_EQ(net::decode_state(b, sizeof b, d), net::MsgError::BadField);
     b[7] = 0;
     b[3] = 2;   // no such type
     EXPECT_EQ(net::decode_state(b, sizeof b, d), net::MsgError::BadField);

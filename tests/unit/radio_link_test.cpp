@@ -63,7 +63,7 @@ TEST(RadioLink, SendsAStateMessageAsABroadcastDataFrame) {
     ASSERT_TRUE(link.ok());
     EXPECT_FALSE(link.send_state(net::StateMsg{}, 0));   // radio off: nothing sent
     EXPECT_EQ(link.states_sent(), 0);
-    link.search();
+    link.listen();
     b.advance_us(500);
     const net::StateMsg m{5, 1, net::VehicleType::UR, 3, 17, -1, 9};
     ASSERT_TRUE(link.send_state(m, board::Host::Clock::now()));
@@ -88,7 +88,7 @@ TEST(RadioLink, AStateGoesAsFarAsItsHopsAndWaitsItsTurn) {
     Bench b;
     Link link;
     link.boot(config(5));
-    link.search();
+    link.listen();
     b.advance_us(500);
     const uint32_t now = board::Host::Clock::now();
     ASSERT_TRUE(link.send_state(net::StateMsg{5, 0, net::VehicleType::SR, 1, 2, 1, 3}, now, 1));
@@ -114,7 +114,7 @@ TEST(RadioLink, QueuesTheStatesItHearsAndDropsCopies) {
     auto& peer = b.add_peer(sim::Position{10, 0});
     Link link;
     link.boot(config(5));
-    link.search();
+    link.listen();
     b.advance_us(500);
     b.dev.take();
     net::StateMsg s;
@@ -157,7 +157,7 @@ TEST(RadioLink, ASlotMessageSaysWhereTheSlotIs) {
     auto& peer = b.add_peer(sim::Position{10, 0});
     Link link;
     link.boot(config(5));
-    link.search();
+    link.listen();
     b.advance_us(500);
     uint8_t body[net::kSlotBodySize];
     net::encode_slot(net::SlotMsg{4, 250000, 1000, 3000, 0}, body, sizeof body);

@@ -42,7 +42,7 @@ def _body_fields(kind, body):
                 ["stand-in", "yes" if flags & 1 else "no"]]
     if kind == 2 and len(body) >= 10:
         rid, group, vtype, x, t_e, decision, slot = struct.unpack("<HBBbHbH", body[:10])
-        dec = "undecided" if decision == 0x7F else {1: "+1", 0: "0", -1: "-1"}.get(decision, str(decision))
+        dec = {0x7F: "undecided", 0x7E: "move failed", 1: "+1", 0: "0", -1: "-1"}.get(decision, str(decision))
         return [["robot index", rid], ["group", "EW"[group] if group < 2 else group], ["type", ["UR", "SR"][vtype & 1]],
                 ["x", x], ["t_e", t_e], ["decision", dec], ["for slot", slot]]
     return [["body", body.hex(" ")]]

@@ -27,11 +27,13 @@ local kBodySize = { [kSlot] = 11, [kState] = 10 }
 local kProbeMaxBody = 16
 local kLeaving = 0x80
 local kUndecided = 0x7F
+local kMoveFailed = 0x7E
 
 local type_names = { [kSlot] = "slot", [kState] = "state", [kProbe] = "probe" }
 local group_names = { [0] = "E (eastbound)", [1] = "W (westbound)" }
 local vehicle_names = { [0] = "UR (unselfish region)", [1] = "SR (selfish region)" }
-local decision_names = { [-1] = "back", [0] = "wait", [1] = "forward", [kUndecided] = "not decided yet" }
+local decision_names = { [-1] = "back", [0] = "wait", [1] = "forward", [kUndecided] = "not decided yet",
+                          [kMoveFailed] = "move failed (movement phase)" }
 
 local f = alley.fields
 f.version = ProtoField.uint8("alley.version", "Format version", base.DEC)

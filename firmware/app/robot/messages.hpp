@@ -12,6 +12,10 @@ inline void RobotBehavior<Board>::on_state(const net::StateMsg& m) {
         radio_.reject_state();
         return;
     }
+    if (m.decision == net::kMoveFailed) {   // in the movement phase, not a decision
+        if (m.slot == slot_) move_failed_heard(uint8_t(m.id));
+        return;
+    }
     Peer& p = peers_[m.id];
     p.heard = true;
     p.x = m.x;
@@ -57,14 +61,7 @@ inline void RobotBehavior<Board>::try_send(uint32_t now) {
     while (pending_send_) {
         const uint8_t sending = pending_send_;
         const bool state = sending & kSendState;
-        net::StateMsg m;
-        m.id = self_;
-        m.group = uint8_t(group_);
-        m.type = type_ == game::VehicleType::kUR ? net::VehicleType::UR : net::VehicleType::SR;
-        m.x = int8_t(x_);
-        m.t_e = uint16_t(t_e_);
-        m.decision = state && !escaped_ ? net::kUndecided : int8_t(action_);
-        m.slot = slot_;
+        const net::StateMsg m = state_msg(state && !escaped_ ? net::kUndecided : int8_t(action_));
         if (!radio_.send_state(m, now, exp_.state_hops, escaped_)) {   // escaped: the last report
             arm(kDueSend, now + ticks_ms(5));   // the previous message is still going out
             return;
@@ -78,6 +75,38 @@ inline void RobotBehavior<Board>::try_send(uint32_t now) {
             return;
         }
     }
+}
+
+// This robot's state, with `decision` (an action, kUndecided or kMoveFailed), for the slot.
+template <class Board>
+__attribute__((noinline)) net::StateMsg RobotBehavior<Board>::state_msg(int8_t decision) const {
+    net::StateMsg m;
+    m.id = self_;
+    m.group = uint8_t(group_);
+    m.type = type_ == game::VehicleType::kUR ? net::VehicleType::UR : net::VehicleType::SR;
+    m.x = int8_t(x_);
+    m.t_e = uint16_t(t_e_);
+    m.decision = decision;
+    m.slot = slot_;
+    return m;
+}
+
+// Heard in the movement phase (stop_and_return sends it, one hop): the robot of the cell ahead,
+// which this robot follows into its cell, failed its move and drives back into that cell. The
+// contract blocks this move too, at no cost. The contact that tells it otherwise (that robot
+// backing into it) comes too late at the end of a long chain: the links pass one at a time,
+// and the last lands up to 2.8 s into the phase, reaching a follower a whole cell from its
+// start cell half a second into the window, after the slot's accounting (docs/compare.md).
+template <class Board>
+inline void RobotBehavior<Board>::move_failed_heard(uint8_t id) {
+    if (move_dir_ <= 0 || !(phase_ == Phase::Moving || (phase_ == Phase::Standing && moved_))) return;
+    const Peer& p = peers_[id];
+    const bool mate = (id < exp_.n_east) == (group_ == game::Group::kEast);   // in the cell ahead as in ahead()
+    if (p.slot != slot_ || p.x != (mate ? x_ + 1 : exp_.L - 2 - x_) || p.decision != (mate ? game::kForward : game::kBack))
+        return;
+    moved_ = false;
+    occupant_back_ = true;
+    stop_and_return(Clock::now(), Result::Blocked);   // no contact: it coasts to a stop
 }
 
 }  // namespace app

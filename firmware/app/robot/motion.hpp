@@ -154,7 +154,7 @@ inline void RobotBehavior<Board>::poll(uint32_t now) {
 
 // `bumped`: stopped dead by the contact, not coasting.
 template <class Board>
-inline void RobotBehavior<Board>::stop_and_return(uint32_t now, Result r, bool bumped) {
+__attribute__((noinline)) void RobotBehavior<Board>::stop_and_return(uint32_t now, Result r, bool bumped) {
     cut_drive();
     if (bumped) odo_.stop_dead();
     disarm(kDueMove);
@@ -167,6 +167,8 @@ inline void RobotBehavior<Board>::stop_and_return(uint32_t now, Result r, bool b
         watch_gap_mm_ = int16_t(gap_now_mm());
         arm(kDuePoll, now + ticks_ms(kPauseMs));
     }
+    // Its move failed: a robot following it into its cell is blocked too (move_failed_heard).
+    radio_.send_state(state_msg(net::kMoveFailed), now, 1);
 }
 
 template <class Board>

@@ -121,6 +121,7 @@ __attribute__((noinline)) void RobotBehavior<Board>::on_move_start(uint32_t now)
         arm(kDueWork, now + ticks_ms(kStandMs));
         return;
     }
+    radio_.listen();   // for a failed move ahead (move_failed_heard), until the window
     arm(kDueLateBack, stand_end());   // account_way_back
     back_ &= uint8_t(~kFrontTouched);
     dir_ = move_dir_ > 0 ? drivers::Direction::Forward : drivers::Direction::Backward;
