@@ -200,10 +200,11 @@ TEST(Radio, RobotKeepsSlotSyncThroughLostBeacons) {
 }
 
 // The radio is on in the communication window and off in the movement phase, on
-// the beacon and on a robot that waits; a robot that moves listens through the
-// phase (a failed move ahead is said by radio: app/robot/messages.hpp). (Its first
-// 8.5 s after power-on the beacon listens on for a running clock: from slot 3 on it
-// is off in the movement phase.)
+// the beacon and on a robot that waits or moves on its own; only a robot that
+// follows the robot of the cell ahead into its cell, or whose move failed, listens
+// there (a failed move is said by radio: app/robot/messages.hpp, and
+// robots.match-model-move-failed.native). (Its first 8.5 s after power-on the beacon
+// listens on for a running clock: from slot 3 on it is off in the movement phase.)
 TEST(Radio, RadioIsOffOutsideTheCommunicationWindow) {
     RadioRun r({node(1), node(2, 2000), node(kBeacon, 5000)}, sim::RadioWorld::grid(3, 20));
     r.run(4.5);   // slot 1's window: 4.0x .. 5.0x s
@@ -215,16 +216,14 @@ TEST(Radio, RadioIsOffOutsideTheCommunicationWindow) {
     }
     r.run(8.5);
     for (size_t i = 0; i < 3; ++i) EXPECT_TRUE(r.radio->radio(i).rf_on()) << i;
-    bool moves[2] = {};
+    bool moved = false;
     for (double t : {13.5, 14.5, 15.5}) {   // slot 3's movement phase
         r.run(t);
-        for (size_t i = 0; i < 2; ++i) {
-            if (t == 13.5) moves[i] = r.sim->node(i).motor_outputs().duty[0] > 0;   // driving half a second in
-            EXPECT_EQ(r.radio->radio(i).rf_on(), moves[i]) << i << " at " << t;
-        }
-        EXPECT_FALSE(r.radio->radio(2).rf_on()) << "the beacon at " << t;
+        for (size_t i = 0; i < 2; ++i)   // driving half a second in
+            if (t == 13.5 && r.sim->node(i).motor_outputs().duty[0] > 0) moved = true;
+        for (size_t i = 0; i < 3; ++i) EXPECT_FALSE(r.radio->radio(i).rf_on()) << i << " at " << t;
     }
-    EXPECT_TRUE(moves[0] || moves[1]) << "no robot moved in slot 3";
+    EXPECT_TRUE(moved) << "no robot moved in slot 3";
     r.run(16.5);   // the next window: every radio on
     for (size_t i = 0; i < 3; ++i) EXPECT_TRUE(r.radio->radio(i).rf_on()) << i;
 }

@@ -168,6 +168,7 @@ __attribute__((noinline)) void RobotBehavior<Board>::stop_and_return(uint32_t no
         arm(kDuePoll, now + ticks_ms(kPauseMs));
     }
     // Its move failed: a robot following it into its cell is blocked too (move_failed_heard).
+    radio_.listen();   // until the window
     radio_.send_state(state_msg(net::kMoveFailed), now, 1);
 }
 

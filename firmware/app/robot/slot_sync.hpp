@@ -121,25 +121,27 @@ __attribute__((noinline)) void RobotBehavior<Board>::on_move_start(uint32_t now)
         arm(kDueWork, now + ticks_ms(kStandMs));
         return;
     }
-    radio_.listen();   // for a failed move ahead (move_failed_heard), until the window
     arm(kDueLateBack, stand_end());   // account_way_back
     back_ &= uint8_t(~kFrontTouched);
     dir_ = move_dir_ > 0 ? drivers::Direction::Forward : drivers::Direction::Backward;
     return_bumps_ = 0;
     phase_ = Phase::Moving;
-    const uint8_t ahead =
-        dir_ == drivers::Direction::Forward && !queue_move_ && !Board::Bumper::read() ? this->ahead() : 0;
+    const uint8_t ahead = dir_ == drivers::Direction::Forward && !queue_move_ ? this->ahead() : 0;
+    // Following the robot of the cell ahead into its cell: it listens for that robot's move
+    // failing (move_failed_heard), until the window.
+    if (ahead & kAheadLeaves) radio_.listen();
+    const uint8_t touching = Board::Bumper::read() ? 0 : ahead;
     // Going forward from touching the robot of the cell ahead, heard to come at it: the swap's
     // contact is already made (the pressed bumper gives no new edge, and the ranger reads
     // nothing at 0 mm), a collision for both.
-    if (ahead & kSwaps) {
+    if (touching & kSwaps) {
         hit_ |= hal::kEventBumper;
         stop_and_return(now, Result::Collision, true);
         return;
     }
     // Touching a robot that leaves the cell ahead: it drives once the contact opens, so that a
     // stop of the robot ahead is a new contact (pushing, its odometry would count the cell).
-    if (ahead & kAheadLeaves) {
+    if (touching & kAheadLeaves) {
         arm(kDueWork, now + ticks_ms(kPollMs));
         return;
     }
