@@ -4,8 +4,8 @@
 //   set_boot_count(n)              this boot's count (core/boot_record.hpp): the flooding epoch
 //   boot(cfg)                      power-up and configure the radio (logs the outcome)
 //   listen() / sleep()             radio on / off out of the window: a robot without a slot clock,
-//                                  until a beacon is heard; a robot that moves, for a failed move
-//                                  ahead, until the next window
+//                                  until a beacon is heard; a follower, for a failed move ahead,
+//                                  and a robot whose move failed, to say so, until the next window
 //   comm_start(start, slot, ...)   the communication window opened: radio on; a node that
 //                                  leads the clock queues its slot message
 //   set_slot_timing(delay, standin) when a leader's slot message goes out into the window, and

@@ -88,8 +88,8 @@ inline void RobotBehavior<Board>::on_bumper(uint32_t now, uint8_t ends) {
 // an opponent coming forward into it; kAheadLeaves, moving away from it; kAheadWaits, staying
 // in its cell; 0, not heard or undecided; and kAheadEmpty, every other robot heard this slot
 // and none in that cell (what stops a move into it is a mover into the same cell, not its
-// occupant coming back). Asked at a contact or a ranger stop only, so the radio window runs
-// the same instructions with or without it.
+// occupant coming back). Asked at a forward move's start (a follower listens), a contact or a
+// ranger stop, never in the radio window.
 template <class Board>
 __attribute__((noinline)) uint8_t RobotBehavior<Board>::ahead() const {
     const bool east = group_ == game::Group::kEast;
