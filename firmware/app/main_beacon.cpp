@@ -4,7 +4,7 @@
 #include "app/node_app.hpp"
 
 int main() {
-    static app::NodeApp<board::Robot> node(core::Role::Beacon);
+    static app::NodeApp<board::Robot, app::ImageRole::Beacon> node;
     node.boot();
     core::EventLoop<board::Robot>::run_forever(node);
 }

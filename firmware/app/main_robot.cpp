@@ -22,7 +22,7 @@ void alley_paint_stack() {
 }
 
 int main() {
-    static app::NodeApp<board::Robot> node(core::Role::Robot);
+    static app::NodeApp<board::Robot, app::ImageRole::Robot> node;
     node.boot();
     core::EventLoop<board::Robot>::run_forever(node);
 }

@@ -20,7 +20,11 @@
 
 namespace app {
 
-template <class Board>
+// The role an image is built for. The AVR images fix it, so the compiler leaves the other
+// role's code out; on the host it is chosen at run time (one native build runs every node).
+enum class ImageRole : uint8_t { Robot, Beacon, AtRunTime };
+
+template <class Board, ImageRole kImage = ImageRole::AtRunTime>
 class NodeApp {
     ALLEY_CHECK_BOARD(Board);
 
@@ -47,7 +51,7 @@ public:
     // further off is another clock (ClockKeeper: ignored, or adopted after kAdoptAfter windows).
     static constexpr int32_t kMaxCorrection = int32_t(kCommTicks / 4);
 
-    explicit NodeApp(core::Role image_role)
+    explicit NodeApp(core::Role image_role = kImage == ImageRole::Beacon ? core::Role::Beacon : core::Role::Robot)
         : image_role_(image_role), slots_(kCommTicks, kMoveTicks) {}
 
     void boot() {
@@ -58,7 +62,7 @@ public:
 
         uint8_t raw[core::kConfigSize];
         Board::Eeprom::read(core::kConfigAddress, raw, core::kConfigSize);
-        cfg_status_ = core::decode_config(raw, image_role_, cfg_);
+        cfg_status_ = core::decode_config(raw, image_role(), cfg_);
         if (cfg_status_ != core::ConfigStatus::Ok) {
             log_ << HAL_FLASH_STR("cfg: ") << core::status_name(cfg_status_) << HAL_FLASH_STR(" block at ")
                  << core::hex16(core::kConfigAddress) << HAL_FLASH_STR(", using safe defaults (unconfigured, no motion)");
@@ -67,9 +71,9 @@ public:
         banner();
         const uint32_t now = Clock::now();   // before the radio's power-up waits: timers keep whole seconds
         radio_.set_boot_count(core::count_boot<typename Board::Eeprom>());
-        radio_.set_robot(image_role_ == core::Role::Robot);
+        radio_.set_robot(image_role() == core::Role::Robot);
         radio_.boot(cfg_);
-        if (image_role_ == core::Role::Robot) robot_.boot(cfg_, cfg_status_ == core::ConfigStatus::Ok);
+        if (image_role() == core::Role::Robot) robot_.boot(cfg_, cfg_status_ == core::ConfigStatus::Ok);
 
         timers_.arm_at(kHeartbeatTimer, now + kSecond);
         const bool assistance = cfg_.role == core::Role::Beacon;
@@ -104,7 +108,7 @@ public:
         }
         if (bits & (hal::kEventBumper | hal::kEventBumperRear)) {
             ++bumps_;
-            if (image_role_ == core::Role::Robot) robot_.on_bumper(Clock::now(), bits);
+            if (image_role() == core::Role::Robot) robot_.on_bumper(Clock::now(), bits);
         }
         if (bits & hal::kEventRadio) {
             on_slot_heard(radio_.on_radio_event(Clock::now()));
@@ -128,13 +132,13 @@ public:
                 log_slot();
                 // A robot that moved listened through the movement phase: every robot opens the
                 // window from a radio that was off.
-                if (image_role_ == core::Role::Robot) radio_.sleep();
+                if (image_role() == core::Role::Robot) radio_.sleep();
                 radio_comm_start();
-                if (image_role_ == core::Role::Robot) robot_.on_comm_start(slots_.slot(), slots_.phase_start(), Clock::now());
+                if (image_role() == core::Role::Robot) robot_.on_comm_start(slots_.slot(), slots_.phase_start(), Clock::now());
             } else {
-                if (image_role_ == core::Role::Robot) robot_.on_comm_end();
+                if (image_role() == core::Role::Robot) robot_.on_comm_end();
                 radio_comm_end();
-                if (image_role_ == core::Role::Robot) robot_.on_move_start(Clock::now());
+                if (image_role() == core::Role::Robot) robot_.on_move_start(Clock::now());
             }
             timers_.arm_at(kSlotTimer, slots_.next_boundary());
             rearm_radio();
@@ -160,7 +164,7 @@ public:
 
 private:
     void banner() {
-        log_ << HAL_FLASH_STR("alley ") << core::role_name(image_role_) << HAL_FLASH_STR(" fw " ALLEY_FW_VERSION " id=")
+        log_ << HAL_FLASH_STR("alley ") << core::role_name(image_role()) << HAL_FLASH_STR(" fw " ALLEY_FW_VERSION " id=")
              << cfg_.node_id << HAL_FLASH_STR(" group=") << game::group_letter(cfg_.group) << HAL_FLASH_STR(" role=")
              << core::role_name(cfg_.role) << HAL_FLASH_STR(" ch=") << cfg_.channel << HAL_FLASH_STR(" pan=")
              << core::hex16(cfg_.pan_id) << HAL_FLASH_STR(" level=") << core::level_name(cfg_.level)
@@ -176,7 +180,7 @@ private:
         else timers_.cancel(kRobotTimer);
     }
     void robot_radio() {
-        if (image_role_ != core::Role::Robot) return;
+        if (image_role() != core::Role::Robot) return;
         net::StateMsg m;
         while (radio_.pop_state(m)) robot_.on_state(m);
         robot_.after_radio(Clock::now());
@@ -197,7 +201,7 @@ private:
         radio_.comm_start(slots_.phase_start(), slots_.slot(), false, uint16_t(kCommTicks * 1000 / kSecond),
                           uint16_t(kMoveTicks * 1000 / kSecond));
     }
-    bool escaped() const { return image_role_ == core::Role::Robot && robot_.escaped(); }
+    bool escaped() const { return image_role() == core::Role::Robot && robot_.escaped(); }
 
     // --- the slot clock (core/clock_keeper.hpp) ----------------------------------
     // Power-on, or nothing heard while listening: slot 0 began at boot (after a reset: the slot
@@ -317,7 +321,7 @@ private:
         }
         if (!first) log_slot();
         radio_comm_start_keep();
-        if (image_role_ == core::Role::Robot) robot_.on_comm_start(slots_.slot(), slots_.phase_start(), h.at);
+        if (image_role() == core::Role::Robot) robot_.on_comm_start(slots_.slot(), slots_.phase_start(), h.at);
     }
     // The first slot message of a node that took over went out: exactly one node says this.
     void announce_take_over() {
@@ -385,6 +389,11 @@ private:
         }
     }
 
+    core::Role image_role() const {
+        if (kImage == ImageRole::Robot) return core::Role::Robot;
+        if (kImage == ImageRole::Beacon) return core::Role::Beacon;
+        return image_role_;
+    }
     core::Role image_role_;
     core::Log<typename Board::LogUart> log_;
     Timers timers_;

@@ -8,7 +8,8 @@
 //   as soon as it  decide (game::decide) from what the robot knows at its information
 //   can            level; TYPES/STATE wait for every robot's state and, when a mate is
 //                  sensed, for that mate's decision (it decides first, front to back),
-//                  at most until kDecideDeadlineMs; then broadcast the decision
+//                  at most until kDecideDeadlineMs (a follower whose mate has not decided
+//                  then: until kMateDeadlineMs); then broadcast the decision
 //                  (twice: a lost frame must not leave a mate behind)
 //   movement phase execute with drivers::CellMove; IR every 10 ms while going forward
 //   move ends      account: ok -> x += a; collision -> back to the start cell, t_e += k;
@@ -79,6 +80,7 @@ public:
     static constexpr uint8_t kSamples = 5;
     static constexpr uint16_t kSampleGapMs = 2;
     static constexpr uint16_t kDecideDeadlineMs = 700;   // into the 1 s window: leaves time for the decision message
+    static constexpr uint16_t kMateDeadlineMs = 900;     // a follower's, when its mate ahead has not decided by 700
     static constexpr uint16_t kPollMs = 10;              // IR and dead reckoning while moving
     // Pause before the way back. The body need not be at rest: odometry is signed, and a
     // follower stopped late must still get back within the 3 s phase.

@@ -61,8 +61,18 @@ add_test(NAME robots.match-model-1v1
 add_test(NAME robots.match-model-2v1
          COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/compare/alley_compare.py --sim $<TARGET_FILE:alley-sim>
                  --model $<TARGET_FILE:alley-model> --scenario ${CMAKE_SOURCE_DIR}/scenarios/testbed-3.toml
-                 --seeds 1,3 --work ${CMAKE_CURRENT_BINARY_DIR}/robots-compare-2v1)
+                 --seeds 1-3 --work ${CMAKE_CURRENT_BINARY_DIR}/robots-compare-2v1)
 set_tests_properties(robots.match-model-1v1 robots.match-model-2v1 PROPERTIES LABELS integration TIMEOUT 900)
+# A follower waits for its mate's decision past the decision deadline (kMateDeadlineMs): in 2v2
+# TYPES seed 9, slot 6, robot 1 misses robot 2's state to a frame collision and decides at the
+# 700 ms deadline, on air 15 ms later; robot 2, which senses it, waits for that decision and
+# follows it as the model's robot 2 does (deciding at 700 ms it waited). The test-bed's TYPES
+# seed 2, slot 20, is the same case (robots.match-model-2v1).
+add_test(NAME robots.match-model-mate-deadline
+         COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/compare/alley_compare.py --sim $<TARGET_FILE:alley-sim>
+                 --model $<TARGET_FILE:alley-model> --matrix --shapes 2v2 --levels TYPES --seeds 9
+                 --runners simavr -j 1 --quiet --work ${CMAKE_CURRENT_BINARY_DIR}/robots-compare-mate-deadline)
+set_tests_properties(robots.match-model-mate-deadline PROPERTIES LABELS integration TIMEOUT 300)
 
 # One run's outputs: summary, trace in the model's format, pcap, UART logs; robots escape.
 add_test(NAME robots.run-outputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/robots_run_test.sh

@@ -154,6 +154,13 @@ inline void RobotBehavior<Board>::try_decide(uint32_t now, bool deadline) {
             uint32_t missing;
             const bool complete = radio_observation(o, sensed, missing);
             if (!complete && !deadline) return;
+            // A mate ahead that missed a state decides at the same deadline and is on air some
+            // ms later: its follower waits for that decision until kMateDeadlineMs.
+            if (!complete && o.sensed_is_mate && peers_[sensed].decision == net::kUndecided &&
+                int32_t(now - (window_start_ + ticks_ms(kMateDeadlineMs))) < 0) {
+                arm(kDueWork, window_start_ + ticks_ms(kMateDeadlineMs));
+                return;
+            }
             if (!complete) degrade(o, p, sensed, missing);
             if (exp_.state_hops == 1) send |= kSendRepeat;   // sent twice (robot/messages.hpp)
         }
@@ -164,7 +171,6 @@ inline void RobotBehavior<Board>::try_decide(uint32_t now, bool deadline) {
     phase_ = Phase::Decided;
     disarm(kDueWork);
     if (broadcasts()) queue_send(send);
-    (void)now;
 }
 
 // At the deadline without everything its level needs, the robot decides at the level what it
