@@ -4,7 +4,7 @@
 #include "app/node_app.hpp"
 
 int main() {
-    static app::NodeApp<board::Robot, app::ImageRole::Beacon> node;
+    static app::NodeApp<board::Robot, app::BeaconImage> node;
     node.boot();
     core::EventLoop<board::Robot>::run_forever(node);
 }

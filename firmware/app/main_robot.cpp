@@ -22,7 +22,7 @@ void alley_paint_stack() {
 }
 
 int main() {
-    static app::NodeApp<board::Robot, app::ImageRole::Robot> node;
+    static app::NodeApp<board::Robot, app::RobotImage> node;
     node.boot();
     core::EventLoop<board::Robot>::run_forever(node);
 }

@@ -22,9 +22,20 @@ namespace app {
 
 // The role an image is built for. The AVR images fix it, so the compiler leaves the other
 // role's code out; on the host it is chosen at run time (one native build runs every node).
-enum class ImageRole : uint8_t { Robot, Beacon, AtRunTime };
+struct RobotImage {
+    static constexpr bool kFixed = true;
+    static constexpr core::Role kRole = core::Role::Robot;
+};
+struct BeaconImage {
+    static constexpr bool kFixed = true;
+    static constexpr core::Role kRole = core::Role::Beacon;
+};
+struct AnyImage {
+    static constexpr bool kFixed = false;
+    static constexpr core::Role kRole = core::Role::Robot;   // the constructor's default
+};
 
-template <class Board, ImageRole kImage = ImageRole::AtRunTime>
+template <class Board, class Image = AnyImage>
 class NodeApp {
     ALLEY_CHECK_BOARD(Board);
 
@@ -51,7 +62,7 @@ public:
     // further off is another clock (ClockKeeper: ignored, or adopted after kAdoptAfter windows).
     static constexpr int32_t kMaxCorrection = int32_t(kCommTicks / 4);
 
-    explicit NodeApp(core::Role image_role = kImage == ImageRole::Beacon ? core::Role::Beacon : core::Role::Robot)
+    explicit NodeApp(core::Role image_role = Image::kRole)
         : image_role_(image_role), slots_(kCommTicks, kMoveTicks) {}
 
     void boot() {
@@ -390,8 +401,7 @@ private:
     }
 
     core::Role image_role() const {
-        if (kImage == ImageRole::Robot) return core::Role::Robot;
-        if (kImage == ImageRole::Beacon) return core::Role::Beacon;
+        if (Image::kFixed) return Image::kRole;   // (not `?:`: its lvalue would odr-use kRole)
         return image_role_;
     }
     core::Role image_role_;

@@ -171,9 +171,12 @@ inline void RobotBehavior<Board>::wait_contact_open(uint32_t now) {
 
 template <class Board>
 inline void RobotBehavior<Board>::on_timer(uint32_t now) {
-    for (uint8_t i = 0; i < kDueCount; ++i) {
-        if (!(due_mask_ & (1u << i)) || int32_t(now - due_[i]) < 0) continue;
-        due_mask_ &= uint8_t(~(1u << i));
+    // (Both loops walk the due set with a moving bit: the AVR shifts by a variable count one
+    // bit per instruction, and they run on every wake-up of a moving robot.)
+    uint8_t bit = 1;
+    for (uint8_t i = 0; i < kDueCount; ++i, bit = uint8_t(bit << 1)) {
+        if (!(due_mask_ & bit) || int32_t(now - due_[i]) < 0) continue;
+        due_mask_ &= uint8_t(~bit);
         const uint32_t at = due_[i];
         switch (i) {
             case kDueWork: work(at, now); break;
@@ -194,8 +197,9 @@ inline void RobotBehavior<Board>::on_timer(uint32_t now) {
 template <class Board>
 inline bool RobotBehavior<Board>::next_wake(uint32_t& t) const {
     bool any = false;
-    for (uint8_t i = 0; i < kDueCount; ++i)
-        if ((due_mask_ & (1u << i)) && (!any || int32_t(due_[i] - t) < 0)) {
+    uint8_t bit = 1;
+    for (uint8_t i = 0; i < kDueCount; ++i, bit = uint8_t(bit << 1))
+        if ((due_mask_ & bit) && (!any || int32_t(due_[i] - t) < 0)) {
             t = due_[i];
             any = true;
         }
