@@ -113,7 +113,7 @@ public:
     // Each robot's turn on air: room for its state and its decision back to back (two ~1.5 ms
     // frames with CSMA); 5 ms let a queued robot's decision collide with the next robot's state.
     static constexpr uint16_t kSendSpacingMs = 10;
-    // The decision's second copy (robot/messages.hpp): in the robot's turn of a round from
+    // The decision's second copy, and an undecided robot's state's (robot/messages.hpp): in the robot's turn of a round from
     // kRepeatRoundMs into the window (kSendSpacingMs apart, before the decision deadline), or,
     // decided after its turn, kRepeatMs + 2 ms per game index after the first copy.
     static constexpr uint16_t kRepeatRoundMs = 400;
@@ -164,7 +164,7 @@ private:
     enum class Phase : uint8_t { Idle, Sampling, Deciding, Decided, Moving, Settling, Returning, Standing, Done };
     enum class Result : uint8_t { Ok, Collision, Blocked };
     enum : uint8_t { kDueWork = 0, kDuePoll, kDueMove, kDueSend, kDueJournal, kDueLateBack, kDueCount };
-    enum : uint8_t { kSendState = 1, kSendDecision = 2, kSendRepeat = 4 };
+    enum : uint8_t { kSendState = 1, kSendDecision = 2, kSendRepeat = 4, kSendStateAgain = 8 };
     // ahead(): kMateBacksIn is the front bumper's bit, the front hit it makes a collision (robot/bumpers.hpp).
     enum : uint8_t { kMateBacksIn = hal::kEventBumper, kAheadLeaves = 1, kAheadWaits = 2, kAheadEmpty = 4,
                    kOpponentComes = 32, kSwaps = kMateBacksIn | kOpponentComes };

@@ -277,7 +277,7 @@ class SimDebug(unittest.TestCase):
         try:
             time.sleep(0.3)
             g = subprocess.run(["avr-gdb", "-batch", "-nx", "-ex", "target remote :%d" % port,
-                                "-ex", "break app::NodeApp<board::Robot>::banner", "-ex", "continue",
+                                "-ex", "break app::NodeApp<board::Robot, app::RobotImage>::banner", "-ex", "continue",
                                 "-ex", "print this->cfg_.node_id", "-ex", "print/x this->cfg_.pan_id", self.elf],
                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=60)
             out, err = sim.communicate(timeout=60)  # the node runs on once gdb has gone
@@ -285,7 +285,7 @@ class SimDebug(unittest.TestCase):
             if sim.poll() is None:
                 sim.kill()
                 sim.wait()
-        self.assertIn("Breakpoint 1, app::NodeApp<board::Robot>::banner", g.stdout)
+        self.assertIn("Breakpoint 1, app::NodeApp<board::Robot, app::RobotImage>::banner", g.stdout)
         self.assertIn("$1 = 2", g.stdout)
         self.assertIn("$2 = 0xa11e", g.stdout)
         self.assertEqual(sim.returncode, 0, err)

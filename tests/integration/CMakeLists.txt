@@ -72,7 +72,17 @@ add_test(NAME robots.match-model-mate-deadline
          COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/compare/alley_compare.py --sim $<TARGET_FILE:alley-sim>
                  --model $<TARGET_FILE:alley-model> --matrix --shapes 2v2 --levels TYPES --seeds 9
                  --runners simavr -j 1 --quiet --work ${CMAKE_CURRENT_BINARY_DIR}/robots-compare-mate-deadline)
-set_tests_properties(robots.match-model-mate-deadline PROPERTIES LABELS integration TIMEOUT 300)
+# An undecided robot sends its state twice (kSendStateAgain): in 3v3 STATE seed 8, slot 17, robots
+# 1 and 2 start their states 109 us apart and robot 1 hears nothing of robot 2's; robot 2, which
+# follows robot 1, waits for its decision, and robot 1 for robot 2's state. Robot 2's second state,
+# 400 ms in, lets robot 1 decide at STATE as the model's robot 1 does (at the 700 ms deadline, at
+# TYPES, it backed into robot 2).
+add_test(NAME robots.match-model-state-again
+         COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/compare/alley_compare.py --sim $<TARGET_FILE:alley-sim>
+                 --model $<TARGET_FILE:alley-model> --matrix --shapes 3v3 --levels STATE --seeds 8
+                 --runners simavr -j 1 --quiet --work ${CMAKE_CURRENT_BINARY_DIR}/robots-compare-state-again)
+set_tests_properties(robots.match-model-mate-deadline robots.match-model-state-again PROPERTIES LABELS integration
+                     TIMEOUT 300)
 
 # One run's outputs: summary, trace in the model's format, pcap, UART logs; robots escape.
 add_test(NAME robots.run-outputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/robots_run_test.sh

@@ -36,8 +36,10 @@ inline void RobotBehavior<Board>::after_radio(uint32_t now) {
 // started within a CCA time of each other would collide where both are heard.
 template <class Board>
 inline void RobotBehavior<Board>::queue_send(uint8_t what) {
-    pending_send_ |= what;
-    if (due_mask_ & (1u << kDueSend)) return;
+    // A decision says the state too: the state's second copy is dropped, its turn not awaited.
+    const uint8_t queued = uint8_t(pending_send_ & ~kSendStateAgain);
+    pending_send_ = uint8_t(queued | what);
+    if (queued && (due_mask_ & (1u << kDueSend))) return;
     // Not before the slot message's flood has settled (sent 50 ms in, forwards within ~30 ms).
     // Ready later (a decision on a frame just heard): wait out that frame's sender, which may
     // send its own decision right behind it, and stagger the robots the same frame made ready.
@@ -56,22 +58,31 @@ inline void RobotBehavior<Board>::queue_send(uint8_t what) {
 // its turn, kRepeatMs + 2 ms per game index after the first. It is a message of its own with the
 // same fields: a robot that heard the first takes the second as the same decision.
 // At NOCOMM and RANDOM a decision goes out in its robot's own turn, behind its state.
+// At TYPES and STATE with one hop a state goes out twice the same way (kSendStateAgain) when the
+// robot is still undecided at its turn (at the other levels it has decided before its state
+// goes out): a mate that lost it (two frames started together) would wait for it, and this
+// robot for that mate's decision, until the deadline.
 template <class Board>
 inline void RobotBehavior<Board>::try_send(uint32_t now) {
     while (pending_send_) {
         const uint8_t sending = pending_send_;
-        const bool state = sending & kSendState;
+        const bool state = sending & (kSendState | kSendStateAgain);
         const net::StateMsg m = state_msg(state && !escaped_ ? net::kUndecided : int8_t(action_));
         if (!radio_.send_state(m, now, exp_.state_hops, escaped_)) {   // escaped: the last report
             arm(kDueSend, now + ticks_ms(5));   // the previous message is still going out
             return;
         }
-        pending_send_ &= uint8_t(state ? ~kSendState : ~(kSendDecision | kSendRepeat));
+        pending_send_ &= uint8_t(state ? ~(kSendState | kSendStateAgain) : ~(kSendDecision | kSendRepeat));
         if (escaped_) reported_ = true;
+        const uint32_t turn = window_start_ + ticks_ms(kRepeatRoundMs) + ticks_ms(kSendSpacingMs) * self_;
         if (!state && (sending & kSendRepeat)) {
             pending_send_ = kSendDecision;
-            const uint32_t turn = window_start_ + ticks_ms(kRepeatRoundMs) + ticks_ms(kSendSpacingMs) * self_;
             arm(kDueSend, int32_t(now - turn) < 0 ? turn : now + ticks_ms(kRepeatMs) + ticks_ms(2) * self_);
+            return;
+        }
+        if ((sending & kSendState) && phase_ == Phase::Deciding && exp_.state_hops == 1 && int32_t(now - turn) < 0) {
+            pending_send_ |= kSendStateAgain;
+            arm(kDueSend, turn);
             return;
         }
     }
