@@ -205,15 +205,18 @@ def case_jam_constant(ctx):
 
 
 def case_jam_reactive(ctx):
-    b_out, b = baseline(ctx)
+    _, b = baseline(ctx)
     out, s = ctx.run("attack", ctx.scenario("attack-jam-reactive"))
     report("reactive jam", b, s)
     a = attacker(s)
     if a["jammed_frames"] < 20 or a["matched"] != a["jammed_frames"]:
         fail(f"the assistance node's frames were not jammed: {a}")
     finished(s, "reactive jam")
-    if not differs(b_out, out) or not any(r["clock_takeovers"] for r in s["attack_effect"]):
-        fail(f"no robot took the clock over while the assistance node was jammed: {effect(s)}")
+    # The jam's effect is on the clocks: every robot loses the slot clock and one takes it over.
+    # The game can ride through it unchanged (states and decisions go out twice): no trace check.
+    if not all(r["clock_lost"] for r in s["attack_effect"]) or not any(r["clock_takeovers"] for r in s["attack_effect"]):
+        fail(f"the robots did not run on their own clocks, one taking it over, while the assistance node "
+             f"was jammed: {effect(s)}")
 
 
 def case_jam_3v3(ctx):
