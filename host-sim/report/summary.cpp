@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cstdio>
 #include <iterator>
@@ -122,6 +123,11 @@ bool parse_security_line(const std::string& t, SecurityCounts& s) {
         return true;
     }
     // "sec on|off mic_fail=N replay=N unsecured=N bad_key=N bad_sec=N bad_origin=N exhausted=N late=N"
+    // Most lines are none of these: their first word tells, before a stream is built to read them.
+    size_t w = 0;
+    while (w < t.size() && std::isspace(static_cast<unsigned char>(t[w]))) ++w;
+    if (t.compare(w, 3, "sec") != 0 || (w + 3 < t.size() && !std::isspace(static_cast<unsigned char>(t[w + 3]))))
+        return false;
     SecurityCounts c;
     unsigned* const fields[] = {&c.mic_fail, &c.replay,     &c.unsecured, &c.bad_key, &c.bad_sec,
                                 &c.bad_origin, &c.exhausted, &c.late};

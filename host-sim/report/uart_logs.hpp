@@ -19,6 +19,7 @@ public:
     UartLogs(const std::filesystem::path& all, const std::vector<std::pair<uint16_t, std::filesystem::path>>& node_dirs);
 
     void write(uint16_t node_id, const std::string& line);
+    bool writes() const { return all_ || !per_node_.empty(); }   // false: write() would do nothing
 
 private:
     std::unique_ptr<std::ofstream> all_;

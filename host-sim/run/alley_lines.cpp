@@ -57,7 +57,7 @@ void on_beacon_line(Alley& a, const LogLine& l, const AlleyRunOptions& o) {
     on_banner(l, a.res.beacon_resets);
     if (parse_security_line(l.text, a.res.beacon_security)) return;
     unsigned bs = 0;
-    if (std::sscanf(l.text.c_str(), "slot %u", &bs) != 1 || l.text.find(' ', 5) != std::string::npos) return;
+    if (l.text.rfind("slot", 0) != 0 || std::sscanf(l.text.c_str(), "slot %u", &bs) != 1 || l.text.find(' ', 5) != std::string::npos) return;
     if (int(bs) >= o.start_slot && a.positions)
         a.positions->on_slot(int(bs) - o.start_slot + 1, double(l.cycle) / Simulation::kTimelineHz);
     if (int(bs) >= o.start_slot + 1) check_positions(a, bs);
@@ -73,9 +73,11 @@ void on_robot_line(Alley& a, const LogLine& l, size_t local, bool& stop) {
     if (l.text.rfind("sync lost ", 0) == 0) ++r.clock_lost;
     if (l.text.rfind("clock take-over ", 0) == 0) ++r.clock_takeovers;
     if (parse_security_line(l.text, r.security)) return;
+    // (sscanf only for the lines that can match: "slot ..." and "escaped ...", a few of many.)
+    const bool slot_line = l.text.rfind("slot", 0) == 0, escape_line = l.text.rfind("escaped", 0) == 0;
     int s, x, d, act, te;
     char what[8] = {};
-    if (std::sscanf(l.text.c_str(), "slot %d x=%d d=%d a=%d res=%7s te=%d", &s, &x, &d, &act, what, &te) == 6) {
+    if (slot_line && std::sscanf(l.text.c_str(), "slot %d x=%d d=%d a=%d res=%7s te=%d", &s, &x, &d, &act, what, &te) == 6) {
         const std::string res = what;   // ok, blk, col (hit at one end) or col2 (at both ends)
         const int col = res == "col2" ? 2 : res == "col" ? 1 : 0;
         count_slots_lost(r, s);
@@ -94,7 +96,7 @@ void on_robot_line(Alley& a, const LogLine& l, size_t local, bool& stop) {
         if (r.slots_logged >= sc.slot_cap) stop = true;
     }
     unsigned es = 0, ete = 0, ec = 0, sent = 0, heard = 0, stack = 0;
-    const int got = std::sscanf(l.text.c_str(), "escaped slot %u te=%u collisions=%u sent=%u heard=%u stack_unused=%u",
+    const int got = !escape_line ? 0 : std::sscanf(l.text.c_str(), "escaped slot %u te=%u collisions=%u sent=%u heard=%u stack_unused=%u",
                                 &es, &ete, &ec, &sent, &heard, &stack);
     if (got >= 5) {
         r.sent = sent;

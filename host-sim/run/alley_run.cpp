@@ -314,9 +314,11 @@ std::vector<AlleyRunResult> run_alleys(const std::vector<Scenario>& scenarios, c
     auto cpu_log = cpu_awake_log(o);
     bool stop = false;
     simulation.on_line = [&](const LogLine& l) {
-        const std::string text = simulation.format_line(l);
-        if (o.print_lines) std::fputs((text + "\n").c_str(), stdout);
-        logs.write(l.node_id, text);
+        if (o.print_lines || logs.writes()) {   // (a run without files or -v reads the lines alone)
+            const std::string text = simulation.format_line(l);
+            if (o.print_lines) std::fputs((text + "\n").c_str(), stdout);
+            logs.write(l.node_id, text);
+        }
         if (auto it = owners.find(l.node_id); it != owners.end())
             on_alley_line(alleys[it->second.first], l, o, it->second.second, stop);
     };
