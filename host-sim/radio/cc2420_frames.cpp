@@ -153,9 +153,11 @@ void Cc2420Model::rx_frame_end(uint64_t frame, uint64_t t) {
     if (!r.ok) return;   // lost in a collision: the demodulator gave up
     const std::vector<uint8_t>* src = medium_->frame_bytes(frame);
     if (!src || src->empty()) return;
-    std::vector<uint8_t> m = *src;
+    std::vector<uint8_t>& m = rx_frame_;   // (kept: no allocation per frame heard)
+    m.assign(src->begin(), src->end());
     if (r.bit_errors) m[m.size() / 2] ^= 0x10;   // one flipped bit: the FCS check catches it
-    const bool crc_ok = m.size() >= 2 && net::fcs_ok(m.data(), m.size());
+    // The frame as sent: its FCS checked once for every receiver (the medium keeps the result).
+    const bool crc_ok = m.size() >= 2 && (r.bit_errors ? net::fcs_ok(m.data(), m.size()) : medium_->fcs_ok(frame));
     if ((regs_[MDMCTRL0] & MDMCTRL0_ADR_DECODE) && !address_ok(m)) {
         ++counters_.rx_address_rejected;
         return;
@@ -167,8 +169,8 @@ void Cc2420Model::rx_frame_end(uint64_t frame, uint64_t t) {
     }
     if (crc_ok) ++counters_.rx_ok;
     else ++counters_.rx_crc_bad;
-    std::vector<uint8_t> bytes;
-    bytes.push_back(uint8_t(m.size()));
+    std::vector<uint8_t>& bytes = rx_bytes_;
+    bytes.assign(1, uint8_t(m.size()));
     bytes.insert(bytes.end(), m.begin(), m.end());
     rx_push(bytes);
     if (rx_overflow_) return;   // the chip no longer receives: nothing to acknowledge

@@ -123,9 +123,9 @@ void Cc2420Model::set_csn(bool high) {
     if (high) spi_ = Spi::Address;   // every access ends with CSn
 }
 
-bool Cc2420Model::osc_stable() const { return osc_on_ && now() >= osc_on_at_ + kOscStartNs; }
+bool Cc2420Model::osc_stable(uint64_t t) const { return osc_on_ && t >= osc_on_at_ + kOscStartNs; }
 
-bool Cc2420Model::rssi_valid() const { return fsm_ == Fsm::Rx && now() >= rx_on_at_ + kRssiValidUs * kUs; }
+bool Cc2420Model::rssi_valid(uint64_t t) const { return fsm_ == Fsm::Rx && t >= rx_on_at_ + kRssiValidUs * kUs; }
 
 
 uint8_t Cc2420Model::channel() const {
@@ -147,10 +147,10 @@ uint8_t Cc2420Model::status() {
     return s;
 }
 
-bool Cc2420Model::cca_clear() {
-    if (!rssi_valid() || !medium_) return false;
+bool Cc2420Model::cca_clear(uint64_t t) {
+    if (!rssi_valid(t) || !medium_) return false;
     const double thr = double(int8_t(regs_[RSSI] >> 8)) + kRssiOffset;
-    const double e = energy_dbm();
+    const double e = energy_dbm(t);
     const int mode = (regs_[MDMCTRL0] >> MDMCTRL0_CCA_MODE_SHIFT) & 3;
     // CCA_HYST (dB): the energy reads busy from the threshold up and clear again only below
     // the threshold minus the hysteresis.
@@ -166,8 +166,7 @@ bool Cc2420Model::cca_clear() {
     }
 }
 
-double Cc2420Model::energy_dbm() {
-    const uint64_t t = now();
+double Cc2420Model::energy_dbm(uint64_t t) {
     const uint8_t ch = channel();
     if (energy_.version != medium_->version(ch) || energy_.channel != ch || t < energy_.from || t >= energy_.until) {
         energy_.dbm = medium_->energy_dbm(node_, t, &energy_.until);
@@ -251,10 +250,10 @@ void Cc2420Model::handle(const Event& e, uint64_t t) {
 // IOCFG1.CCAMUX / SFDMUX: what the CCA and SFD pins carry. 0 is the pin's own signal, 24
 // XOSC16M_STABLE (what Contiki and TinyOS poll after SXOSCON); the other test outputs (ADC
 // and modem internals) are not modelled and read low.
-bool Cc2420Model::mux_signal(uint8_t select, bool normal) const {
+bool Cc2420Model::mux_signal(uint8_t select, bool normal, uint64_t t) const {
     switch (select) {
     case kMuxNormal: return normal;
-    case kMuxXosc16mStable: return osc_stable();
+    case kMuxXosc16mStable: return osc_stable(t);
     default: return false;
     }
 }
@@ -264,6 +263,7 @@ void Cc2420Model::update_pins() {
     bool cca_busy = false;
     const uint16_t io = regs_[IOCFG0];
     if (powered()) {
+        const uint64_t t = now();   // (no time passes in here)
         const size_t thr = io & IOCFG0_FIFOP_THR_MASK;
         // A complete frame not yet started on, or the threshold reached, raises FIFOP.
         const size_t untouched = rx_frames_.size() - (rx_head_read_ > 0 && !rx_frames_.empty() ? 1 : 0);
@@ -273,14 +273,14 @@ void Cc2420Model::update_pins() {
         const bool fifop = !decrypting &&
                            (rx_overflow_ || untouched > 0 || (thr > 0 && rxfifo_.size() >= thr && !rx_frames_.empty()));
         const bool sfd = locked_frame_ != 0 || fsm_ == Fsm::Tx;
-        const bool cca = fsm_ == Fsm::Rx && cca_clear();
-        cca_busy = fsm_ == Fsm::Rx && rssi_valid() && !cca;
+        const bool cca = fsm_ == Fsm::Rx && cca_clear(t);
+        cca_busy = fsm_ == Fsm::Rx && rssi_valid(t) && !cca;
         const uint16_t io1 = regs_[IOCFG1];
         level[size_t(Pin::Fifo)] = fifo != bool(io & IOCFG0_FIFO_POLARITY);
         level[size_t(Pin::Fifop)] = fifop != bool(io & IOCFG0_FIFOP_POLARITY);
         level[size_t(Pin::Sfd)] =
-            mux_signal(uint8_t((io1 >> IOCFG1_SFDMUX_SHIFT) & 0x1F), sfd) != bool(io & IOCFG0_SFD_POLARITY);
-        level[size_t(Pin::Cca)] = mux_signal(uint8_t(io1 & IOCFG1_CCAMUX_MASK), cca) != bool(io & IOCFG0_CCA_POLARITY);
+            mux_signal(uint8_t((io1 >> IOCFG1_SFDMUX_SHIFT) & 0x1F), sfd, t) != bool(io & IOCFG0_SFD_POLARITY);
+        level[size_t(Pin::Cca)] = mux_signal(uint8_t(io1 & IOCFG1_CCAMUX_MASK), cca, t) != bool(io & IOCFG0_CCA_POLARITY);
     }
     if (medium_ && medium_->logging()) log_state(cca_busy);
     for (size_t i = 0; i < size_t(Pin::kCount); ++i) {

@@ -121,10 +121,14 @@ private:
     void write_reg(uint8_t a, uint16_t v);
     uint16_t read_reg(uint8_t a);
     uint8_t status();
-    bool osc_stable() const;
-    bool rssi_valid() const;
-    bool cca_clear();
-    double energy_dbm();   // the medium's energy at this node now, cached while it cannot change
+    // (The forms with t: at time t, now() asked once by a caller that asks several.)
+    bool osc_stable() const { return osc_stable(now()); }
+    bool osc_stable(uint64_t t) const;
+    bool rssi_valid() const { return rssi_valid(now()); }
+    bool rssi_valid(uint64_t t) const;
+    bool cca_clear() { return cca_clear(now()); }
+    bool cca_clear(uint64_t t);
+    double energy_dbm(uint64_t t);   // the medium's energy at this node at t, cached while it cannot change
     void start_rx(uint64_t at);
     void start_tx();
     void go_on_air(std::vector<uint8_t> mpdu, uint64_t air_start, size_t sent_bytes);   // TX calibrate, then air
@@ -137,7 +141,7 @@ private:
     void ack_after_rx(const std::vector<uint8_t>& mpdu, bool crc_ok, bool manual, uint64_t t);
     void strobe_ack(bool pending);
     void send_ack(uint8_t dsn, uint64_t air_start);
-    bool mux_signal(uint8_t select, bool normal) const;
+    bool mux_signal(uint8_t select, bool normal, uint64_t t) const;
     void rx_push(const std::vector<uint8_t>& bytes);
     uint8_t rx_pop();
     void flush_rx();
@@ -215,6 +219,7 @@ private:
     uint8_t rx_ram_pos_ = 0;         // where the next RX FIFO byte goes in RAM
     bool rx_overflow_ = false;
     uint64_t locked_frame_ = 0;      // 0: none
+    std::vector<uint8_t> rx_frame_, rx_bytes_;   // rx_frame_end's work: the MPDU, the FIFO's bytes
 
     // CCA is evaluated at every pin update (each RX FIFO byte read): the medium's sum is
     // reused while the frames on air, the channel and the stretch of time it holds for stay.

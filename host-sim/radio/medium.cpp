@@ -9,6 +9,7 @@
 #include "radio/capture_tap.hpp"
 #include "radio/cc2420_model.hpp"
 #include "drivers/cc2420_definitions.hpp"
+#include "net/fcs.hpp"
 
 namespace sim {
 
@@ -325,6 +326,10 @@ bool Medium::try_lock(uint64_t frame, int node, uint64_t t) {
 
 double Medium::oqpsk_ber(double sinr) {
     // BER = 8/15 * 1/16 * sum_{k=2}^{16} (-1)^k C(16,k) exp(20 SINR (1/k - 1))
+    // Above a SINR of 80 (19 dB) every exponent is below -800, where exp() is exactly 0: the
+    // sum is +0 and so is the BER, the same bits as the sum gives (without 15 exp() calls that
+    // underflow, the common case of a clear link).
+    if (sinr > 80.0) return 0.0;
     double sum = 0;
     double c = 16;   // C(16,1)
     for (int k = 2; k <= 16; ++k) {
@@ -335,6 +340,8 @@ double Medium::oqpsk_ber(double sinr) {
 }
 
 double Medium::packet_error_rate(double sinr_db, size_t bytes) {
+    // Above 20 dB the BER is 0 (oqpsk_ber: a SINR of 100 > 80) and 1 - pow(1, n) is 0.
+    if (sinr_db > 20.0) return 0.0;
     const double ber = oqpsk_ber(std::pow(10.0, sinr_db / 10.0));
     return 1.0 - std::pow(1.0 - ber, 8.0 * double(bytes));
 }
@@ -371,6 +378,14 @@ Medium::Reception Medium::finish(uint64_t frame, int node) {
 const std::vector<uint8_t>* Medium::frame_bytes(uint64_t frame) const {
     auto it = frames_.find(frame);
     return it == frames_.end() ? nullptr : &it->second.bytes;
+}
+
+bool Medium::fcs_ok(uint64_t frame) {
+    auto it = frames_.find(frame);
+    if (it == frames_.end()) return false;
+    Frame& f = it->second;
+    if (f.fcs_ok < 0) f.fcs_ok = f.bytes.size() >= 2 && net::fcs_ok(f.bytes.data(), f.bytes.size()) ? 1 : 0;
+    return f.fcs_ok > 0;
 }
 
 uint64_t Medium::frame_start_ns(uint64_t frame) const {

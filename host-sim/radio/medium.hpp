@@ -159,6 +159,8 @@ public:
     };
     Reception finish(uint64_t frame, int node);
     const std::vector<uint8_t>* frame_bytes(uint64_t frame) const;
+    // Whether the frame's FCS (its last two bytes) checks, worked out once per frame.
+    bool fcs_ok(uint64_t frame);
     uint64_t frame_start_ns(uint64_t frame) const;   // its preamble's start (UINT64_MAX: unknown)
 
     // Drops frames that ended before t and writes the capture up to t (time order).
@@ -185,6 +187,7 @@ private:
         bool truncated = false;
         std::vector<uint8_t> bytes;
         bool captured = false;
+        int8_t fcs_ok = -1;   // -1: not worked out yet (fcs_ok())
         std::vector<bool> told;   // per node: its air events were posted
         std::vector<bool> lost;   // per node: a loss window drops it (empty: none)
     };
