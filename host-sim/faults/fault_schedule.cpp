@@ -62,10 +62,6 @@ size_t FaultSchedule::index_of(int id) const {
     return it->second;
 }
 
-void FaultSchedule::on_quantum(double now_s) {
-    while (next_ < events_.size() && events_[next_].t <= now_s) apply(events_[next_++]);
-}
-
 void FaultSchedule::apply(const Event& e) {
     const Fault& f = faults_[e.fault];
     if (is_world(f.kind)) {

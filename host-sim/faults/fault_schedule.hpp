@@ -34,8 +34,11 @@ public:
     // Throws SimError for a node id the targets do not have.
     FaultSchedule(std::vector<Fault> faults, FaultTargets targets);
 
-    // Applies what fell due up to `now_s` (simulated seconds).
-    void on_quantum(double now_s);
+    // Applies what fell due up to `now_s` (simulated seconds). (Inline: after every quantum, for
+    // every alley, mostly with nothing due.)
+    void on_quantum(double now_s) {
+        while (next_ < events_.size() && events_[next_].t <= now_s) apply(events_[next_++]);
+    }
 
     // The faults that began by `now_s` (for summary.json).
     std::vector<Fault> applied(double now_s) const;

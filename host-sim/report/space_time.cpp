@@ -214,8 +214,7 @@ PositionRecorder::PositionRecorder(const world::AlleyWorld& w, std::vector<int> 
         for (int i = 0; i < w.size(); ++i) listing_.push_back(i);
 }
 
-void PositionRecorder::on_quantum(double now_s) {
-    if (now_s + 1e-12 < next_s_) return;
+void PositionRecorder::sample(double now_s) {
     next_s_ = now_s + interval_s_;
     t_.push_back(now_s);
     for (int i = 0; i < w_.size(); ++i) {

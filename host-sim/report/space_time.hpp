@@ -61,7 +61,9 @@ public:
     // `listing`: the world's robot indices in the order the files list them (the scenario's);
     // empty: the world's order.
     explicit PositionRecorder(const world::AlleyWorld& w, std::vector<int> listing = {}, double interval_s = 0.05);
-    void on_quantum(double now_s);           // after the world stepped
+    void on_quantum(double now_s) {          // after the world stepped (inline: mostly no sample due)
+        if (now_s + 1e-12 >= next_s_) sample(now_s);
+    }
     void on_slot(int slot, double now_s);    // a slot boundary (the game's slot numbering)
     std::string svg(const std::string& title) const;
     // The samples as CSV: t_s,robot,x_mm,place,bump (robot = its id, place queued|alley|escaped).
@@ -74,6 +76,7 @@ private:
         uint8_t place;   // world::Place
         bool bump;       // a contact began since the previous sample
     };
+    void sample(double now_s);   // every robot's position and contacts now
     // The pieces of svg():
     double t_end() const;   // the time axis' end (s)
     svg::Rows svg_rows() const;

@@ -142,7 +142,7 @@ void AlleyWorld::work_out_sides() {
         const BodyFaults& f = r.faults;
         sides_.push_back(Sides{f.stall[0] ? 0.0 : r.drive.dir_left * speed_of_duty_[r.drive.duty_left],
                                f.stall[1] ? 0.0 : r.drive.dir_right * speed_of_duty_[r.drive.duty_right],
-                               1.0 - f.slip[0], 1.0 - f.slip[1]});   // wheel slip
+                               1.0 - f.slip[0], 1.0 - f.slip[1], f.slip[0] == 0 && f.slip[1] == 0});   // wheel slip
     }
 }
 
@@ -160,6 +160,9 @@ void AlleyWorld::step(double dt) {
     const bool clear_bumpers = contact_ || changed;   // else every bumper is open since the last step
     contact_ = false;
     const double a = response_;
+    // int(heading) v dt with v = (left + right) / 2, as one product: halving and the heading's
+    // sign are exact, so s k rounds the same exact product as ((h (0.5 s)) dt) did.
+    const double k_of[2] = {-0.5 * dt, 0.5 * dt};   // per heading: West, East
     bool at_rest = true;
     for (int i = 0; i < size(); ++i) {
         Robot& r = robots_[size_t(i)];
@@ -171,10 +174,12 @@ void AlleyWorld::step(double dt) {
         if (target_l == 0 && target_r == 0 && r.speed_left == 0 && r.speed_right == 0) continue;   // adds nothing
         r.speed_left += (target_l - r.speed_left) * a;
         r.speed_right += (target_r - r.speed_right) * a;
-        const double v = 0.5 * (r.speed_left * grip_l + r.speed_right * grip_r);
-        r.x_mm += int(r.heading) * v * dt;
+        // (A full grip multiplies by 1: exact, and skipped.)
+        const double sum = side.full_grip ? r.speed_left + r.speed_right : r.speed_left * grip_l + r.speed_right * grip_r;
+        r.x_mm += sum * k_of[r.heading == Heading::East];
         if (target_l == 0 && target_r == 0 && std::fabs(r.speed_left) < kRestMmS && std::fabs(r.speed_right) < kRestMmS) {
             // The run-out still to come: sum over n >= 1 of v (1 - a)^n dt.
+            const double v = 0.5 * sum;
             r.x_mm += int(r.heading) * v * dt * (1.0 - a) / a;
             r.speed_left = r.speed_right = 0;
         } else {

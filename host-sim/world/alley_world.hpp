@@ -179,6 +179,7 @@ private:
     bool look_every_step_ = false;
     struct Sides {   // per robot: each side's target speed (mm/s) and grip, for its drive and faults
         double target_left, target_right, grip_left, grip_right;
+        bool full_grip;   // both grips 1 (no slip)
     };
     std::vector<Sides> sides_;   // empty: to be worked out again (a drive or a fault changed)
     double speed_bound() const;

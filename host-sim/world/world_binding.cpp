@@ -43,23 +43,20 @@ void WorldBinding::attach(int robot_index, sim::Node& node) {
 
 void WorldBinding::tick(double dt) {
     bool drives_same = true;
-    for (size_t k = 0; k < links_.size(); ++k) {
-        const uint64_t due = ran_[k / 64] | unflagged_[k / 64];
-        if (!due) {   // none of these 64 nodes ran since
-            k |= 63;
-            continue;
+    // The links whose firmware ran since, 64 at a time, in link order (most words are 0).
+    for (size_t w = 0; w < ran_.size(); ++w) {
+        uint64_t due = ran_[w] | unflagged_[w];
+        ran_[w] = 0;
+        for (; due; due &= due - 1) {
+            const Link& l = links_[w * 64 + size_t(__builtin_ctzll(due))];
+            const Drive d = read_drive(*l.node);
+            const Drive& now = std::as_const(world_).robot(l.robot).drive;
+            if (d.duty_left == now.duty_left && d.duty_right == now.duty_right && d.dir_left == now.dir_left &&
+                d.dir_right == now.dir_right)
+                continue;
+            drives_same = false;
+            world_.robot(l.robot).drive = d;
         }
-        const uint64_t bit = uint64_t(1) << (k % 64);
-        if (!(due & bit)) continue;   // its firmware has not run since
-        ran_[k / 64] &= ~bit;
-        const Link& l = links_[k];
-        const Drive d = read_drive(*l.node);
-        const Drive& now = std::as_const(world_).robot(l.robot).drive;
-        if (d.duty_left == now.duty_left && d.duty_right == now.duty_right && d.dir_left == now.dir_left &&
-            d.dir_right == now.dir_right)
-            continue;
-        drives_same = false;
-        world_.robot(l.robot).drive = d;
     }
     const AlleyWorld& world = world_;   // reads below (robot(i) for writing is counted)
     // Nothing moves and nothing was changed: the step and the sensors below would change
