@@ -39,6 +39,9 @@ public:
     void on_quantum(double now_s) {
         while (next_ < events_.size() && events_[next_].t <= now_s) apply(events_[next_++]);
     }
+    // When the next event falls due (simulated seconds; kNever: none is left).
+    static constexpr double kNever = 1e300;
+    double next_due_s() const { return next_ < events_.size() ? events_[next_].t : kNever; }
 
     // The faults that began by `now_s` (for summary.json).
     std::vector<Fault> applied(double now_s) const;

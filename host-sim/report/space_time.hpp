@@ -64,6 +64,7 @@ public:
     void on_quantum(double now_s) {          // after the world stepped (inline: mostly no sample due)
         if (now_s + 1e-12 >= next_s_) sample(now_s);
     }
+    double next_sample_s() const { return next_s_; }   // on_quantum samples from now_s + 1e-12 >= this on
     void on_slot(int slot, double now_s);    // a slot boundary (the game's slot numbering)
     std::string svg(const std::string& title) const;
     // The samples as CSV: t_s,robot,x_mm,place,bump (robot = its id, place queued|alley|escaped).

@@ -19,6 +19,7 @@
 #include "json/json_text.hpp"
 #include "report/uart_logs.hpp"
 #include "run/alley.hpp"
+#include "run/alley_ticks.hpp"
 #include "run/led_records.hpp"
 #include "run/node_tables.hpp"
 #include "run/radio_log.hpp"
@@ -301,13 +302,10 @@ std::vector<AlleyRunResult> run_alleys(const std::vector<Scenario>& scenarios, c
     for (auto& a : alleys) a.faults = fault_schedule(a, simulation, radio, setups);
     const auto attack = attackers(alleys, radio);
     RadioOnCounter radio_on(setups.size());
+    AlleyTicks ticks(alleys, simulation.size());
     simulation.on_quantum = [&](double now_s, double dt) {
         for (auto& at : attack) at->on_quantum(uint64_t(std::llround(now_s * 1e9)));
-        for (auto& a : alleys) {
-            a.faults->on_quantum(now_s);
-            a.binding->tick(dt);
-            a.positions->on_quantum(now_s);
-        }
+        ticks.on_quantum(now_s, dt, simulation.ran_last_quantum());
         radio_on.on_quantum(now_s, simulation.ran_last_quantum(), radio);
     };
     UartLogs logs = uart_logs(o, dirs, setups);

@@ -41,6 +41,14 @@ void WorldBinding::attach(int robot_index, sim::Node& node) {
     links_.push_back(l);
 }
 
+bool WorldBinding::quiet() const {
+    if (!fed_ || world_.params().ir_noise_mv > 0 || world_.noisy_ir() || world_.faults_version() != faults_seen_)
+        return false;
+    for (size_t w = 0; w < ran_.size(); ++w)
+        if (ran_[w] | unflagged_[w]) return false;   // a node to read (or one that cannot say)
+    return world_.resting();
+}
+
 void WorldBinding::tick(double dt) {
     bool drives_same = true;
     // The links whose firmware ran since, 64 at a time, in link order (most words are 0).

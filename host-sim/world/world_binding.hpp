@@ -24,6 +24,10 @@ public:
 
     // Samples the drives, advances the world by dt seconds, updates the sensors.
     void tick(double dt);
+    // The next tick would change nothing (the world at rest, every sensor fed, noise-free) unless
+    // a node runs first (flagging its outputs), the world's faults change, or its robots are
+    // moved from outside: a caller that knows of these may skip the ticks until then.
+    bool quiet() const;
 
     // The drive the firmware of `node` applies now (exposed for tests).
     static Drive read_drive(const sim::Node& node);
