@@ -10,7 +10,7 @@ namespace {
 thread_local Device* g_active = nullptr;  // HAL glue: which node's peripherals the facades act on
 }
 
-Device::Device() { eeprom.fill(0xFF); }  // an erased EEPROM reads 0xFF
+Device::Device() = default;
 
 Device::Scope::Scope(Device& d) : previous_(g_active) { g_active = &d; }
 Device::Scope::~Scope() { g_active = previous_; }

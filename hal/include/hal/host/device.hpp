@@ -62,7 +62,9 @@ public:
     void idle();
 
     // --- EEPROM ------------------------------------------------------------
-    std::array<uint8_t, kEepromSize> eeprom;
+    // (Out of line, as eeprom_writes: a simulation holds a thousand devices, whose hot fields stay
+    // close together.)
+    std::vector<uint8_t> eeprom = std::vector<uint8_t>(kEepromSize, 0xFF);   // erased: 0xFF
     // One byte's write time, 8.5 ms as the ATmega128's (datasheet: 8448 cycles of the
     // calibrated 1 MHz oscillator).
     static constexpr uint32_t kEepromByteTicks = kTicksPerSecond * 85 / 10000;
@@ -70,7 +72,7 @@ public:
     bool eeprom_busy() const { return now_ < eeprom_busy_until_; }
     void eeprom_write_byte(uint16_t addr, uint8_t b);
     // Byte writes per address (wear), by either write path.
-    std::array<uint32_t, kEepromSize> eeprom_writes{};
+    std::vector<uint32_t> eeprom_writes = std::vector<uint32_t>(kEepromSize, 0);
 
     // --- UART0 (log) -------------------------------------------------------
     std::function<void(uint8_t)> on_uart_tx;
