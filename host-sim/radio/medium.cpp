@@ -58,11 +58,13 @@ struct Medium::Pcap {
     }
 };
 
-Medium::Medium(MediumParams p) : p_(p), faint_mw_(mw(p.noise_dbm - kFaintBelowNoiseDb)) {}
+Medium::Medium(MediumParams p)
+    : p_(p), noise_mw_(mw(p.noise_dbm)), faint_mw_(mw(p.noise_dbm - kFaintBelowNoiseDb)) {}
 Medium::~Medium() { flush(); }
 
 int Medium::attach(Cc2420Model* radio, Position pos) {
     nodes_.push_back(Node{radio, pos, {}});
+    pos_.push_back(pos);
     const int id = int(nodes_.size() - 1);
     nodes_.back().tuned = radio->channel();
     tuned_[nodes_.back().tuned].push_back(id);
@@ -72,12 +74,14 @@ int Medium::attach(Cc2420Model* radio, Position pos) {
 
 int Medium::attach_antenna(Position pos, uint8_t channel) {
     nodes_.push_back(Node{nullptr, pos, {}});
+    pos_.push_back(pos);
     nodes_.back().antenna_channel = channel;
     return int(nodes_.size() - 1);
 }
 
 void Medium::set_position(int node, Position pos) {
     nodes_[size_t(node)].pos = pos;
+    pos_[size_t(node)] = pos;
     heard_.clear();
     for (uint64_t& v : version_) ++v;   // every energy it hears or makes
 }
@@ -112,6 +116,23 @@ double Medium::rx_mw(int from, int to, double tx_dbm) const {
     HeardFrom& h = heard_[size_t(to) * kHeardSlots + size_t(from) % kHeardSlots];
     if (h.from != from || h.tx_dbm != tx_dbm) h = HeardFrom{from, tx_dbm, mw(rx_power_dbm(from, to, tx_dbm))};
     return h.mw;
+}
+
+bool Medium::audible(int from, int to, double tx_dbm) const {
+    // Beyond the faint distance for this TX power no pair is looked up (most pairs of a fleet
+    // of alleys side by side): the distance test with a margin far above its rounding, the
+    // exact one for the pairs within it.
+    if (tx_dbm != faint_tx_dbm_) {
+        faint_tx_dbm_ = tx_dbm;
+        const double exponent = 10.0 * p_.path_loss_exponent;
+        const double r = exponent > 0 ? std::pow(10.0, (tx_dbm - p_.ref_loss_db - dbm(faint_mw_)) / exponent)
+                                      : std::numeric_limits<double>::infinity();
+        faint_d2_ = r * r * (1.0 + 1e-9) + 1.0;   // (1 m more: a sender closer than 0.1 m counts as at 0.1 m)
+    }
+    const Position a = pos_[size_t(from)], b = pos_[size_t(to)];
+    const double dx = a.x - b.x, dy = a.y - b.y;
+    if (dx * dx + dy * dy > faint_d2_) return false;
+    return rx_mw(from, to, tx_dbm) >= faint_mw_;
 }
 
 double Medium::rx_power_at(int from, Position b, double tx_dbm) const {
@@ -173,7 +194,7 @@ bool Medium::frame_view(uint64_t frame, FrameView& out) const {
 
 void Medium::post(uint64_t id, Frame& f, int node, uint64_t after) {
     f.told[size_t(node)] = true;
-    if (rx_mw(f.src, node, f.tx_dbm) < faint_mw_) return;   // in its sums, without events of its own
+    if (!audible(f.src, node, f.tx_dbm)) return;   // not on its air
     Cc2420Model* r = nodes_[size_t(node)].radio;
     if (f.start >= after) r->post_air_event(f.start, kAirStart, id);
     if (f.start + kSyncNs >= after) r->post_air_event(f.start + kSyncNs, kAirSync, id);
@@ -214,7 +235,7 @@ void Medium::truncate(uint64_t frame, uint64_t now) {
 
 double Medium::energy_dbm(int node, uint64_t t, uint64_t* steady_until) const {
     const uint8_t ch = channel_of(size_t(node));
-    double total = mw(p_.noise_dbm);
+    double total = noise_mw_;
     // (The radio asks this at pin updates; with many nodes the frames of the last second are many.)
     const ChannelAir& frames = on_channel(ch);
     // The sum changes only where a frame of the channel starts or ends (the frames skipped
@@ -222,7 +243,7 @@ double Medium::energy_dbm(int node, uint64_t t, uint64_t* steady_until) const {
     uint64_t until = UINT64_MAX;
     for (size_t k = frames.on_air_from(t); k < frames.size(); ++k) {   // summed oldest first, as over every frame
         const OnAir& f = frames.at(k);
-        if (!f.live || f.src == node || t >= f.end) continue;
+        if (!f.live || f.src == node || t >= f.end || !audible(f.src, node, f.tx_dbm)) continue;
         if (t < f.start) {
             until = std::min(until, f.start);
             continue;
@@ -247,7 +268,7 @@ double Medium::interference_mw(uint64_t frame, int node) const {
     for (size_t k = frames.on_air_from(f.start); k < frames.size(); ++k) {   // summed in id order, as over every frame
         const OnAir& g = frames.at(k);
         if (!g.live || g.id == frame || g.src == node) continue;
-        if (g.end <= f.start || g.start >= f.end) continue;
+        if (g.end <= f.start || g.start >= f.end || !audible(g.src, node, g.tx_dbm)) continue;
         sum += rx_mw(g.src, node, g.tx_dbm);
     }
     return sum;
@@ -303,11 +324,11 @@ bool Medium::try_lock(uint64_t frame, int node, uint64_t t) {
         return false;
     }
     // SINR at the SFD against whatever else is on air now.
-    double others = mw(p_.noise_dbm);
+    double others = noise_mw_;
     const ChannelAir& frames = on_channel(f.channel);
     for (size_t k = frames.on_air_from(t); k < frames.size(); ++k) {
         const OnAir& g = frames.at(k);
-        if (g.live && g.id != frame && g.src != node && t >= g.start && t < g.end)
+        if (g.live && g.id != frame && g.src != node && t >= g.start && t < g.end && audible(g.src, node, g.tx_dbm))
             others += rx_mw(g.src, node, g.tx_dbm);
     }
     if (p - dbm(others) < p_.capture_db) {
@@ -359,8 +380,8 @@ Medium::Reception Medium::finish(uint64_t frame, int node) {
     }
     const double p = rx_mw(f.src, node, f.tx_dbm);
     const double i = interference_mw(frame, node);
-    r.sinr_db = dbm(p) - dbm(mw(p_.noise_dbm) + i);
-    r.rssi_dbm = dbm(p + i + mw(p_.noise_dbm));
+    r.sinr_db = dbm(p) - dbm(noise_mw_ + i);
+    r.rssi_dbm = dbm(p + i + noise_mw_);
     if (r.sinr_db < p_.capture_db) {
         ++n.counters.collisions;
         log(RadioEvent{f.end, node, RadioEvent::RxCollision, frame, f.src, r.rssi_dbm});
@@ -438,7 +459,7 @@ void Medium::capture(uint64_t id, const Frame& f) {
     if (pcap_->tap) {
         const Position at = sniffer_position();
         const auto power_mw = [&](int src, double tx_dbm) { return mw(rx_power_at(src, at, tx_dbm)); };
-        double others = mw(p_.noise_dbm);
+        double others = noise_mw_;
         const ChannelAir& frames = on_channel(f.channel);
         for (size_t k = frames.on_air_from(f.start); k < frames.size(); ++k) {
             const OnAir& g = frames.at(k);

@@ -24,6 +24,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <set>
@@ -201,10 +202,15 @@ private:
     };
     // A frame that reaches a receiver this far below the noise (beyond 2.2 km from a 0 dBm
     // sender at the default path loss; alleys side by side on one channel stand 16 km apart)
-    // is not posted to it: it can be neither locked on (nor counted below sensitivity) and
-    // moves the energy there by under 0.0005 dB. It is in every sum (CCA, RSSI, SINR), but
-    // the receiver evaluates them at its other events, not at that frame's start and end.
+    // is not on that receiver's air: it is not posted to it (it can be neither locked on nor
+    // counted below sensitivity) and is in none of its sums (CCA, RSSI, SINR), which it would
+    // move by under 0.0005 dB. The interaction range of the propagation model: the work of a
+    // frame is local however many alleys share its channel.
     static constexpr double kFaintBelowNoiseDb = 40.0;
+    // rx_mw(from, to, tx_dbm) >= faint_mw_: `to` hears the frame at all.
+    bool audible(int from, int to, double tx_dbm) const;
+    mutable double faint_tx_dbm_ = std::numeric_limits<double>::quiet_NaN();   // faint_d2_ is for this TX power
+    mutable double faint_d2_ = 0;   // m^2: a pair further apart is faint (with a margin)
     uint8_t channel_of(size_t node) const;   // a model's channel, or an antenna's
     void retune_index(int node, uint8_t channel);   // moves a radio to its channel's tuned_
     uint64_t announce(Frame f);   // a new frame on air: posted to the receivers tuned to it
@@ -230,8 +236,10 @@ private:
     Position sniffer_position() const;
 
     MediumParams p_;
+    double noise_mw_;   // the noise floor, mW
     double faint_mw_;   // kFaintBelowNoiseDb under the noise, mW
     std::vector<Node> nodes_;
+    std::vector<Position> pos_;   // nodes_[i].pos, side by side (audible's distance test)
     std::map<uint64_t, Frame> frames_;
     std::map<uint8_t, ChannelAir> by_channel_;
     // The radios tuned to each channel (as their channel() says; retuned() keeps it), in node

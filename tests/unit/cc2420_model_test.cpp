@@ -204,17 +204,19 @@ TEST(Medium, HiddenTerminalsCollideAtTheMiddle) {
     EXPECT_EQ(l.m.counters().rx_ok, 2u);
 }
 
-// A sender 5 km off reaches a listener at -151 dBm, 51 dB under the noise: the frame is in its
-// energy but brings it no air events (nothing to lock on, not counted below sensitivity). At
-// 300 m (-114 dBm) it is counted.
-TEST(Medium, AFaintFrameIsInTheEnergyButBringsNoEvents) {
+// A sender 5 km off reaches a listener at -151 dBm, 51 dB under the noise (past the medium's
+// interaction range, 40 dB under it): the frame is not on that listener's air at all, neither
+// in its energy nor bringing it events (nothing to lock on, not counted below sensitivity). At
+// 300 m (-114 dBm) it is on the air, and counted below sensitivity.
+TEST(Medium, AFaintFrameIsNotOnAFarListenersAir) {
     Line l(0, 300, 5000);   // a sends; m (node 2) is near, c (node 3) far
     Bench& b = l.b;
     listen(b, l.c);
     const double quiet = b.medium.energy_dbm(3, radio_test::ticks_to_ns(b.dev.now()));
     b.peer_send(l.a, frame(1, 20));
     b.advance_us(400);   // on air, past the SFD
-    EXPECT_GT(b.medium.energy_dbm(3, radio_test::ticks_to_ns(b.dev.now())), quiet);
+    EXPECT_EQ(b.medium.energy_dbm(3, radio_test::ticks_to_ns(b.dev.now())), quiet);
+    EXPECT_GT(b.medium.energy_dbm(2, radio_test::ticks_to_ns(b.dev.now())), quiet);
     b.advance_us(3000);
     EXPECT_EQ(b.medium.counters(3).below_sensitivity, 0u);
     EXPECT_EQ(b.medium.counters(2).below_sensitivity, 1u);
