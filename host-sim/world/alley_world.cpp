@@ -40,6 +40,7 @@ double AlleyWorld::bay_mm(Heading h, int q) const {
 }
 
 int AlleyWorld::add_robot(int id, Heading heading) {
+    settle();
     Robot r;
     r.id = id;
     r.heading = heading;
@@ -48,6 +49,7 @@ int AlleyWorld::add_robot(int id, Heading heading) {
         if (o.heading == heading && o.place == Place::Queued) ++q;
     r.x_mm = bay_mm(heading, q);
     robots_.push_back(r);
+    faults_.emplace_back();
     return int(robots_.size()) - 1;
 }
 
@@ -112,14 +114,17 @@ double AlleyWorld::gap_ahead_mm(int i) const {
 }
 
 int AlleyWorld::bumper_switches(int i) const {
+    settle();
     const Robot& r = robot(i);
-    const bool front = r.faults.bumper[0] >= 0 ? r.faults.bumper[0] > 0 : r.bumper_front;
-    const bool rear = r.faults.bumper[1] >= 0 ? r.faults.bumper[1] > 0 : r.bumper_rear;
+    const BodyFaults& f = faults_[size_t(i)];
+    const bool front = f.bumper[0] >= 0 ? f.bumper[0] > 0 : r.bumper_front;
+    const bool rear = f.bumper[1] >= 0 ? f.bumper[1] > 0 : r.bumper_rear;
     return (front ? 1 : 0) | (rear ? 2 : 0);
 }
 
 uint16_t AlleyWorld::ir_millivolts(int i) {
-    const BodyFaults& f = robots_[size_t(i)].faults;
+    settle();
+    const BodyFaults& f = faults_[size_t(i)];
     if (f.ir == BodyFaults::Ir::Stuck) return uint16_t(std::clamp(f.ir_mv, 0.0, 5000.0));
     const double gap = gap_ahead_mm(i);
     double mv;
@@ -138,15 +143,124 @@ uint16_t AlleyWorld::ir_millivolts(int i) {
 
 // Each side's target speed and grip follow from the drive and the faults alone.
 void AlleyWorld::work_out_sides() {
-    for (const Robot& r : robots_) {
-        const BodyFaults& f = r.faults;
+    for (size_t i = 0; i < robots_.size(); ++i) {
+        const Robot& r = robots_[i];
+        const BodyFaults& f = faults_[i];
         sides_.push_back(Sides{f.stall[0] ? 0.0 : r.drive.dir_left * speed_of_duty_[r.drive.duty_left],
                                f.stall[1] ? 0.0 : r.drive.dir_right * speed_of_duty_[r.drive.duty_right],
                                1.0 - f.slip[0], 1.0 - f.slip[1], f.slip[0] == 0 && f.slip[1] == 0});   // wheel slip
     }
 }
 
-void AlleyWorld::step(double dt) {
+void AlleyWorld::take_owed_steps() const {
+    AlleyWorld& self = const_cast<AlleyWorld&>(*this);   // never a const object: made to be stepped
+    const long n = owed_;
+    owed_ = 0;
+    long k = self.cruise(n, owed_dt_);   // as far as it goes (all of them, mostly)
+    for (; k < n; ++k) self.step_now(owed_dt_);
+}
+
+// Up to n steps of dt at once while they look for nothing and every body that moves is driven
+// (none coasts out): step_now's operations on each value, in the same order, robot by robot in
+// lanes of two (IEEE per lane, as the scalar ones; a full grip's product by 1 is exact), and
+// the slack counted down as there. Returns the steps taken; 0: let step_now take the next.
+long AlleyWorld::cruise(long n, double dt) {
+    using Lanes = double __attribute__((vector_size(16)));
+    constexpr int kMostPairs = 16;
+    if (dt != response_dt_ || touched_ != slack_touched_ || look_every_step_ || contact_ ||
+        int(sides_.size()) != size() || resting())
+        return 0;
+    // The steps before the slack runs out (the step that looks is step_now's).
+    const double moved_mm = speed_bound_ * dt;
+    double contact_slack = contact_slack_mm_, queue_slack = queue_slack_mm_;
+    long m = 0;
+    for (; m < n; ++m) {
+        const double c = contact_slack - 2 * moved_mm, q = queue_slack - moved_mm;
+        if (c < 0 || q < 0) break;
+        contact_slack = c;
+        queue_slack = q;
+    }
+    if (m == 0) return 0;
+    Lanes sl[kMostPairs], sr[kMostPairs], x[kMostPairs], tl[kMostPairs], tr[kMostPairs], gl[kMostPairs],
+        gr[kMostPairs], k[kMostPairs];
+    int lane_robot[2 * kMostPairs];
+    int lanes = 0;
+    for (int i = 0; i < size(); ++i) {
+        const Robot& r = robots_[size_t(i)];
+        if (r.place == Place::Escaped) continue;
+        const Sides& side = sides_[size_t(i)];
+        if (side.target_left == 0 && side.target_right == 0) {
+            if (r.speed_left == 0 && r.speed_right == 0) continue;   // adds nothing (step_now skips it)
+            return 0;   // coasting: it may come to rest in any step
+        }
+        if (lanes == 2 * kMostPairs) return 0;
+        const int p = lanes / 2, l = lanes % 2;
+        sl[p][l] = r.speed_left;
+        sr[p][l] = r.speed_right;
+        x[p][l] = r.x_mm;
+        tl[p][l] = side.target_left;
+        tr[p][l] = side.target_right;
+        gl[p][l] = side.full_grip ? 1.0 : side.grip_left;
+        gr[p][l] = side.full_grip ? 1.0 : side.grip_right;
+        k[p][l] = r.heading == Heading::East ? 0.5 * dt : -0.5 * dt;
+        lane_robot[lanes++] = i;
+    }
+    if (lanes == 0) return 0;
+    if (lanes % 2) {   // a lane that stays 0
+        const int p = lanes / 2;
+        sl[p][1] = sr[p][1] = x[p][1] = tl[p][1] = tr[p][1] = k[p][1] = 0;
+        gl[p][1] = gr[p][1] = 1;
+    }
+    const int pairs = (lanes + 1) / 2;
+    const Lanes a = {response_, response_};
+    for (long step = 0; step < m; ++step) {
+        for (int p = 0; p < pairs; ++p) {
+            sl[p] += (tl[p] - sl[p]) * a;
+            sr[p] += (tr[p] - sr[p]) * a;
+            x[p] += (sl[p] * gl[p] + sr[p] * gr[p]) * k[p];
+        }
+    }
+    for (int j = 0; j < lanes; ++j) {
+        Robot& r = robots_[size_t(lane_robot[j])];
+        r.speed_left = sl[j / 2][j % 2];
+        r.speed_right = sr[j / 2][j % 2];
+        r.x_mm = x[j / 2][j % 2];
+    }
+    contact_slack_mm_ = contact_slack;
+    queue_slack_mm_ = queue_slack;
+    rest_.clear();
+    return m;
+}
+
+// Steps from now whose slack keeps them from looking (with the margin of a few steps over the
+// rounding of the slack's repeated sums): 0 if the next step looks or may touch a bumper.
+long AlleyWorld::quiet_steps(double dt) const {
+    if (look_every_step_ || touched_ != slack_touched_ || contact_ || contact_slack_mm_ < 0 || queue_slack_mm_ < 0 ||
+        int(sides_.size()) != size())
+        return 0;
+    constexpr long kMost = 4096;
+    const double moved_mm = speed_bound_ * dt;
+    if (!(moved_mm > 0)) return kMost;
+    const double steps = std::min(contact_slack_mm_ / (2 * moved_mm), queue_slack_mm_ / moved_mm) - 2;
+    return steps >= double(kMost) ? kMost : steps < 1 ? 0 : long(steps);
+}
+
+bool AlleyWorld::step_later(double dt) {
+    if (owed_ > 0) {
+        if (dt != owed_dt_ || owed_ >= owed_budget_) return false;
+        ++owed_;
+        return true;
+    }
+    if (resting()) return false;
+    const long n = quiet_steps(dt);
+    if (n < 1) return false;
+    owed_dt_ = dt;
+    owed_budget_ = n;
+    owed_ = 1;
+    return true;
+}
+
+void AlleyWorld::step_now(double dt) {
     const MotorParams& m = p_.motor;
     if (dt != response_dt_) {   // the same quantum every step: exp() once
         response_dt_ = dt;
@@ -294,9 +408,10 @@ void AlleyWorld::resolve_contacts() {
 // speed moves towards its target (or stops), so it stays within the larger of the two.
 double AlleyWorld::speed_bound() const {
     double bound = 0;
-    for (const Robot& r : robots_) {
+    for (size_t i = 0; i < robots_.size(); ++i) {
+        const Robot& r = robots_[i];
         if (r.place == Place::Escaped) continue;
-        const double grip = std::max({1.0, 1.0 - r.faults.slip[0], 1.0 - r.faults.slip[1]});
+        const double grip = std::max({1.0, 1.0 - faults_[i].slip[0], 1.0 - faults_[i].slip[1]});
         const double target = std::max(std::abs(r.drive.dir_left) * speed_of_duty_[r.drive.duty_left],
                                        std::abs(r.drive.dir_right) * speed_of_duty_[r.drive.duty_right]);
         bound = std::max(bound, grip * std::max({target, std::fabs(r.speed_left), std::fabs(r.speed_right)}));

@@ -66,8 +66,7 @@ struct Robot {
     bool bumper_rear = false;   // ... at the rear end
     unsigned contacts = 0;      // bumper closures so far
     Drive drive;
-    BodyFaults faults;          // set_faults
-};
+};   // (48 bytes: a world steps its robots' bodies every quantum; their faults lie apart, faults())
 
 class AlleyWorld {
 public:
@@ -77,11 +76,28 @@ public:
     int add_robot(int id, Heading heading);
 
     // Advances the physics by dt seconds with each robot's current drive.
-    void step(double dt);
+    void step(double dt) {
+        settle();
+        step_now(dt);
+    }
+    // A step of dt owed instead (true), when no reader could tell it from one taken now: it
+    // can bring no two bodies into contact nor any across an entrance or exit line (the slack
+    // of the last look), nothing was changed from outside since, and the last step closed no
+    // bumper. Every reader and writer below takes the owed steps first, in order, so the world
+    // is the one stepped at once; a binding steps a moving alley in runs of quanta this way,
+    // in cache, instead of one quantum of every alley after another. False: step now.
+    bool step_later(double dt);
+    bool owes_steps() const { return owed_ > 0; }
+    // The drive last set (no step needed to read it).
+    const Drive& drive(int i) const { return robots_[size_t(i)].drive; }
     // Every body at rest and nothing changed since: a step would change nothing.
     // Whether the last step closed any bumper.
-    bool contact() const { return contact_; }
+    bool contact() const {
+        settle();
+        return contact_;
+    }
     bool resting() const {
+        settle();
         if (rest_.empty()) return false;
         if (touched_ != rest_touched_) {
             if (!unchanged_since_rest()) return false;
@@ -108,23 +124,29 @@ public:
 
     // (Counted: a world at rest looks whether anything changed only after one of these.)
     Robot& robot(int i) {
+        settle();
         ++touched_;
         return robots_[size_t(i)];
     }
-    const Robot& robot(int i) const { return robots_[size_t(i)]; }
+    const Robot& robot(int i) const {
+        settle();
+        return robots_[size_t(i)];
+    }
     int size() const { return int(robots_.size()); }
     const WorldParams& params() const { return p_; }
 
     // Robot i's body faults from now on (the world steps again, the sensors are fed again).
     void set_faults(int i, const BodyFaults& f) {
-        robots_[size_t(i)].faults = f;
+        settle();
+        faults_[size_t(i)] = f;
         ++faults_version_;
         rest_.clear();
         sides_.clear();
         contact_slack_mm_ = queue_slack_mm_ = -1;
         noisy_ir_ = 0;
-        for (const auto& r : robots_) noisy_ir_ += r.faults.ir == BodyFaults::Ir::Noisy ? 1 : 0;
+        for (const auto& g : faults_) noisy_ir_ += g.ir == BodyFaults::Ir::Noisy ? 1 : 0;
     }
+    const BodyFaults& faults(int i) const { return faults_[size_t(i)]; }
     // Changes with every set_faults (a binding feeds the sensors again).
     uint64_t faults_version() const { return faults_version_; }
     // Some ranger has a noisy fault now (its readings change at every sample).
@@ -134,12 +156,27 @@ public:
 
     // Contacts and place changes are looked for at every step (a reference for tests: the
     // results are the same as with the looks skipped while none can happen).
-    void look_every_step(bool on) { look_every_step_ = on; }
+    void look_every_step(bool on) {
+        settle();
+        look_every_step_ = on;
+    }
 
     // The speed a side reaches at a steady duty (mm/s): the calibration target of the firmware's move.
     double steady_speed_mm_s(uint8_t duty) const;
 
 private:
+    void step_now(double dt);
+    // The owed steps, taken (a world that is not const behind the const readers: this is
+    // their lazy part, as a cache's).
+    void settle() const {
+        if (owed_ > 0) take_owed_steps();
+    }
+    void take_owed_steps() const;
+    long cruise(long n, double dt);
+    mutable long owed_ = 0;    // steps of owed_dt_ not taken yet
+    double owed_dt_ = 0;
+    long owed_budget_ = 0;     // how many more may be owed (step_later)
+    long quiet_steps(double dt) const;
     double entrance_mm(Heading h) const;     // centre of the first cell for the heading
     double bay_mm(Heading h, int q) const;   // centre of the q-th waiting position
     void update_queues();
@@ -147,10 +184,7 @@ private:
 
     WorldParams p_;
     std::vector<Robot> robots_;
-    std::mt19937_64 rng_;
-    std::normal_distribution<double> noise_{0.0, 1.0};
-    std::mt19937_64 fault_rng_;   // the noisy rangers' draws (apart from the ordinary noise's)
-    std::normal_distribution<double> fault_noise_{0.0, 1.0};
+    std::vector<BodyFaults> faults_;   // per robot (set_faults)
     uint64_t faults_version_ = 0;
     int noisy_ir_ = 0;
     double response_dt_ = -1.0, response_ = 0.0;   // the motors' first-order step for the last dt
@@ -167,7 +201,6 @@ private:
     bool contact_ = false;
     mutable uint64_t rest_touched_ = 0;   // touched_ when rest_ was last seen unchanged
     bool unchanged_since_rest() const;
-    double speed_of_duty_[256];   // steady_speed_mm_s per duty, for the parameters
     std::vector<int> by_x_;       // robot indices by position at the last look (resolve_contacts)
     // Looks for contacts and place changes only when one can happen: after a look, how far (mm)
     // the bodies may still close in on each other before two could touch, and how far any may
@@ -185,6 +218,12 @@ private:
     double speed_bound() const;
     void work_out_sides();
     double start_[2], end_[2];    // per heading (West, East): the entrance and exit lines along it (update_queues)
+    // (The large and seldom read members last: the fields above are read at every tick.)
+    double speed_of_duty_[256];   // steady_speed_mm_s per duty, for the parameters
+    std::mt19937_64 rng_;
+    std::normal_distribution<double> noise_{0.0, 1.0};
+    std::mt19937_64 fault_rng_;   // the noisy rangers' draws (apart from the ordinary noise's)
+    std::normal_distribution<double> fault_noise_{0.0, 1.0};
 };
 
 }  // namespace world

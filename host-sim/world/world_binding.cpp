@@ -1,5 +1,7 @@
 #include "world/world_binding.hpp"
 
+#include <algorithm>
+#include <stdexcept>
 #include <utility>
 
 namespace world {
@@ -26,10 +28,8 @@ Drive WorldBinding::read_drive(const sim::Node& node) { return decode(node.motor
 void WorldBinding::attach(int robot_index, sim::Node& node) {
     Link l{robot_index, &node};
     const size_t k = links_.size();
-    if (k / 64 >= ran_.size()) {
-        ran_.push_back(0);
-        unflagged_.push_back(0);
-    }
+    if (k / 64 >= kWords) throw std::length_error("WorldBinding: more than 256 robots in one alley");
+    words_ = std::max(words_, k / 64 + 1);
     if (!node.flag_outputs(&ran_[k / 64], uint64_t(1) << (k % 64))) unflagged_[k / 64] |= uint64_t(1) << (k % 64);
     // Noise-free, the ranger's voltage follows from the bodies, which move only in tick(): a
     // node that can computes it when its firmware converts ADC0 (5 samples per slot), the same
@@ -44,26 +44,26 @@ void WorldBinding::attach(int robot_index, sim::Node& node) {
 bool WorldBinding::quiet() const {
     if (!fed_ || world_.params().ir_noise_mv > 0 || world_.noisy_ir() || world_.faults_version() != faults_seen_)
         return false;
-    for (size_t w = 0; w < ran_.size(); ++w)
+    for (size_t w = 0; w < words_; ++w)
         if (ran_[w] | unflagged_[w]) return false;   // a node to read (or one that cannot say)
-    return world_.resting();
+    return !world_.owes_steps() && world_.resting();   // (owed: the world moved, and still steps)
 }
 
 void WorldBinding::tick(double dt) {
     bool drives_same = true;
     // The links whose firmware ran since, 64 at a time, in link order (most words are 0).
-    for (size_t w = 0; w < ran_.size(); ++w) {
+    for (size_t w = 0; w < words_; ++w) {
         uint64_t due = ran_[w] | unflagged_[w];
         ran_[w] = 0;
         for (; due; due &= due - 1) {
             const Link& l = links_[w * 64 + size_t(__builtin_ctzll(due))];
             const Drive d = read_drive(*l.node);
-            const Drive& now = std::as_const(world_).robot(l.robot).drive;
+            const Drive& now = world_.drive(l.robot);
             if (d.duty_left == now.duty_left && d.duty_right == now.duty_right && d.dir_left == now.dir_left &&
                 d.dir_right == now.dir_right)
                 continue;
             drives_same = false;
-            world_.robot(l.robot).drive = d;
+            world_.robot(l.robot).drive = d;   // (the steps owed with the drive before, first)
         }
     }
     const AlleyWorld& world = world_;   // reads below (robot(i) for writing is counted)
@@ -74,9 +74,13 @@ void WorldBinding::tick(double dt) {
     const bool faults_changed = world_.faults_version() != faults_seen_;
     faults_seen_ = world_.faults_version();
     const bool noisy = world_.params().ir_noise_mv > 0 || world_.noisy_ir();
-    if (drives_same && fed_ && !noisy && !faults_changed && world_.resting()) return;
-    world_.step(dt);
     const bool all_on_demand = on_demand_ == links_.size();
+    const bool same = drives_same && fed_ && !noisy && !faults_changed;
+    // A step whose outcome only the rangers (sampled on demand) and the readers of the bodies
+    // see: owed, taken when one looks (AlleyWorld::step_later).
+    if (same && all_on_demand && bumpers_open_ && world_.step_later(dt)) return;
+    if (same && world_.resting()) return;
+    world_.step(dt);
     if (all_on_demand && bumpers_open_ && !world_.contact() && !faults_changed) return;   // nothing to feed
     // What the rangers see follows from every robot's position, place and drive direction
     // alone: with noise-free sensors and none of them changed since the last tick, the

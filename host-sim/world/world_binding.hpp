@@ -6,7 +6,7 @@
 // (INT0) and PD1 (INT1), closing to ground. The pin map is the robot board's (firmware/boards/robot/board.hpp).
 // Any sim::Node will do: a simavr robot's registers or a native robot's host
 // HAL device (sim::Node's robot I/O).
-#include <deque>
+#include <array>
 #include <vector>
 
 #include "timeline/node.hpp"
@@ -17,6 +17,8 @@ namespace world {
 class WorldBinding {
 public:
     explicit WorldBinding(AlleyWorld& world) : world_(world) {}
+    WorldBinding(const WorldBinding&) = delete;   // its nodes point into it (ran_)
+    WorldBinding& operator=(const WorldBinding&) = delete;
 
     // Robot `robot_index` of the world is driven by `node` (which then reads its ranger from
     // this binding's world, when it can sample on demand: keep both alive while it runs).
@@ -41,10 +43,12 @@ private:
         int last_bumpers = -1;   // bit 0 front, bit 1 rear closed
         bool ir_on_demand = false;   // the node reads ADC0 from the world when it converts
     };
-    // Bit k % 64 of word k / 64: link k's node ran since its drive was read (a deque: the words
-    // stay in place as links are added).
-    std::deque<uint64_t> ran_;
-    std::deque<uint64_t> unflagged_;   // the same bits: nodes that cannot flag, read every tick
+    // Bit k % 64 of word k / 64: link k's node ran since its drive was read (in the binding, in
+    // place: the nodes hold pointers to the words).
+    static constexpr size_t kWords = 4;   // links: an alley's robots (at most 16 for the game)
+    std::array<uint64_t, kWords> ran_{};
+    std::array<uint64_t, kWords> unflagged_{};   // the same bits: nodes that cannot flag, read every tick
+    size_t words_ = 0;   // words in use
     bool fed_ = false;   // every sensor fed once
     size_t on_demand_ = 0;        // links whose ranger is sampled on demand
     bool bumpers_open_ = false;   // every bumper last fed open

@@ -309,3 +309,56 @@ TEST(AlleyWorld, LooksSkippedWhileNoContactOrLineCanComeGiveTheSameBodies) {
     EXPECT_GT(escapes, 0u);
     EXPECT_GT(place_changes, escapes);
 }
+
+TEST(AlleyWorld, StepsOwedAndTakenLaterGiveTheBodiesOfStepsTakenAtOnce) {
+    // A binding owes the steps no reader could tell (step_later) and the world takes them when
+    // one looks, driven bodies in lanes of two (cruise): random drives for 40 simulated s in a
+    // 5-cell alley, one robot's wheels slipping (the grip's lanes), read at every drive change
+    // and every 997 steps, must give the bodies of a world stepped at once, bit for bit.
+    WorldParams p;
+    p.cells = 5;
+    AlleyWorld at_once(p), later(p);
+    for (AlleyWorld* w : {&at_once, &later}) {
+        for (int k = 0; k < 5; ++k) w->add_robot(k + 1, k < 3 ? Heading::East : Heading::West);
+        BodyFaults slip;
+        slip.slip[0] = 0.25;
+        w->set_faults(1, slip);
+    }
+    std::mt19937 rng(11);
+    const double dt = 160e-6;
+    long owed = 0, compared = 0;
+    auto same = [&](int step) {
+        for (int i = 0; i < 5; ++i) {
+            const Robot& a = std::as_const(at_once).robot(i);
+            const Robot& b = std::as_const(later).robot(i);
+            ASSERT_EQ(a.x_mm, b.x_mm) << "robot " << i << " step " << step;
+            ASSERT_EQ(a.speed_left, b.speed_left) << "robot " << i << " step " << step;
+            ASSERT_EQ(a.speed_right, b.speed_right) << "robot " << i << " step " << step;
+            ASSERT_EQ(a.place, b.place) << "robot " << i << " step " << step;
+            ASSERT_EQ(a.contacts, b.contacts) << "robot " << i << " step " << step;
+            ASSERT_EQ(at_once.bumper_switches(i), later.bumper_switches(i)) << "robot " << i << " step " << step;
+        }
+        ++compared;
+    };
+    for (int step = 0; step < 250000; ++step) {
+        if (step % 400 == 0 && step < 190000) {
+            same(step);
+            const int i = int(rng() % 5);
+            const int pick = int(rng() % 10);
+            const int dir = pick < 5 ? 1 : pick < 8 ? -1 : 0;
+            const uint8_t duty = uint8_t(rng() % 256);
+            drive(at_once.robot(i), dir, duty);
+            drive(later.robot(i), dir, duty);
+        }
+        if (step == 190000)
+            for (int i = 0; i < 5; ++i)
+                for (AlleyWorld* w : {&at_once, &later}) drive(w->robot(i), i < 3 ? 1 : -1, 200);
+        at_once.step(dt);
+        if (later.step_later(dt)) ++owed;
+        else later.step(dt);
+        if (step % 997 == 0) same(step);
+    }
+    same(250000);
+    std::printf("%ld of 250000 steps owed, %ld comparisons\n", owed, compared);
+    EXPECT_GT(owed, 100000);   // most steps were owed and taken later
+}
