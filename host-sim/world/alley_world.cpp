@@ -156,17 +156,21 @@ void AlleyWorld::take_owed_steps() const {
     AlleyWorld& self = const_cast<AlleyWorld&>(*this);   // never a const object: made to be stepped
     const long n = owed_;
     owed_ = 0;
-    long k = self.cruise(n, owed_dt_);   // as far as it goes (all of them, mostly)
-    for (; k < n; ++k) self.step_now(owed_dt_);
+    for (long k = 0; k < n;) {
+        k += self.cruise(n - k, owed_dt_);   // as far as it goes (all of them, mostly)
+        if (k == n) break;
+        self.step_now(owed_dt_);   // one that looks, or where a body comes to rest
+        ++k;
+    }
 }
 
-// Up to n steps of dt at once while they look for nothing and every body that moves is driven
-// (none coasts out): step_now's operations on each value, in the same order, robot by robot in
+// Up to n steps of dt at once while they look for nothing and no body comes to rest (that step
+// is step_now's): step_now's operations on each value, in the same order, robot by robot in
 // lanes of two (IEEE per lane, as the scalar ones; a full grip's product by 1 is exact), and
 // the slack counted down as there. Returns the steps taken; 0: let step_now take the next.
-long AlleyWorld::cruise(long n, double dt) {
-    using Lanes = double __attribute__((vector_size(16)));
-    constexpr int kMostPairs = 16;
+__attribute__((target_clones("avx2", "default"))) long AlleyWorld::cruise(long n, double dt) {
+    using Lanes = double __attribute__((vector_size(32)));   // four lanes (two SSE2 registers, or one AVX)
+    constexpr int kMostPairs = 8;   // groups of four lanes
     if (dt != response_dt_ || touched_ != slack_touched_ || look_every_step_ || contact_ ||
         int(sides_.size()) != size() || resting())
         return 0;
@@ -175,29 +179,31 @@ long AlleyWorld::cruise(long n, double dt) {
     double contact_slack = contact_slack_mm_, queue_slack = queue_slack_mm_;
     long m = 0;
     for (; m < n; ++m) {
-        const double c = contact_slack - 2 * moved_mm, q = queue_slack - moved_mm;
-        if (c < 0 || q < 0) break;
-        contact_slack = c;
-        queue_slack = q;
+        contact_slack -= 2 * moved_mm;
+        queue_slack -= moved_mm;
+        if (contact_slack < 0 || queue_slack < 0) break;
     }
     if (m == 0) return 0;
-    Lanes sl[kMostPairs], sr[kMostPairs], x[kMostPairs], tl[kMostPairs], tr[kMostPairs], gl[kMostPairs],
+    using Mask = long __attribute__((vector_size(32)));
+    // Two sets of speeds and positions: a step goes from one to the other, and a step in which a
+    // body comes to rest is dropped (the set it started from is kept).
+    Lanes sl[2][kMostPairs], sr[2][kMostPairs], x[2][kMostPairs], tl[kMostPairs], tr[kMostPairs], gl[kMostPairs],
         gr[kMostPairs], k[kMostPairs];
-    int lane_robot[2 * kMostPairs];
+    Mask coasting[kMostPairs];   // both targets 0: at rest once both speeds are under kRestMmS
+    int lane_robot[4 * kMostPairs];
     int lanes = 0;
     for (int i = 0; i < size(); ++i) {
         const Robot& r = robots_[size_t(i)];
         if (r.place == Place::Escaped) continue;
         const Sides& side = sides_[size_t(i)];
-        if (side.target_left == 0 && side.target_right == 0) {
-            if (r.speed_left == 0 && r.speed_right == 0) continue;   // adds nothing (step_now skips it)
-            return 0;   // coasting: it may come to rest in any step
-        }
-        if (lanes == 2 * kMostPairs) return 0;
-        const int p = lanes / 2, l = lanes % 2;
-        sl[p][l] = r.speed_left;
-        sr[p][l] = r.speed_right;
-        x[p][l] = r.x_mm;
+        const bool coasts = side.target_left == 0 && side.target_right == 0;
+        if (coasts && r.speed_left == 0 && r.speed_right == 0) continue;   // adds nothing (step_now skips it)
+        if (lanes == 4 * kMostPairs) return 0;
+        const int p = lanes / 4, l = lanes % 4;
+        sl[0][p][l] = r.speed_left;
+        sr[0][p][l] = r.speed_right;
+        x[0][p][l] = r.x_mm;
+        coasting[p][l] = coasts ? -1 : 0;
         tl[p][l] = side.target_left;
         tr[p][l] = side.target_right;
         gl[p][l] = side.full_grip ? 1.0 : side.grip_left;
@@ -206,30 +212,44 @@ long AlleyWorld::cruise(long n, double dt) {
         lane_robot[lanes++] = i;
     }
     if (lanes == 0) return 0;
-    if (lanes % 2) {   // a lane that stays 0
-        const int p = lanes / 2;
-        sl[p][1] = sr[p][1] = x[p][1] = tl[p][1] = tr[p][1] = k[p][1] = 0;
-        gl[p][1] = gr[p][1] = 1;
+    for (int j = lanes; j % 4; ++j) {   // lanes that stay 0
+        const int p = j / 4, l = j % 4;
+        sl[0][p][l] = sr[0][p][l] = x[0][p][l] = tl[p][l] = tr[p][l] = k[p][l] = 0;
+        gl[p][l] = gr[p][l] = 1;
+        coasting[p][l] = 0;
     }
-    const int pairs = (lanes + 1) / 2;
-    const Lanes a = {response_, response_};
-    for (long step = 0; step < m; ++step) {
+    const int pairs = (lanes + 3) / 4;
+    const Lanes a = {response_, response_, response_, response_};
+    int from = 0;
+    long step = 0;
+    for (; step < m; ++step) {
+        const int to = from ^ 1;
+        Mask rests = {0, 0, 0, 0};
         for (int p = 0; p < pairs; ++p) {
-            sl[p] += (tl[p] - sl[p]) * a;
-            sr[p] += (tr[p] - sr[p]) * a;
-            x[p] += (sl[p] * gl[p] + sr[p] * gr[p]) * k[p];
+            const Lanes l = sl[from][p] + (tl[p] - sl[from][p]) * a;
+            const Lanes r = sr[from][p] + (tr[p] - sr[from][p]) * a;
+            rests |= coasting[p] & (l < kRestMmS) & (l > -kRestMmS) & (r < kRestMmS) & (r > -kRestMmS);
+            sl[to][p] = l;
+            sr[to][p] = r;
+            x[to][p] = x[from][p] + (l * gl[p] + r * gr[p]) * k[p];
         }
+        if (rests[0] | rests[1] | rests[2] | rests[3]) break;   // a body comes to rest in this step: step_now's
+        from = to;
     }
+    if (step == 0) return 0;
     for (int j = 0; j < lanes; ++j) {
         Robot& r = robots_[size_t(lane_robot[j])];
-        r.speed_left = sl[j / 2][j % 2];
-        r.speed_right = sr[j / 2][j % 2];
-        r.x_mm = x[j / 2][j % 2];
+        r.speed_left = sl[from][j / 4][j % 4];
+        r.speed_right = sr[from][j / 4][j % 4];
+        r.x_mm = x[from][j / 4][j % 4];
     }
-    contact_slack_mm_ = contact_slack;
-    queue_slack_mm_ = queue_slack;
+    // The slack as the steps taken left it.
+    for (long j = 0; j < step; ++j) {
+        contact_slack_mm_ -= 2 * moved_mm;
+        queue_slack_mm_ -= moved_mm;
+    }
     rest_.clear();
-    return m;
+    return step;
 }
 
 // Steps from now whose slack keeps them from looking (with the margin of a few steps over the

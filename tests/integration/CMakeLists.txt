@@ -268,7 +268,9 @@ endforeach()
 # ./alley COMMAND --help for every command: its usage, exit 0, nothing built or written.
 add_test(NAME alley.help-runs-nothing COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/alley_help_test.sh
          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/alley-help)
-set_tests_properties(alley.help-runs-nothing PROPERTIES LABELS "integration;cli" TIMEOUT 600)
+# Alone: it checks that --help leaves the build tree's .ninja_log as it was, which a test that
+# builds beside it would append to.
+set_tests_properties(alley.help-runs-nothing PROPERTIES LABELS "integration;cli" TIMEOUT 600 RUN_SERIAL TRUE)
 # ./alley sim with the user's --scenario and --out, the build's progress on stderr, the bash completion.
 add_test(NAME alley.sim-arguments-progress-completion COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/alley_wrapper_test.sh
          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} $<TARGET_FILE:alley-sim> ${CMAKE_CURRENT_BINARY_DIR}/alley-wrapper)
