@@ -164,18 +164,9 @@ void AlleyWorld::take_owed_steps() const {
     }
 }
 
-// Up to n steps of dt at once while they look for nothing and no body comes to rest (that step
-// is step_now's): step_now's operations on each value, in the same order, robot by robot in
-// lanes of two (IEEE per lane, as the scalar ones; a full grip's product by 1 is exact), and
-// the slack counted down as there. Returns the steps taken; 0: let step_now take the next.
-__attribute__((target_clones("avx2", "default"))) long AlleyWorld::cruise(long n, double dt) {
-    using Lanes = double __attribute__((vector_size(32)));   // four lanes (two SSE2 registers, or one AVX)
-    constexpr int kMostPairs = 8;   // groups of four lanes
-    if (dt != response_dt_ || touched_ != slack_touched_ || look_every_step_ || contact_ ||
-        int(sides_.size()) != size() || resting())
-        return 0;
-    // The steps before the slack runs out (the step that looks is step_now's).
-    const double moved_mm = speed_bound_ * dt;
+// Of the next n steps, how many step_now would take without a look (the slack counted down as
+// there: the step that looks is step_now's).
+long AlleyWorld::steps_before_look(long n, double moved_mm) const {
     double contact_slack = contact_slack_mm_, queue_slack = queue_slack_mm_;
     long m = 0;
     for (; m < n; ++m) {
@@ -183,14 +174,60 @@ __attribute__((target_clones("avx2", "default"))) long AlleyWorld::cruise(long n
         queue_slack -= moved_mm;
         if (contact_slack < 0 || queue_slack < 0) break;
     }
+    return m;
+}
+
+namespace {
+using Lanes = double __attribute__((vector_size(32)));   // four lanes (one AVX register, or two SSE2)
+using Mask = long __attribute__((vector_size(32)));
+constexpr int kMostQuads = 8;   // groups of four lanes: 32 bodies
+
+// The bodies of a cruise, four lanes to a group. Two sets of speeds and positions: a step goes
+// from one to the other, and a step in which a body comes to rest is dropped (the set it
+// started from is kept).
+struct CruiseLanes {
+    Lanes sl[2][kMostQuads], sr[2][kMostQuads], x[2][kMostQuads];
+    Lanes tl[kMostQuads], tr[kMostQuads], gl[kMostQuads], gr[kMostQuads], k[kMostQuads];
+    Mask coasting[kMostQuads];   // both targets 0: at rest once both speeds are under kRestMmS
+    int quads = 0;
+    int from = 0;   // the set that holds the bodies
+};
+
+// Up to m steps of step_now's arithmetic with the response a; the steps taken.
+__attribute__((target_clones("avx2", "default"))) long step_lanes(CruiseLanes& c, double response, long m) {
+    const Lanes a = {response, response, response, response};
+    long step = 0;
+    for (; step < m; ++step) {
+        const int from = c.from, to = from ^ 1;
+        Mask rests = {0, 0, 0, 0};
+        for (int q = 0; q < c.quads; ++q) {
+            const Lanes l = c.sl[from][q] + (c.tl[q] - c.sl[from][q]) * a;
+            const Lanes r = c.sr[from][q] + (c.tr[q] - c.sr[from][q]) * a;
+            rests |= c.coasting[q] & (l < kRestMmS) & (l > -kRestMmS) & (r < kRestMmS) & (r > -kRestMmS);
+            c.sl[to][q] = l;
+            c.sr[to][q] = r;
+            c.x[to][q] = c.x[from][q] + (l * c.gl[q] + r * c.gr[q]) * c.k[q];
+        }
+        if (rests[0] | rests[1] | rests[2] | rests[3]) break;   // a body comes to rest in this step: step_now's
+        c.from = to;
+    }
+    return step;
+}
+}  // namespace
+
+// Up to n steps of dt at once while they look for nothing and no body comes to rest (that step
+// is step_now's): step_now's operations on each value, in the same order, robot by robot in
+// lanes of four (IEEE per lane, as the scalar ones; a full grip's product by 1 is exact), and
+// the slack counted down as there. Returns the steps taken; 0: let step_now take the next.
+long AlleyWorld::cruise(long n, double dt) {
+    if (dt != response_dt_ || touched_ != slack_touched_ || look_every_step_ || contact_ ||
+        int(sides_.size()) != size() || resting())
+        return 0;
+    const double moved_mm = speed_bound_ * dt;
+    const long m = steps_before_look(n, moved_mm);
     if (m == 0) return 0;
-    using Mask = long __attribute__((vector_size(32)));
-    // Two sets of speeds and positions: a step goes from one to the other, and a step in which a
-    // body comes to rest is dropped (the set it started from is kept).
-    Lanes sl[2][kMostPairs], sr[2][kMostPairs], x[2][kMostPairs], tl[kMostPairs], tr[kMostPairs], gl[kMostPairs],
-        gr[kMostPairs], k[kMostPairs];
-    Mask coasting[kMostPairs];   // both targets 0: at rest once both speeds are under kRestMmS
-    int lane_robot[4 * kMostPairs];
+    CruiseLanes c;
+    int lane_robot[4 * kMostQuads];
     int lanes = 0;
     for (int i = 0; i < size(); ++i) {
         const Robot& r = robots_[size_t(i)];
@@ -198,58 +235,41 @@ __attribute__((target_clones("avx2", "default"))) long AlleyWorld::cruise(long n
         const Sides& side = sides_[size_t(i)];
         const bool coasts = side.target_left == 0 && side.target_right == 0;
         if (coasts && r.speed_left == 0 && r.speed_right == 0) continue;   // adds nothing (step_now skips it)
-        if (lanes == 4 * kMostPairs) return 0;
-        const int p = lanes / 4, l = lanes % 4;
-        sl[0][p][l] = r.speed_left;
-        sr[0][p][l] = r.speed_right;
-        x[0][p][l] = r.x_mm;
-        coasting[p][l] = coasts ? -1 : 0;
-        tl[p][l] = side.target_left;
-        tr[p][l] = side.target_right;
-        gl[p][l] = side.full_grip ? 1.0 : side.grip_left;
-        gr[p][l] = side.full_grip ? 1.0 : side.grip_right;
-        k[p][l] = r.heading == Heading::East ? 0.5 * dt : -0.5 * dt;
+        if (lanes == 4 * kMostQuads) return 0;
+        const int q = lanes / 4, l = lanes % 4;
+        c.sl[0][q][l] = r.speed_left;
+        c.sr[0][q][l] = r.speed_right;
+        c.x[0][q][l] = r.x_mm;
+        c.coasting[q][l] = coasts ? -1 : 0;
+        c.tl[q][l] = side.target_left;
+        c.tr[q][l] = side.target_right;
+        c.gl[q][l] = side.full_grip ? 1.0 : side.grip_left;
+        c.gr[q][l] = side.full_grip ? 1.0 : side.grip_right;
+        c.k[q][l] = r.heading == Heading::East ? 0.5 * dt : -0.5 * dt;
         lane_robot[lanes++] = i;
     }
     if (lanes == 0) return 0;
     for (int j = lanes; j % 4; ++j) {   // lanes that stay 0
-        const int p = j / 4, l = j % 4;
-        sl[0][p][l] = sr[0][p][l] = x[0][p][l] = tl[p][l] = tr[p][l] = k[p][l] = 0;
-        gl[p][l] = gr[p][l] = 1;
-        coasting[p][l] = 0;
+        const int q = j / 4, l = j % 4;
+        c.sl[0][q][l] = c.sr[0][q][l] = c.x[0][q][l] = c.tl[q][l] = c.tr[q][l] = c.k[q][l] = 0;
+        c.gl[q][l] = c.gr[q][l] = 1;
+        c.coasting[q][l] = 0;
     }
-    const int pairs = (lanes + 3) / 4;
-    const Lanes a = {response_, response_, response_, response_};
-    int from = 0;
-    long step = 0;
-    for (; step < m; ++step) {
-        const int to = from ^ 1;
-        Mask rests = {0, 0, 0, 0};
-        for (int p = 0; p < pairs; ++p) {
-            const Lanes l = sl[from][p] + (tl[p] - sl[from][p]) * a;
-            const Lanes r = sr[from][p] + (tr[p] - sr[from][p]) * a;
-            rests |= coasting[p] & (l < kRestMmS) & (l > -kRestMmS) & (r < kRestMmS) & (r > -kRestMmS);
-            sl[to][p] = l;
-            sr[to][p] = r;
-            x[to][p] = x[from][p] + (l * gl[p] + r * gr[p]) * k[p];
-        }
-        if (rests[0] | rests[1] | rests[2] | rests[3]) break;   // a body comes to rest in this step: step_now's
-        from = to;
-    }
-    if (step == 0) return 0;
+    c.quads = (lanes + 3) / 4;
+    const long steps = step_lanes(c, response_, m);
+    if (steps == 0) return 0;
     for (int j = 0; j < lanes; ++j) {
         Robot& r = robots_[size_t(lane_robot[j])];
-        r.speed_left = sl[from][j / 4][j % 4];
-        r.speed_right = sr[from][j / 4][j % 4];
-        r.x_mm = x[from][j / 4][j % 4];
+        r.speed_left = c.sl[c.from][j / 4][j % 4];
+        r.speed_right = c.sr[c.from][j / 4][j % 4];
+        r.x_mm = c.x[c.from][j / 4][j % 4];
     }
-    // The slack as the steps taken left it.
-    for (long j = 0; j < step; ++j) {
+    for (long j = 0; j < steps; ++j) {   // the slack as the steps taken left it
         contact_slack_mm_ -= 2 * moved_mm;
         queue_slack_mm_ -= moved_mm;
     }
     rest_.clear();
-    return step;
+    return steps;
 }
 
 // Steps from now whose slack keeps them from looking (with the margin of a few steps over the

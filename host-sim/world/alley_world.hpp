@@ -173,6 +173,7 @@ private:
     }
     void take_owed_steps() const;
     long cruise(long n, double dt);
+    long steps_before_look(long n, double moved_mm) const;
     mutable long owed_ = 0;    // steps of owed_dt_ not taken yet
     double owed_dt_ = 0;
     long owed_budget_ = 0;     // how many more may be owed (step_later)
