@@ -259,9 +259,39 @@ TEST(AlleyWorld, ACoastingRobotComesToRestWhereItsRunOutEnds) {
     EXPECT_NEAR(w.robot(a).x_mm, ahead, 0.01 * 300.0 * tau);
 }
 
+namespace {
+// A new drive for one of the five robots of both worlds: forwards half the time.
+void drive_at_random(std::mt19937& rng, AlleyWorld& a, AlleyWorld& b) {
+    const int i = int(rng() % 5);
+    const int pick = int(rng() % 10);
+    const int dir = pick < 5 ? 1 : pick < 8 ? -1 : 0;
+    const uint8_t duty = uint8_t(rng() % 256);
+    drive(a.robot(i), dir, duty);
+    drive(b.robot(i), dir, duty);
+}
+
+// The end of a run: W backs out of the way, E drives out at the east end.
+void drive_out(AlleyWorld& a, AlleyWorld& b) {
+    for (int i = 0; i < 5; ++i)
+        for (AlleyWorld* w : {&a, &b}) drive(w->robot(i), i < 3 ? 1 : -1, 200);
+}
+
+// Robot i of two worlds, bit for bit: position, speeds, place, contacts and bumpers.
+void expect_same_body(const AlleyWorld& w, const AlleyWorld& v, int i, int step) {
+    const Robot& a = w.robot(i);
+    const Robot& b = v.robot(i);
+    ASSERT_EQ(a.x_mm, b.x_mm) << "robot " << i << " step " << step;
+    ASSERT_EQ(a.speed_left, b.speed_left) << "robot " << i << " step " << step;
+    ASSERT_EQ(a.speed_right, b.speed_right) << "robot " << i << " step " << step;
+    ASSERT_EQ(a.place, b.place) << "robot " << i << " step " << step;
+    ASSERT_EQ(a.contacts, b.contacts) << "robot " << i << " step " << step;
+    ASSERT_EQ(w.bumper_switches(i), v.bumper_switches(i)) << "robot " << i << " step " << step;
+}
+}  // namespace
+
 TEST(AlleyWorld, LooksSkippedWhileNoContactOrLineCanComeGiveTheSameBodies) {
     // Contacts and place changes are looked for only when a body may have come within reach;
-    // random drives for 40 simulated s in a 5-cell alley (heads-on meetings, queues entering,
+    // random drives (one every 64 ms, the last 9.6 s driving out) for 40 simulated s in a 5-cell alley (heads-on meetings, queues entering,
     // escapes, backing out) must give, at every step, the bodies of a world that looks every step.
     WorldParams p;
     p.cells = 5;
@@ -273,30 +303,15 @@ TEST(AlleyWorld, LooksSkippedWhileNoContactOrLineCanComeGiveTheSameBodies) {
     const double dt = 160e-6;
     unsigned contacts = 0, escapes = 0, place_changes = 0;
     for (int step = 0; step < 250000; ++step) {
-        if (step % 400 == 0 && step < 190000) {   // a new drive for one robot every 64 ms: forwards half the time
-            const int i = int(rng() % 5);
-            const int pick = int(rng() % 10);
-            const int dir = pick < 5 ? 1 : pick < 8 ? -1 : 0;
-            const uint8_t duty = uint8_t(rng() % 256);
-            drive(skipping.robot(i), dir, duty);
-            drive(looking.robot(i), dir, duty);
-        }
-        if (step == 190000)   // the last 9.6 s: W backs out of the way, E drives out at the east end
-            for (int i = 0; i < 5; ++i)
-                for (AlleyWorld* w : {&skipping, &looking}) drive(w->robot(i), i < 3 ? 1 : -1, 200);
+        if (step % 400 == 0 && step < 190000) drive_at_random(rng, skipping, looking);
+        if (step == 190000) drive_out(skipping, looking);
         std::vector<Place> before;
         for (int i = 0; i < 5; ++i) before.push_back(looking.robot(i).place);
         skipping.step(dt);
         looking.step(dt);
         for (int i = 0; i < 5; ++i) {
-            const Robot& a = std::as_const(skipping).robot(i);
+            ASSERT_NO_FATAL_FAILURE(expect_same_body(skipping, looking, i, step));
             const Robot& b = std::as_const(looking).robot(i);
-            ASSERT_EQ(a.x_mm, b.x_mm) << "robot " << i << " step " << step;
-            ASSERT_EQ(a.speed_left, b.speed_left) << "robot " << i << " step " << step;
-            ASSERT_EQ(a.speed_right, b.speed_right) << "robot " << i << " step " << step;
-            ASSERT_EQ(a.place, b.place) << "robot " << i << " step " << step;
-            ASSERT_EQ(skipping.bumper_switches(i), looking.bumper_switches(i)) << "robot " << i << " step " << step;
-            ASSERT_EQ(a.contacts, b.contacts) << "robot " << i << " step " << step;
             place_changes += b.place != before[size_t(i)] ? 1 : 0;
             escapes += b.place == Place::Escaped && before[size_t(i)] != Place::Escaped ? 1 : 0;
         }
@@ -328,31 +343,15 @@ TEST(AlleyWorld, StepsOwedAndTakenLaterGiveTheBodiesOfStepsTakenAtOnce) {
     const double dt = 160e-6;
     long owed = 0, compared = 0;
     auto same = [&](int step) {
-        for (int i = 0; i < 5; ++i) {
-            const Robot& a = std::as_const(at_once).robot(i);
-            const Robot& b = std::as_const(later).robot(i);
-            ASSERT_EQ(a.x_mm, b.x_mm) << "robot " << i << " step " << step;
-            ASSERT_EQ(a.speed_left, b.speed_left) << "robot " << i << " step " << step;
-            ASSERT_EQ(a.speed_right, b.speed_right) << "robot " << i << " step " << step;
-            ASSERT_EQ(a.place, b.place) << "robot " << i << " step " << step;
-            ASSERT_EQ(a.contacts, b.contacts) << "robot " << i << " step " << step;
-            ASSERT_EQ(at_once.bumper_switches(i), later.bumper_switches(i)) << "robot " << i << " step " << step;
-        }
+        for (int i = 0; i < 5; ++i) ASSERT_NO_FATAL_FAILURE(expect_same_body(at_once, later, i, step));
         ++compared;
     };
     for (int step = 0; step < 250000; ++step) {
         if (step % 400 == 0 && step < 190000) {
             same(step);
-            const int i = int(rng() % 5);
-            const int pick = int(rng() % 10);
-            const int dir = pick < 5 ? 1 : pick < 8 ? -1 : 0;
-            const uint8_t duty = uint8_t(rng() % 256);
-            drive(at_once.robot(i), dir, duty);
-            drive(later.robot(i), dir, duty);
+            drive_at_random(rng, at_once, later);
         }
-        if (step == 190000)
-            for (int i = 0; i < 5; ++i)
-                for (AlleyWorld* w : {&at_once, &later}) drive(w->robot(i), i < 3 ? 1 : -1, 200);
+        if (step == 190000) drive_out(at_once, later);
         at_once.step(dt);
         if (later.step_later(dt)) ++owed;
         else later.step(dt);
