@@ -114,8 +114,7 @@ double AlleyWorld::gap_ahead_mm(int i) const {
 }
 
 int AlleyWorld::bumper_switches(int i) const {
-    settle();
-    const Robot& r = robot(i);
+    const Robot& r = robot(i);   // (takes the owed steps)
     const BodyFaults& f = faults_[size_t(i)];
     const bool front = f.bumper[0] >= 0 ? f.bumper[0] > 0 : r.bumper_front;
     const bool rear = f.bumper[1] >= 0 ? f.bumper[1] > 0 : r.bumper_rear;
@@ -162,6 +161,12 @@ void AlleyWorld::take_owed_steps() const {
         self.step_now(owed_dt_);   // one that looks, or where a body comes to rest
         ++k;
     }
+}
+
+// The last look's slack and sides still hold: nothing changed from outside since, the last
+// step closed no bumper, and no look at every step is asked for.
+bool AlleyWorld::slack_holds() const {
+    return !look_every_step_ && touched_ == slack_touched_ && !contact_ && int(sides_.size()) == size();
 }
 
 // Of the next n steps, how many step_now would take without a look (the slack counted down as
@@ -220,9 +225,7 @@ __attribute__((target_clones("avx2", "default"))) long step_lanes(CruiseLanes& c
 // lanes of four (IEEE per lane, as the scalar ones; a full grip's product by 1 is exact), and
 // the slack counted down as there. Returns the steps taken; 0: let step_now take the next.
 long AlleyWorld::cruise(long n, double dt) {
-    if (dt != response_dt_ || touched_ != slack_touched_ || look_every_step_ || contact_ ||
-        int(sides_.size()) != size() || resting())
-        return 0;
+    if (dt != response_dt_ || !slack_holds() || resting()) return 0;
     const double moved_mm = speed_bound_ * dt;
     const long m = steps_before_look(n, moved_mm);
     if (m == 0) return 0;
@@ -275,9 +278,7 @@ long AlleyWorld::cruise(long n, double dt) {
 // Steps from now whose slack keeps them from looking (with the margin of a few steps over the
 // rounding of the slack's repeated sums): 0 if the next step looks or may touch a bumper.
 long AlleyWorld::quiet_steps(double dt) const {
-    if (look_every_step_ || touched_ != slack_touched_ || contact_ || contact_slack_mm_ < 0 || queue_slack_mm_ < 0 ||
-        int(sides_.size()) != size())
-        return 0;
+    if (!slack_holds() || contact_slack_mm_ < 0 || queue_slack_mm_ < 0) return 0;
     constexpr long kMost = 4096;
     const double moved_mm = speed_bound_ * dt;
     if (!(moved_mm > 0)) return kMost;

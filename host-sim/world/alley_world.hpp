@@ -66,7 +66,7 @@ struct Robot {
     bool bumper_rear = false;   // ... at the rear end
     unsigned contacts = 0;      // bumper closures so far
     Drive drive;
-};   // (48 bytes: a world steps its robots' bodies every quantum; their faults lie apart, faults())
+};   // (48 bytes: a world steps its robots' bodies every quantum; their faults lie apart, faults_)
 
 class AlleyWorld {
 public:
@@ -146,7 +146,6 @@ public:
         noisy_ir_ = 0;
         for (const auto& g : faults_) noisy_ir_ += g.ir == BodyFaults::Ir::Noisy ? 1 : 0;
     }
-    const BodyFaults& faults(int i) const { return faults_[size_t(i)]; }
     // Changes with every set_faults (a binding feeds the sensors again).
     uint64_t faults_version() const { return faults_version_; }
     // Some ranger has a noisy fault now (its readings change at every sample).
@@ -174,6 +173,7 @@ private:
     void take_owed_steps() const;
     long cruise(long n, double dt);
     long steps_before_look(long n, double moved_mm) const;
+    bool slack_holds() const;
     mutable long owed_ = 0;    // steps of owed_dt_ not taken yet
     double owed_dt_ = 0;
     long owed_budget_ = 0;     // how many more may be owed (step_later)
