@@ -124,7 +124,9 @@ public:
     static constexpr uint8_t kMaxReturnBumps = 4;
     static constexpr uint8_t kMaxRobots = 32;
     // The journal's byte pace: one byte per 9 ms, over the ATmega128's 8.5 ms write time, so
-    // a byte never waits on EEWE and the cadence is the same natively and under simavr.
+    // a byte never waits on EEWE and the cadence is the same natively and under simavr. While
+    // the robot polls every 10 ms (a move), each byte rides a poll instead: one wake-up for both
+    // (next_journal_byte).
     static constexpr uint16_t kJournalByteMs = 9;
     static constexpr uint8_t kRecoverMinMm = 5;   // closer to the cell's centre: no drive back
     static constexpr uint32_t kSlotTicks = 4 * kSecond;   // NodeApp's window and movement phase
@@ -189,6 +191,7 @@ private:
     void arm(uint8_t which, uint32_t at);
     void disarm(uint8_t which);
     void work(uint32_t at, uint32_t now);
+    uint32_t next_journal_byte(uint32_t now) const;
 
     // Sensing (robot/sensing.hpp).
     void finish_sensing(uint32_t now);
@@ -204,6 +207,7 @@ private:
     game::Group group_of(uint8_t i) const;
     int16_t cell_of(game::Group g, int16_t x) const;
     game::Observation base_observation() const;
+    bool peer_missing() const;
     bool radio_observation(game::Observation& o, uint8_t& sensed, uint32_t& missing) const;
     void try_decide(uint32_t now, bool deadline);
 

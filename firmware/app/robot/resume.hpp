@@ -41,7 +41,8 @@ inline void RobotBehavior<Board>::resume(int32_t game_slot, uint32_t window_star
     const uint32_t phase = window_start - uint32_t(back) * kSlotTicks + kSecond;
     const int32_t boot_ms = back >= 0 && back <= 8 ? int32_t(boot_at_ - phase) / int32_t(kSecond / 1000u)
                                                    : core::kJournalUnknownMs;
-    const core::JournalMotion m{uint16_t(core::kJournalRecordSize * kJournalByteMs + kPollMs), Board::kMotorTauMs,
+    // A record written while driving takes a poll per byte (next_journal_byte), and a poll to start.
+    const core::JournalMotion m{uint16_t(core::kJournalRecordSize * kPollMs + kPollMs), Board::kMotorTauMs,
                                 int16_t(int32_t(Board::kNoLoadSpeedMmS) * Board::kCruiseDuty / 255 - Board::kLoadSpeedMmS),
                                 Board::kCellMm};
     const int16_t cut = core::cut_progress_mm(saved_, boot_ms, m);

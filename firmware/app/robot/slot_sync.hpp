@@ -182,12 +182,14 @@ inline void RobotBehavior<Board>::on_timer(uint32_t now) {
             case kDueWork: work(at, now); break;
             case kDuePoll:
                 poll(now);
-                journal_progress();   // after the poll's own work: it must not delay a stop
+                // After the poll's own work: it must not delay a stop. (Most polls find the last
+                // record still going out: the test here saves the call.)
+                if (!journal_.busy()) journal_progress();
                 break;
             case kDueMove: move_step(at, now); break;
             case kDueSend: try_send(now); break;
             case kDueJournal:
-                if (journal_.pump()) arm(kDueJournal, now + ticks_ms(kJournalByteMs));
+                if (journal_.pump()) arm(kDueJournal, next_journal_byte(now));
                 break;
             case kDueLateBack: account_way_back(now); break;
         }
@@ -204,6 +206,16 @@ inline bool RobotBehavior<Board>::next_wake(uint32_t& t) const {
             any = true;
         }
     return any;
+}
+
+// kJournalByteMs after this byte, or with the poll due within a millisecond after that (a
+// moving robot's polls are kPollMs apart): the byte and the poll in one wake-up.
+template <class Board>
+inline uint32_t RobotBehavior<Board>::next_journal_byte(uint32_t now) const {
+    const uint32_t at = now + ticks_ms(kJournalByteMs);
+    if ((due_mask_ & (1u << kDuePoll)) && due_[kDuePoll] - at <= ticks_ms(kPollMs) - ticks_ms(kJournalByteMs))
+        return due_[kDuePoll];
+    return at;
 }
 
 template <class Board>
