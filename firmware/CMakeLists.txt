@@ -33,7 +33,8 @@ if(ALLEY_AVR)
   foreach(lib alley_avr_hal alley_avr_core alley_avr_game)
     target_include_directories(${lib} PUBLIC ${CMAKE_CURRENT_LIST_DIR} ${CMAKE_CURRENT_LIST_DIR}/boards/robot
                                              ${ALLEY_HAL_DIR}/include)
-    target_compile_options(${lib} PUBLIC ${AVR_FLAGS} -Os -mcall-prologues -gdwarf-2 -Wall -Wextra
+    # -mstrict-X: X only as its instructions allow (no X+offset spills): 0.6 KB less flash.
+    target_compile_options(${lib} PUBLIC ${AVR_FLAGS} -Os -mcall-prologues -mstrict-X -gdwarf-2 -Wall -Wextra
       $<$<COMPILE_LANGUAGE:CXX>:-std=gnu++14 -fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-use-cxa-atexit>
       -ffunction-sections -fdata-sections)
     target_compile_options(${lib} PUBLIC -idirafter ${SIMAVR_AVR_INCLUDE})
