@@ -6,10 +6,13 @@
 
 namespace core {
 
+// A byte at a time without a table: the eight shift-and-xor steps of the polynomial folded
+// into shifts of the byte (the same value as bit by bit in half the AVR instructions; a
+// moving robot writes a 20-byte journal record every ~200 ms).
 inline uint16_t crc16_ccitt_update(uint16_t crc, uint8_t byte) {
-    crc ^= uint16_t(byte) << 8;
-    for (uint8_t i = 0; i < 8; ++i) crc = (crc & 0x8000) ? uint16_t((crc << 1) ^ 0x1021) : uint16_t(crc << 1);
-    return crc;
+    uint8_t x = uint8_t(uint8_t(crc >> 8) ^ byte);
+    x = uint8_t(x ^ (x >> 4));
+    return uint16_t(uint16_t(crc << 8) ^ uint16_t(uint16_t(x) << 12) ^ uint16_t(uint16_t(x) << 5) ^ x);
 }
 
 inline uint16_t crc16_ccitt(const uint8_t* data, size_t n, uint16_t crc = 0xFFFF) {

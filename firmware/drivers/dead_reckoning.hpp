@@ -67,9 +67,15 @@ public:
             const uint16_t d = uint16_t(dt);
             // u = d / 2tau and q = u / (1 + u), both Q16: q = u (1 - q) converges as the
             // series u - u^2 + u^3 ..., four rounds leave u^5 < 2e-6.
-            const uint16_t u = uint16_t((uint32_t(d) * inv_two_tau_q24_ + 128u) >> 8);
-            uint16_t q = u;
-            for (uint8_t i = 0; i < 4; ++i) q = uint16_t(u - uint16_t((uint32_t(u) * q) >> 16));
+            // (Polls come every 10 ms: the last step's length and its q are kept.)
+            if (d != last_d_) {
+                const uint16_t u = uint16_t((uint32_t(d) * inv_two_tau_q24_ + 128u) >> 8);
+                uint16_t q = u;
+                for (uint8_t i = 0; i < 4; ++i) q = uint16_t(u - uint16_t((uint32_t(u) * q) >> 16));
+                last_d_ = d;
+                last_q_ = q;
+            }
+            const uint16_t q = last_q_;
             // 1 - e = 2q;  tau (1 - e) = d / (1 + u) = d (1 - q).
             // v(t) = target + dv e;  x(t) = target t + dv tau (1 - e) = v0 t - dv d q
             const int32_t dv = v_ - target;
@@ -113,6 +119,7 @@ private:
     int32_t um_ = 0;
     uint16_t frac_ = 0;          // of um_, Q16
     uint16_t v_frac_ = 0;        // of v_, Q16
+    uint16_t last_d_ = 0, last_q_ = 0;   // the last step's length in ticks and its q (Q16)
 };
 
 }  // namespace drivers

@@ -53,6 +53,22 @@ TEST(DeadReckoning, TravelFollowsTheClosedFormWhateverThePollTiming) {
     }
 }
 
+TEST(DeadReckoning, StepsOfMixedLengthsFollowTheClosedForm) {
+    // advance() keeps the last step's length and its factor: runs of one length, lengths that
+    // change at every call and lengths that come back must each get their own.
+    const uint32_t steps[] = {1152, 1152, 1152, 1157, 115, 115, 1152, 40, 1161, 1152, 3, 1152, 1153, 1152};
+    DeadReckoning dr(kModel);
+    dr.reset(500);
+    uint32_t t = 500;
+    for (int round = 0; t < 500 + 2 * kHz; ++round) {
+        t += steps[round % (sizeof steps / sizeof steps[0])];
+        dr.advance(t, M::kCruiseDuty, +1);
+    }
+    const double target = target_mm_s(M::kCruiseDuty), secs = double(t - 500) / kHz;
+    EXPECT_NEAR(dr.travelled_um(), travel_um(target, secs), 150.0);
+    EXPECT_NEAR(dr.speed_mm_s(), speed_mm_s(target, secs), 1.0);
+}
+
 TEST(DeadReckoning, CoastCoversWhatTheBodyStillTravelsAfterTheCut) {
     DeadReckoning dr(kModel);
     dr.reset(0);

@@ -25,6 +25,19 @@ TEST(Crc16, CheckValue) {
     EXPECT_EQ(crc16_ccitt(msg, sizeof msg), 0x29B1);  // CRC-16/CCITT-FALSE catalogue check
 }
 
+TEST(Crc16, ByteAtATimeIsTheBitwiseCrcForEveryStateAndByte) {
+    // The polynomial 0x1021 shifted in a bit at a time, as the CRC is defined.
+    const auto bitwise = [](uint16_t crc, uint8_t byte) {
+        crc = uint16_t(crc ^ (byte << 8));
+        for (int i = 0; i < 8; ++i) crc = (crc & 0x8000) ? uint16_t((crc << 1) ^ 0x1021) : uint16_t(crc << 1);
+        return crc;
+    };
+    uint32_t wrong = 0;
+    for (uint32_t crc = 0; crc <= 0xFFFF; ++crc)
+        for (uint32_t b = 0; b <= 0xFF; ++b) wrong += crc16_ccitt_update(uint16_t(crc), uint8_t(b)) != bitwise(uint16_t(crc), uint8_t(b));
+    EXPECT_EQ(wrong, 0u);
+}
+
 TEST(NodeConfig, RoundTrip) {
     uint8_t block[kConfigSize];
     encode_config(sample(), block);

@@ -89,6 +89,17 @@ inline game::Observation RobotBehavior<Board>::base_observation() const {
     return o;
 }
 
+// A robot of the game not escaped whose state of this slot has not been heard (every frame
+// heard in the window asks again: cheaper than radio_observation).
+template <class Board>
+inline bool RobotBehavior<Board>::peer_missing() const {
+    for (uint8_t i = 0; i < n_; ++i) {
+        const Peer& p = peers_[i];
+        if (i != self_ && !p.escaped && (!p.heard || p.slot != slot_)) return true;
+    }
+    return false;
+}
+
 // Fills the radio fields from the peers heard this slot, as game::World::observe does
 // from the true state. Returns false while something the decision needs is missing:
 // `missing` has a bit per robot (game index) not heard this slot, `sensed` is the robot
@@ -150,6 +161,7 @@ inline void RobotBehavior<Board>::try_decide(uint32_t now, bool deadline) {
     if (acting_ && !recover_um_) {
         game::Params p = params_;
         if (radio_level()) {
+            if (!deadline && peer_missing()) return;   // (radio_observation would say incomplete)
             uint8_t sensed;
             uint32_t missing;
             const bool complete = radio_observation(o, sensed, missing);
