@@ -7,6 +7,7 @@
 #include <cstring>
 #include <new>
 
+#include "avr/adc_on_demand.hpp"
 #include "avr/micaz_leds.hpp"
 #include "avr/shared_flash.hpp"
 #include "avr/simavr_errors.hpp"
@@ -429,6 +430,15 @@ Node::MotorOutputs AvrNode::motor_outputs() const {
 
 void AvrNode::set_adc_millivolts(uint8_t channel, uint16_t mv) {
     avr_raise_irq(avr_io_getirq(avr_, AVR_IOCTL_ADC_GETIRQ, ADC_IRQ_ADC0 + (channel & 7)), uint32_t(mv));
+}
+
+bool AvrNode::sample_adc_from(uint8_t channel, std::function<uint16_t()> source) {
+    if (!adc_on_demand_) {
+        if (!AdcOnDemand::available(avr_)) return false;
+        adc_on_demand_ = std::make_unique<AdcOnDemand>(avr_);
+    }
+    adc_on_demand_->set_source(channel, std::move(source));
+    return true;
 }
 
 }  // namespace sim

@@ -19,6 +19,7 @@ struct avr_irq_t;
 
 namespace sim {
 
+class AdcOnDemand;
 class MicazLeds;
 class SharedFlash;
 class Timer0Async;
@@ -74,6 +75,9 @@ public:
     // The world reads motor_outputs() only after the firmware ran (or a reset or a power change).
     bool flag_outputs(uint64_t* word, uint64_t bit) override;
     void set_adc_millivolts(uint8_t channel, uint16_t mv) override;
+    // simavr samples a conversion when the firmware reads ADCL: the source gives the
+    // millivolts then (before simavr's own read), so nothing feeds the channel in between.
+    bool sample_adc_from(uint8_t channel, std::function<uint16_t()> source) override;
 
     // Faults (timeline/node.hpp): simavr's reset with the flags in MCUCSR, power, the crystal.
     void reset(uint8_t mcucsr_flags) override;
@@ -114,6 +118,7 @@ private:
     std::unique_ptr<WatchdogFix> watchdog_fix_;   // the reset flags and watchdog as on the chip
     std::unique_ptr<TimerHold> timer_hold_;       // a stopped timer keeps its count
     std::unique_ptr<Timer0Async> timer0_async_;   // Timer0's asynchronous busy flags
+    std::unique_ptr<AdcOnDemand> adc_on_demand_;   // sample_adc_from's sources (made at the first)
     bool timer1_waveform_ = false;
     // The firmware ran (or the node was reset) since Timer1's events were last dropped: only
     // then can it have started them again (drop_timer1_events).

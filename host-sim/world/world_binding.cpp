@@ -32,9 +32,10 @@ void WorldBinding::attach(int robot_index, sim::Node& node) {
     words_ = std::max(words_, k / 64 + 1);
     if (!node.flag_outputs(&ran_[k / 64], uint64_t(1) << (k % 64))) unflagged_[k / 64] |= uint64_t(1) << (k % 64);
     // Noise-free, the ranger's voltage follows from the bodies, which move only in tick(): a
-    // node that can computes it when its firmware converts ADC0 (5 samples per slot), the same
-    // value as fed after the last tick, not for every robot at every tick. (With noise every
-    // tick draws, as before.)
+    // node that can (native nodes, and simavr's when the firmware reads ADCL) computes it when
+    // its firmware converts ADC0 (5 samples per slot, one per 10 ms poll of a move), the same
+    // value as fed after the last tick, not for every robot at every tick. (With noise, every
+    // tick draws and feeds.)
     if (world_.params().ir_noise_mv <= 0)
         l.ir_on_demand = node.sample_adc_from(0, [this, robot_index] { return world_.ir_millivolts(robot_index); });
     on_demand_ += l.ir_on_demand ? 1 : 0;

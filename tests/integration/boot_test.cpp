@@ -60,6 +60,13 @@ bool has(const std::vector<std::string>& v, const std::string& needle) {
     return false;
 }
 
+// The HAL probe image (firmware/probes/hal_probe.cpp) as node 1.
+sim::NodeSetup hal_probe() {
+    sim::NodeSetup n;
+    n.elf = std::string(ALLEY_FIRMWARE_DIR) + "/hal-probe.elf";
+    n.node_id = 1;
+    return n;
+}
 }  // namespace
 
 TEST(Boot, ThreeNodesBootWithTheirOwnIds) {
@@ -308,10 +315,7 @@ TEST(Boot, BrownOutResetIsReported) {
 }
 
 TEST(AvrHal, AdcPwmEepromAndAlarmOnTheChip) {
-    sim::NodeSetup n;
-    n.elf = std::string(ALLEY_FIRMWARE_DIR) + "/hal-probe.elf";
-    n.node_id = 1;
-    sim::Simulation s({n}, 1000);
+    sim::Simulation s({hal_probe()}, 1000);
     std::vector<std::string> t;
     s.on_line = [&](const sim::LogLine& l) { t.push_back(l.text); };
     // 1234 mV on ADC0 before the firmware samples it (simavr samples when ADCL is read).
@@ -350,12 +354,36 @@ TEST(AvrHal, AdcPwmEepromAndAlarmOnTheChip) {
     EXPECT_EQ(s.node(0).read_eeprom(0x100, 3), (std::vector<uint8_t>{0x11, 0x22, 0x33}));
 }
 
+TEST(AvrHal, AnAdcSourceIsAskedWhenTheFirmwareReadsAdcl) {
+    // sample_adc_from: no IRQ feeds ADC0; each conversion the firmware reads asks the source.
+    sim::Simulation s({hal_probe()}, 1000);
+    std::vector<std::string> t;
+    s.on_line = [&](const sim::LogLine& l) { t.push_back(l.text); };
+    uint16_t mv = 1234;
+    int asked = 0;
+    ASSERT_TRUE(s.node(0).sample_adc_from(0, [&] {
+        ++asked;
+        return mv;
+    }));
+    s.run(0.005);
+    const int first = asked;
+    EXPECT_GE(first, 1);
+    mv = 920;   // an object 30 cm ahead, for the probe's second reading
+    s.run(0.1);
+    EXPECT_GT(asked, first);
+    ASSERT_GE(t.size(), 5u);
+    unsigned got = 0;
+    ASSERT_EQ(std::sscanf(t[0].c_str(), "adc0 %u mV", &got), 1) << t[0];
+    EXPECT_NEAR(got, 1234, 4);
+    unsigned status = 9, mm = 0;
+    ASSERT_EQ(std::sscanf(t[4].c_str(), "range %u %u mm", &status, &mm), 2) << t[4];
+    EXPECT_EQ(status, 0u);
+    EXPECT_NEAR(mm, 300, 5);
+}
+
 TEST(WorldInTheLoop, TheFirmwaresMotorDriveMovesTheRobotAndItsRangerSeesTheOpponent) {
     // hal-probe drives both motors forward at duty 150 after ~15 ms and keeps going.
-    sim::NodeSetup n;
-    n.elf = std::string(ALLEY_FIRMWARE_DIR) + "/hal-probe.elf";
-    n.node_id = 1;
-    sim::Simulation s({n}, 1000);
+    sim::Simulation s({hal_probe()}, 1000);
     world::AlleyWorld w(world::WorldParams{});
     const int me = w.add_robot(1, world::Heading::East);
     const int other = w.add_robot(2, world::Heading::West);
