@@ -27,6 +27,7 @@ private:
     static uint8_t on_adcl_read(avr_t* avr, uint16_t addr, void* param);
 
     std::array<std::function<uint16_t()>, 8> sources_{};
+    std::array<avr_irq_t*, 8> inputs_{};   // simavr's ADC0-ADC7 input IRQs
     IoRead adcl_read_;   // simavr's
 };
 

@@ -18,6 +18,13 @@ constexpr double kHeadOnTrackMm = 10.0;  // a queue head this far out of its bay
 // What a skipped look keeps in hand (mm): far above the rounding of the slack's sums and a
 // stopping side's run-out (< 0.1 um).
 constexpr double kSlackMarginMm = 1.0;
+
+// What one step spends of the last look's slack: bodies closing in on each other from both
+// sides, and one going towards a line. (step_now, and the steps counted or taken without it.)
+void spend_step(double& contact_slack, double& queue_slack, double moved_mm) {
+    contact_slack -= 2 * moved_mm;
+    queue_slack -= moved_mm;
+}
 }  // namespace
 
 AlleyWorld::AlleyWorld(const WorldParams& p) : p_(p), rng_(p.seed), fault_rng_(p.seed ^ 0x6661756C74ull) {
@@ -175,8 +182,7 @@ long AlleyWorld::steps_before_look(long n, double moved_mm) const {
     double contact_slack = contact_slack_mm_, queue_slack = queue_slack_mm_;
     long m = 0;
     for (; m < n; ++m) {
-        contact_slack -= 2 * moved_mm;
-        queue_slack -= moved_mm;
+        spend_step(contact_slack, queue_slack, moved_mm);
         if (contact_slack < 0 || queue_slack < 0) break;
     }
     return m;
@@ -267,10 +273,7 @@ long AlleyWorld::cruise(long n, double dt) {
         r.speed_right = c.sr[c.from][j / 4][j % 4];
         r.x_mm = c.x[c.from][j / 4][j % 4];
     }
-    for (long j = 0; j < steps; ++j) {   // the slack as the steps taken left it
-        contact_slack_mm_ -= 2 * moved_mm;
-        queue_slack_mm_ -= moved_mm;
-    }
+    for (long j = 0; j < steps; ++j) spend_step(contact_slack_mm_, queue_slack_mm_, moved_mm);   // as step_now
     rest_.clear();
     return steps;
 }
@@ -345,8 +348,7 @@ void AlleyWorld::step_now(double dt) {
     if (at_rest)
         for (const auto& r : robots_) places_before.push_back(r.place);
     const double moved_mm = speed_bound_ * dt;   // no body went further this step
-    contact_slack_mm_ -= 2 * moved_mm;
-    queue_slack_mm_ -= moved_mm;
+    spend_step(contact_slack_mm_, queue_slack_mm_, moved_mm);
     const bool look = contact_slack_mm_ < 0 || queue_slack_mm_ < 0;
     if (contact_slack_mm_ < 0) resolve_contacts();   // else no two bodies are within a body length
     if (queue_slack_mm_ < 0 || contact_) update_queues();   // else nobody crossed a line
