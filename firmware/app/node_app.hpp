@@ -160,7 +160,7 @@ public:
             rearm_radio();
         } else if (id == kRobotTimer) {
             robot_.on_timer(Clock::now());
-            rearm_radio();
+            if (robot_.take_radio_used()) rearm_radio();
         }
         rearm_robot();
     }

@@ -132,7 +132,7 @@ public:
     static constexpr uint32_t kSlotTicks = 4 * kSecond;   // NodeApp's window and movement phase
 
     explicit RobotBehavior(RadioLink<Board>& radio)
-        : radio_(radio), ranger_(Board::kAdcIrFront), move_(motors_, profile()), odo_(motor_model()) {}
+        : radio_link_(radio), ranger_(Board::kAdcIrFront), move_(motors_, profile()), odo_(motor_model()) {}
 
     static drivers::MoveProfile profile() {
         return drivers::MoveProfile{Board::kCruiseDuty, Board::kRampSteps, ticks_ms(Board::kRampStepMs),
@@ -156,6 +156,13 @@ public:
     void after_radio(uint32_t now);
     void on_timer(uint32_t now);
     bool next_wake(uint32_t& t) const;
+    // True once after the robot used its radio link (the link's timer may have moved): NodeApp
+    // rearms the radio timer after a robot timer only then (most are polls of a move).
+    bool take_radio_used() {
+        const bool used = radio_used_;
+        radio_used_ = false;
+        return used;
+    }
 
     bool configured() const { return configured_; }
     bool escaped() const { return escaped_; }
@@ -252,7 +259,15 @@ private:
     void try_send(uint32_t now);
     net::StateMsg state_msg(int8_t decision) const;
 
-    RadioLink<Board>& radio_;
+    // Every use of the radio link goes through radio(), which notes it (take_radio_used).
+    RadioLink<Board>& radio() {
+        radio_used_ = true;
+        return radio_link_;
+    }
+    const RadioLink<Board>& radio() const { return radio_link_; }
+
+    RadioLink<Board>& radio_link_;
+    bool radio_used_ = false;
     core::Log<typename Board::LogUart> log_;
     drivers::Motors<Board> motors_;
     drivers::IrRanger<Board> ranger_;

@@ -38,25 +38,21 @@ public:
         Uart::write(uint8_t(c));
         return *this;
     }
-    // Digits by subtracting powers of ten: v % 10 and v / 10 are a ~600-cycle
-    // library loop per digit on the AVR, and every received frame logs a line.
+    // Digits by subtracting powers of ten, from a table in flash: v % 10 and v / 10 are a
+    // ~600-cycle library loop per digit on the AVR, and every received frame logs a line.
     Log& operator<<(uint32_t v) {
-        uint32_t pow[10];
-        uint8_t n = 0;
-        uint32_t p = 1;
+        uint8_t n = 0;   // the largest power of ten <= v (10^0 for v < 10)
+        while (n < kPowersOfTen - 1 && v >= power_of_ten(uint8_t(n + 1))) ++n;
         for (;;) {
-            pow[n++] = p;
-            if (n == 10 || p * 10 > v) break;   // p <= 10^8 here: p * 10 does not wrap
-            p *= 10;
-        }
-        while (n) {
-            const uint32_t q = pow[--n];
+            const uint32_t q = power_of_ten(n);
             char d = '0';
             while (v >= q) {
                 v -= q;
                 ++d;
             }
             Uart::write(uint8_t(d));
+            if (n == 0) break;
+            --n;
         }
         return *this;
     }
@@ -79,6 +75,14 @@ public:
         return *this;
     }
     void end() { Uart::write('\n'); }
+
+private:
+    static constexpr uint8_t kPowersOfTen = 10;   // 10^0 .. 10^9: every uint32_t
+    static uint32_t power_of_ten(uint8_t n) {
+        static const uint32_t kTable[kPowersOfTen] HAL_FLASH_TABLE = {
+            1ul, 10ul, 100ul, 1000ul, 10000ul, 100000ul, 1000000ul, 10000000ul, 100000000ul, 1000000000ul};
+        return hal::flash_read_u32(&kTable[n]);
+    }
 };
 
 }  // namespace core

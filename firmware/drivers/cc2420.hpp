@@ -91,9 +91,9 @@ public:
         // Power-up (datasheet 13.6): VREG_EN, regulator start-up (~0.6 ms), a RESETn pulse.
         P::RadioResetn::clear();
         P::RadioVregEn::set();
-        wait_us(600);
+        wait_ticks(ticks_us(600));
         P::RadioResetn::set();
-        wait_us(20);
+        wait_ticks(ticks_us(20));
         state_ = State::Off;
 
         const uint16_t id = Io::read_reg(MANFIDL);
@@ -232,7 +232,7 @@ public:
         if (tx_ == Tx::Idle || int32_t(now - wake_) < 0) return tx_ == Tx::Idle ? TxResult::Failed : TxResult::Pending;
         if (tx_ == Tx::Backoff) {
             // STXONCCA transmits only if CCA (valid after 8 symbols of RX) says clear.
-            if (!wait_status(RSSI_VALID, kTurnaroundUs + kRssiValidUs + 64)) return finish(TxResult::Failed);
+            if (!wait_status(RSSI_VALID, ticks_us(kTurnaroundUs + kRssiValidUs + 64))) return finish(TxResult::Failed);
             if (!before_tx()) return recover_tx();
             Io::strobe(STXONCCA);
             if (!(Io::status() & TX_ACTIVE)) {
@@ -243,7 +243,7 @@ public:
                 return TxResult::Pending;
             }
             // SFD goes out after the turnaround and the sync header (352 us).
-            if (!wait_pin_high<typename Board::RadioSfd>(kTurnaroundUs + kSyncHeaderBytes * kByteUs + 200))
+            if (!wait_pin_high<typename Board::RadioSfd>(ticks_us(kTurnaroundUs + kSyncHeaderBytes * kByteUs + 200)))
                 return recover_tx();
             tx_ = Tx::OnAir;
             wake_ = Clock::now() + ticks_us(uint32_t(tx_len_ + 3) * kByteUs);   // length byte, MPDU, FCS
@@ -338,23 +338,25 @@ private:
     enum class State : uint8_t { Off, Listening };
     enum class Tx : uint8_t { Idle, Backoff, OnAir };
 
-    static void wait_us(uint32_t us) {
-        const uint32_t t0 = Clock::now(), n = ticks_us(us);
+    // The waits take clock ticks: callers pass ticks_us(a constant), worked out by the compiler
+    // (ticks_us at run time is a 32-bit division, ~700 cycles on the AVR).
+    static void wait_ticks(uint32_t n) {
+        const uint32_t t0 = Clock::now();
         while (uint32_t(Clock::now() - t0) < n) Board::Power::spin();
     }
-    static bool wait_status(uint8_t bits, uint32_t timeout_us) {
-        const uint32_t t0 = Clock::now(), n = ticks_us(timeout_us);
+    static bool wait_status(uint8_t bits, uint32_t timeout_ticks) {
+        const uint32_t t0 = Clock::now();
         while (!(Io::status() & bits)) {
-            if (uint32_t(Clock::now() - t0) > n) return false;
+            if (uint32_t(Clock::now() - t0) > timeout_ticks) return false;
             Board::Power::spin();
         }
         return true;
     }
     template <class Pin>
-    static bool wait_pin_high(uint32_t timeout_us) {
-        const uint32_t t0 = Clock::now(), n = ticks_us(timeout_us);
+    static bool wait_pin_high(uint32_t timeout_ticks) {
+        const uint32_t t0 = Clock::now();
         while (!Pin::read()) {
-            if (uint32_t(Clock::now() - t0) > n) return false;
+            if (uint32_t(Clock::now() - t0) > timeout_ticks) return false;
             Board::Power::spin();
         }
         return true;
@@ -362,16 +364,16 @@ private:
 
     bool start_oscillator() {
         Io::strobe(SXOSCON);
-        return wait_status(XOSC16M_STABLE, 2000);   // typically 0.86 ms (datasheet 13.6)
+        return wait_status(XOSC16M_STABLE, ticks_us(2000));   // typically 0.86 ms (datasheet 13.6)
     }
 
     // The low bits of RSSI in RX: noise, different on every node and every boot.
     uint16_t gather_entropy() {
         Io::strobe(SRXON);
         uint16_t bits = 0;
-        if (wait_status(RSSI_VALID, kTurnaroundUs + kRssiValidUs + 64)) {
+        if (wait_status(RSSI_VALID, ticks_us(kTurnaroundUs + kRssiValidUs + 64))) {
             for (uint8_t i = 0; i < 16; ++i) {
-                wait_us(kRssiValidUs);   // a fresh 8-symbol average each time
+                wait_ticks(ticks_us(kRssiValidUs));   // a fresh 8-symbol average each time
                 bits = uint16_t((bits << 1 | (bits >> 15)) ^ Io::read_reg(RSSI));
             }
         }

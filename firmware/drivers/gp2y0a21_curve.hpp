@@ -21,8 +21,19 @@ constexpr uint16_t kMaxMm = 800;
 static const uint16_t kCurveMm[kPoints] HAL_FLASH_TABLE = {100, 150, 200, 250, 300, 400, 500, 600, 700, 800};
 static const uint16_t kCurveMv[kPoints] HAL_FLASH_TABLE = {2300, 1650, 1300, 1080, 920, 740, 610, 520, 460, 410};
 
+// Per segment i (points i-1 to i), the interpolation's division as a multiplication: with
+// x = v0 - mv in [0, v0 - v1], x (m1 - m0) / (v0 - v1) is ((x << kSlopeShift) kSlopeQ16) >> 16,
+// exactly for every x (a unit test checks each one against the division). Entry 0 is unused.
+static const uint16_t kSlopeQ16[kPoints] HAL_FLASH_TABLE = {0, 5042, 9363, 14895, 20480, 36409, 50413, 36409, 54614, 32768};
+static const uint8_t kSlopeShift[kPoints] HAL_FLASH_TABLE = {0, 0, 0, 0, 0, 0, 0, 1, 1, 2};
+
 inline uint16_t mm_at(uint8_t i) { return hal::flash_read_u16(&kCurveMm[i]); }
 inline uint16_t mv_at(uint8_t i) { return hal::flash_read_u16(&kCurveMv[i]); }
+// x (m1 - m0) / (v0 - v1) on segment i, rounded down, for x in [0, v0 - v1].
+inline uint16_t segment_mm(uint8_t i, uint16_t x) {
+    const uint16_t shifted = uint16_t(x << hal::flash_read_u8(&kSlopeShift[i]));
+    return uint16_t((uint32_t(shifted) * hal::flash_read_u16(&kSlopeQ16[i])) >> 16);
+}
 
 // Output voltage for an object at `mm` (clamped to the 10-80 cm curve).
 inline uint16_t millivolts_at(uint16_t mm) {

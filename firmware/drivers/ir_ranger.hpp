@@ -28,9 +28,8 @@ inline Range range_from_millivolts(uint16_t mv) {
     if (mv < mv_at(kPoints - 1)) return Range{RangeStatus::TooFar, 0};
     uint8_t i = 1;
     while (i < kPoints - 1 && mv_at(i) > mv) ++i;
-    const uint16_t m0 = mm_at(i - 1), m1 = mm_at(i), v0 = mv_at(i - 1), v1 = mv_at(i);
-    // 16-bit: (v0 - v1) x (m1 - m0) < 2^16 on every segment of the curve (a unit test checks).
-    return Range{RangeStatus::Ok, uint16_t(m0 + uint16_t(uint16_t(v0 - mv) * uint16_t(m1 - m0)) / uint16_t(v0 - v1))};
+    // No division (one per poll of a move): the segment's slope is kept as a multiplier.
+    return Range{RangeStatus::Ok, uint16_t(mm_at(i - 1) + segment_mm(i, uint16_t(mv_at(i - 1) - mv)))};
 }
 
 // How many cells ahead the sensed object stands (the game's sensed distance d):

@@ -24,13 +24,25 @@ TEST(IrRanger, VoltageToDistanceInvertsTheCurve) {
     }
 }
 
-// range_from_millivolts interpolates in 16 bits (a 32-bit division is ~700 cycles on
-// the AVR): it relies on (v0 - v1) x (m1 - m0) < 2^16 on every segment of the curve.
-TEST(IrRanger, InterpolationFitsSixteenBitsOnEverySegment) {
+// range_from_millivolts interpolates without a division (one is ~200 cycles on the AVR, at
+// every poll of a move): each segment's slope is a Q16 multiplier. For every reading on every
+// segment it gives the distance the division gives.
+TEST(IrRanger, TheSlopeMultiplierIsTheDivisionForEveryReading) {
     for (uint8_t i = 1; i < gp2y0a21::kPoints; ++i) {
-        const uint32_t dv = gp2y0a21::mv_at(uint8_t(i - 1)) - gp2y0a21::mv_at(i);
-        const uint32_t dmm = gp2y0a21::mm_at(i) - gp2y0a21::mm_at(uint8_t(i - 1));
-        EXPECT_LT(dv * dmm, 65536u) << "segment " << int(i);
+        const uint32_t v0 = gp2y0a21::mv_at(uint8_t(i - 1)), v1 = gp2y0a21::mv_at(i);
+        const uint32_t m0 = gp2y0a21::mm_at(uint8_t(i - 1)), m1 = gp2y0a21::mm_at(i);
+        for (uint32_t x = 0; x <= v0 - v1; ++x)
+            ASSERT_EQ(gp2y0a21::segment_mm(i, uint16_t(x)), x * (m1 - m0) / (v0 - v1)) << "segment " << int(i) << " x " << x;
+    }
+    for (uint32_t mv = 0; mv <= 3300; ++mv) {
+        const Range r = range_from_millivolts(uint16_t(mv));
+        if (mv > gp2y0a21::mv_at(0) || mv < gp2y0a21::mv_at(gp2y0a21::kPoints - 1)) continue;
+        uint8_t i = 1;
+        while (i < gp2y0a21::kPoints - 1 && gp2y0a21::mv_at(i) > mv) ++i;
+        const uint32_t v0 = gp2y0a21::mv_at(uint8_t(i - 1)), v1 = gp2y0a21::mv_at(i);
+        const uint32_t m0 = gp2y0a21::mm_at(uint8_t(i - 1)), m1 = gp2y0a21::mm_at(i);
+        ASSERT_EQ(r.status, RangeStatus::Ok) << mv;
+        ASSERT_EQ(r.mm, m0 + (v0 - mv) * (m1 - m0) / (v0 - v1)) << mv;
     }
 }
 

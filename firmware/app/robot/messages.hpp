@@ -9,7 +9,7 @@ template <class Board>
 inline void RobotBehavior<Board>::on_state(const net::StateMsg& m) {
     if (!configured_ || m.id == self_) return;
     if (m.id >= n_ || m.id >= kMaxRobots) {   // no robot of this game: never an index into peers_
-        radio_.reject_state();
+        radio().reject_state();
         return;
     }
     if (m.decision == net::kMoveFailed) {   // in the movement phase, not a decision
@@ -68,7 +68,7 @@ inline void RobotBehavior<Board>::try_send(uint32_t now) {
         const uint8_t sending = pending_send_;
         const bool state = sending & (kSendState | kSendStateAgain);
         const net::StateMsg m = state_msg(state && !escaped_ ? net::kUndecided : int8_t(action_));
-        if (!radio_.send_state(m, now, exp_.state_hops, escaped_)) {   // escaped: the last report
+        if (!radio().send_state(m, now, exp_.state_hops, escaped_)) {   // escaped: the last report
             arm(kDueSend, now + ticks_ms(5));   // the previous message is still going out
             return;
         }

@@ -168,8 +168,8 @@ __attribute__((noinline)) void RobotBehavior<Board>::stop_and_return(uint32_t no
         arm(kDuePoll, now + ticks_ms(kPauseMs));
     }
     // Its move failed: a robot following it into its cell is blocked too (move_failed_heard).
-    radio_.listen();   // until the window
-    radio_.send_state(state_msg(net::kMoveFailed), now, 1);
+    radio().listen();   // until the window
+    radio().send_state(state_msg(net::kMoveFailed), now, 1);
 }
 
 template <class Board>
@@ -202,8 +202,8 @@ inline void RobotBehavior<Board>::finish(uint32_t now) {
         escaped_ = true;
         motors_.coast();
         log_ << HAL_FLASH_STR("escaped slot ") << slot_ << HAL_FLASH_STR(" te=") << t_e_
-             << HAL_FLASH_STR(" collisions=") << collisions_ << HAL_FLASH_STR(" sent=") << radio_.states_sent()
-             << HAL_FLASH_STR(" heard=") << radio_.states_heard() << HAL_FLASH_STR(" stack_unused=")
+             << HAL_FLASH_STR(" collisions=") << collisions_ << HAL_FLASH_STR(" sent=") << radio().states_sent()
+             << HAL_FLASH_STR(" heard=") << radio().states_heard() << HAL_FLASH_STR(" stack_unused=")
              << stack_unused();
         log_.end();
     }

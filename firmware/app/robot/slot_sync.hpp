@@ -80,7 +80,7 @@ inline void RobotBehavior<Board>::back_in_window(uint32_t now) {
 template <class Board>
 inline void RobotBehavior<Board>::on_comm_end() {
     if (escaped_ && reported_ && !radio_off_) {
-        radio_.shutdown();
+        radio().shutdown();
         radio_off_ = true;
         log_ << HAL_FLASH_STR("radio off for good");
         log_.end();
@@ -129,7 +129,7 @@ __attribute__((noinline)) void RobotBehavior<Board>::on_move_start(uint32_t now)
     const uint8_t ahead = dir_ == drivers::Direction::Forward && !queue_move_ ? this->ahead() : 0;
     // Following the robot of the cell ahead into its cell: it listens for that robot's move
     // failing (move_failed_heard), until the window.
-    if (ahead & kAheadLeaves) radio_.listen();
+    if (ahead & kAheadLeaves) radio().listen();
     const uint8_t touching = Board::Bumper::read() ? 0 : ahead;
     // Going forward from touching the robot of the cell ahead, heard to come at it: the swap's
     // contact is already made (the pressed bumper gives no new edge, and the ranger reads

@@ -27,10 +27,12 @@ struct FlashChars {   // characters in program memory
 inline char flash_read(const char* p) { return char(pgm_read_byte(p)); }
 inline uint8_t flash_read_u8(const uint8_t* p) { return pgm_read_byte(p); }
 inline uint16_t flash_read_u16(const uint16_t* p) { return pgm_read_word(p); }
+inline uint32_t flash_read_u32(const uint32_t* p) { return pgm_read_dword(p); }
 #else
 inline char flash_read(const char* p) { return *p; }
 inline uint8_t flash_read_u8(const uint8_t* p) { return *p; }
 inline uint16_t flash_read_u16(const uint16_t* p) { return *p; }
+inline uint32_t flash_read_u32(const uint32_t* p) { return *p; }
 #endif
 
 }  // namespace hal
