@@ -13,8 +13,10 @@ at the STATE level (every robot floods its state and decision each slot), ideal 
 is a fixed stretch of simulated time from power-on, while every alley is still playing (a 5 vs
 5 game lasts longer than the stretch). Usage: robots_bench.py BUILD_DIR [--duration S]"""
 import argparse
+import atexit
 import os
 import re
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -53,6 +55,7 @@ def main():
     sim = os.path.join(a.build, "host-sim", "alley-sim")
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     tmp = tempfile.mkdtemp(prefix="alley-robots-bench-")
+    atexit.register(shutil.rmtree, tmp, True)   # the scenario written here, gone at exit
     fives = os.path.join(tmp, "5v5.toml")
     with open(fives, "w") as f:
         f.write(five_v_five())

@@ -10,7 +10,9 @@ the goals (1,000 native robots >= 20x real time, 100 simavr robots >= 10x: met /
 --plot, draws the growth curve. --core N pins every run to one core (taskset -c N).
 Usage: scale_bench.py BUILD_DIR [--duration S] [--core N] [--plot PNG]"""
 import argparse
+import atexit
 import os
+import shutil
 import sys
 import tempfile
 
@@ -89,7 +91,9 @@ def main():
     if not os.access(sim, os.X_OK):
         print(f"scale bench: {sim} is not built (./alley build)", file=sys.stderr)
         return 1
-    scenario = os.path.join(tempfile.mkdtemp(prefix="alley-scale-bench-"), "5v5.toml")
+    tmp = tempfile.mkdtemp(prefix="alley-scale-bench-")
+    atexit.register(shutil.rmtree, tmp, True)   # the scenario written here, gone at exit
+    scenario = os.path.join(tmp, "5v5.toml")
     with open(scenario, "w") as f:
         f.write(robots_bench.five_v_five())
     pinned = f"pinned to core {a.core}" if a.core is not None else "not pinned"

@@ -7,13 +7,27 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "avr/firmware.hpp"
 #include "timeline/sim_error.hpp"
 
+namespace {
+// The input goes through a file (the loader reads one), in TMPDIR, removed when the run ends.
+struct ImageFile {
+    std::string path;
+    ImageFile() {
+        const char* dir = std::getenv("TMPDIR");
+        path = std::string(dir && *dir ? dir : "/tmp") + "/alley-fuzz-elf-" + std::to_string(::getpid()) + ".img";
+    }
+    ~ImageFile() { std::remove(path.c_str()); }
+};
+}  // namespace
+
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-    static const std::string path = "/tmp/alley-fuzz-elf-" + std::to_string(::getpid()) + ".img";
+    static const ImageFile image;
+    const std::string& path = image.path;
     std::FILE* f = std::fopen(path.c_str(), "wb");
     if (!f) return 0;
     std::fwrite(data, 1, size, f);
