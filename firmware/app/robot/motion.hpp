@@ -92,8 +92,10 @@ inline void RobotBehavior<Board>::move_step(uint32_t at, uint32_t now) {
     }
 }
 
+// Inlined into on_timer, its one caller (-Os would call it): every 10 ms of a move, one call and
+// one save of the registers fewer, for no flash.
 template <class Board>
-inline void RobotBehavior<Board>::poll(uint32_t now) {
+__attribute__((always_inline)) inline void RobotBehavior<Board>::poll(uint32_t now) {
     track(now);
     if (phase_ == Phase::Settling) {   // watching an object that came at it
         const int16_t gap = int16_t(gap_now_mm());
