@@ -202,9 +202,8 @@ public:
             uint8_t blen;
             if (flood_.on_receive(d.payload, d.payload_len, now, h, body, blen, d.src) != Flood::Verdict::Deliver)
                 continue;
-            log_ << HAL_FLASH_STR("flood rx o=") << h.origin << HAL_FLASH_STR(" s=") << h.seq << HAL_FLASH_STR(" h=")
-                 << uint8_t(kHopLimit + 1 - h.hops_left) << HAL_FLASH_STR(" rssi=") << int32_t(f.rssi_dbm);
-            log_.end();
+            log_.line(HAL_FLASH_STR("flood rx o={} s={} h={} rssi={}"), h.origin, h.seq,
+                      uint8_t(kHopLimit + 1 - h.hops_left), int32_t(f.rssi_dbm));
             net::StateMsg sm;   // queued for the robot application (pop_state)
             if (h.type == net::kMsgState && net::decode_state(body, blen, sm) == net::MsgError::Ok &&
                 state_origin_ok(sm.id, h.origin)) {

@@ -197,6 +197,7 @@ private:
     // Slot sync: the due timers and the work they pace (robot/slot_sync.hpp).
     void arm(uint8_t which, uint32_t at);
     void disarm(uint8_t which);
+    bool take_due(uint8_t which, uint32_t now, uint32_t& at);
     void work(uint32_t at, uint32_t now);
     uint32_t next_journal_byte(uint32_t now) const;
 

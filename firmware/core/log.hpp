@@ -16,9 +16,33 @@ struct Hex {
 inline Hex hex16(uint16_t v) { return Hex{v, 4}; }
 inline Hex hex8(uint8_t v) { return Hex{v, 2}; }
 
+// One "{}" of a format line (Log::line): a number as its magnitude and sign.
+struct LogNumber {
+    uint32_t magnitude;
+    bool negative;
+};
+inline LogNumber log_number(uint32_t v) { return LogNumber{v, false}; }
+inline LogNumber log_number(uint16_t v) { return LogNumber{v, false}; }
+inline LogNumber log_number(uint8_t v) { return LogNumber{v, false}; }
+inline LogNumber log_number(int32_t v) {
+    return v < 0 ? LogNumber{uint32_t(-(v + 1)) + 1u, true} : LogNumber{uint32_t(v), false};
+}
+inline LogNumber log_number(int16_t v) { return log_number(int32_t(v)); }
+inline LogNumber log_number(int8_t v) { return log_number(int32_t(v)); }
+
 template <class Uart>
 class Log {
 public:
+    // A whole line from a format with "{}" for each number, in order, and the newline. On the
+    // AVR the format goes as one token and each number as a number token (core/log_token.hpp):
+    // the host writes the digits. For the lines of every frame: about half the bytes of
+    // strings and digits, and no digits worked out on the chip. On the host: the text.
+    template <class... Numbers>
+    void line(hal::FlashStr format, Numbers... numbers) {
+        const LogNumber values[] = {LogNumber{0, false}, log_number(numbers)...};   // [0]: none
+        write_line(format, values + 1, uint8_t(sizeof...(Numbers)));
+    }
+
     Log& operator<<(hal::FlashStr s) {
 #if HAL_LOG_TOKENS
         const uint16_t offset = uint16_t(reinterpret_cast<uintptr_t>(s.p));
@@ -77,6 +101,31 @@ public:
     void end() { Uart::write('\n'); }
 
 private:
+    void write_line(hal::FlashStr format, const LogNumber* values, uint8_t count) {
+#if HAL_LOG_TOKENS
+        *this << format;
+        for (uint8_t i = 0; i < count; ++i) {
+            uint8_t token[log_token::kMaxNumberToken];
+            const uint8_t n = log_token::encode_number(values[i].magnitude, values[i].negative, token);
+            for (uint8_t j = 0; j < n; ++j) Uart::write(token[j]);
+        }
+#else
+        uint8_t next = 0;
+        for (const char* p = format.p;; ++p) {
+            const char c = hal::flash_read(p);
+            if (!c) break;
+            if (c == '{' && hal::flash_read(p + 1) == '}' && next < count) {
+                if (values[next].negative) Uart::write('-');
+                *this << values[next++].magnitude;
+                ++p;
+            } else {
+                Uart::write(uint8_t(c));
+            }
+        }
+#endif
+        end();
+    }
+
     static constexpr uint8_t kPowersOfTen = 10;   // 10^0 .. 10^9: every uint32_t
     static uint32_t power_of_ten(uint8_t n) {
         static const uint32_t kTable[kPowersOfTen] HAL_FLASH_TABLE = {

@@ -25,4 +25,10 @@ std::string LogExpander::expand(uint8_t high, uint8_t low) const {
     return fmt::format("<log token 0x{:04x}?>", offset);
 }
 
+std::string LogExpander::number_text() const {
+    uint64_t magnitude = 0;
+    for (uint8_t i = 1; i <= core::log_token::number_bytes(pending_[0]); ++i) magnitude = (magnitude << 7) | (pending_[i] & 0x7F);
+    return (core::log_token::number_negative(pending_[0]) ? "-" : "") + std::to_string(magnitude);
+}
+
 }  // namespace sim

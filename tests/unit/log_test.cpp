@@ -45,3 +45,16 @@ TEST(Log, EveryNumberAsStdToString) {
     for (uint32_t v = 0; v < 200000; v += 7) ASSERT_EQ(logged(v), std::to_string(v));
     for (uint32_t v = 4294967295u; v > 4294000000u; v -= 9973) ASSERT_EQ(logged(v), std::to_string(v));
 }
+
+TEST(Log, AFormatLineWritesEachNumberInItsPlaceholder) {
+    StringUart::out.clear();
+    core::Log<StringUart> log;
+    log.line(HAL_FLASH_STR("flood rx o={} s={} h={} rssi={}"), uint8_t(254), uint16_t(65535), uint8_t(1), int32_t(-45));
+    EXPECT_EQ(StringUart::out, "flood rx o=254 s=65535 h=1 rssi=-45\n");
+    StringUart::out.clear();
+    log.line(HAL_FLASH_STR("{}{} and {}"), uint32_t(4294967295u), int32_t(INT32_MIN), int16_t(0));
+    EXPECT_EQ(StringUart::out, "4294967295-2147483648 and 0\n");
+    StringUart::out.clear();
+    log.line(HAL_FLASH_STR("a={} b={}"), int8_t(-7));   // a placeholder without its number stays
+    EXPECT_EQ(StringUart::out, "a=-7 b={}\n");
+}

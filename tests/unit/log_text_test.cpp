@@ -40,6 +40,14 @@ std::pair<std::string, std::vector<uint64_t>> expand(const std::shared_ptr<const
 }
 
 const auto kText = std::make_shared<const sim::LogText>(section(std::string("slot \0sync \0 corr=\0", 19)));
+// A format line's string at offset 0, a plain one at 10.
+const auto kFormats = std::make_shared<const sim::LogText>(section(std::string("o={} s={}\0hb \0", 14)));
+
+std::string number(uint32_t magnitude, bool negative) {
+    uint8_t t[core::log_token::kMaxNumberToken];
+    const uint8_t n = core::log_token::encode_number(magnitude, negative, t);
+    return std::string(reinterpret_cast<const char*>(t), n);
+}
 
 }  // namespace
 
@@ -96,4 +104,35 @@ TEST(LogExpander, TheRobotImageHasItsLogTextAndItsHexFindsIt) {
     const std::vector<uint8_t> flash(robot->flash, robot->flash + robot->flashsize);
     EXPECT_EQ(sim::Firmware::log_text_if_same(dir + "/alley-beacon.elf", flash), nullptr);
     EXPECT_NE(sim::Firmware::log_text_if_same(dir + "/alley-robot.elf", flash), nullptr);
+}
+
+TEST(LogToken, NumbersCarryNoControlCharacterButTheirEscapeAndRoundTrip) {
+    const uint32_t edges[] = {0u, 1u, 127u, 128u, 16383u, 16384u, 2097151u, 2097152u, 268435455u, 268435456u, 4294967295u};
+    for (uint32_t m : edges) {
+        for (bool negative : {false, true}) {
+            const std::string t = number(m, negative);
+            ASSERT_TRUE(core::log_token::is_number_escape(uint8_t(t[0]))) << m;
+            ASSERT_EQ(t.size(), 1u + core::log_token::number_bytes(uint8_t(t[0]))) << m;
+            for (size_t i = 1; i < t.size(); ++i) ASSERT_GE(uint8_t(t[i]), 0x80) << m;
+            const std::string want = (negative ? "-" : "") + std::to_string(m);
+            EXPECT_EQ(expand(kFormats, token(0) + t + number(1, false) + "\n").first, "o=" + want + " s=1\n") << m;
+        }
+    }
+    EXPECT_EQ(number(127, false).size(), 2u);   // most numbers of a line: two bytes
+    EXPECT_FALSE(core::log_token::is_number_escape('\n'));
+    EXPECT_FALSE(core::log_token::is_number_escape(core::log_token::kEscape));
+}
+
+TEST(LogExpander, AFormatLineTakesItsNumbersInOrder) {
+    const auto [out, at] = expand(kFormats, token(0) + number(6, false) + number(45, true) + "\n");
+    EXPECT_EQ(out, "o=6 s=-45\n");
+    EXPECT_EQ(at[0], 0u);   // the format's text at its token's first byte
+    EXPECT_EQ(at[2], 3u);   // '6': its number token began at byte 3
+    // A number outside a format is its digits; a format cut short keeps its placeholders.
+    EXPECT_EQ(expand(kFormats, token(10) + number(17, false) + "\n").first, "hb 17\n");
+    EXPECT_EQ(expand(kFormats, token(0) + number(6, false) + "\n").first, "o=6 s={}\n");
+    EXPECT_EQ(expand(kFormats, token(0) + token(10) + "\n").first, "o={} s={}hb \n");
+    // A number token cut short (a reset mid-line) gives its bytes as they came.
+    const std::string cut = number(300, false).substr(0, 2);
+    EXPECT_EQ(expand(kFormats, token(10) + cut + "ok\n").first, "hb " + cut + "ok\n");
 }

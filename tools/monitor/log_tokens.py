@@ -3,13 +3,32 @@
 On the chip, core::Log sends each log string (HAL_FLASH_STR) as three bytes: ESCAPE, then the
 string's offset in the ELF section SECTION (not loaded into flash) in two bytes of 7 bits, top
 bit set (firmware/core/log_token.hpp, the one definition; these constants are the same).
-Numbers and single characters come as text. Stdlib only: the ELF's section table is read here.
+Numbers and single characters come as text, but for a format line (core::Log::line): its
+string holds "{}" where each number goes, and each comes as a number token, NUMBER + n
+(NEGATIVE + n: minus its magnitude), then the magnitude in n bytes of 7 bits, most significant
+first, top bit set. Stdlib only: the ELF's section table is read here.
 """
 import struct
 
 ESCAPE = 0x1E
 SECTION = b".alley_log"
 TOKEN_BYTES = 3
+NUMBER, NEGATIVE, MAX_NUMBER_BYTES = 0x10, 0x18, 5
+PLACEHOLDER = b"{}"
+
+
+def number_token(raw, i):
+    """(text, length) of the number token at raw[i], or None if none starts there."""
+    b, n = raw[i], raw[i] & 7
+    if (b & 0xF0) != 0x10 or not 1 <= n <= MAX_NUMBER_BYTES:
+        return None
+    groups = raw[i + 1:i + 1 + n]
+    if len(groups) != n or not all(g & 0x80 for g in groups):
+        return None
+    magnitude = 0
+    for g in groups:
+        magnitude = (magnitude << 7) | (g & 0x7F)
+    return (b"-" if b & 0x08 else b"") + str(magnitude).encode(), 1 + n
 
 
 class ImageError(Exception):
@@ -61,17 +80,42 @@ class LogText:
         return ("<log token 0x%04x unknown to %s: another image?>" % (offset, self.image)).encode()
 
     def expand(self, raw):
-        """A line's bytes with every complete token replaced by its string (bytes)."""
-        out, i = bytearray(), 0
+        """A line's bytes with every complete token replaced by its string (bytes), and the
+        numbers of a format line written in its "{}" (one without its number keeps its "{}")."""
+        out, i, rest = bytearray(), 0, None   # rest: of a format, after the "{}" to fill next
+
+        def write_format(text):
+            at = text.find(PLACEHOLDER)
+            if at < 0:
+                out.extend(text)
+                return None
+            out.extend(text[:at])
+            return text[at + len(PLACEHOLDER):]
+
         while i < len(raw):
             b = raw[i]
             tail = raw[i + 1:i + TOKEN_BYTES]
+            number = number_token(raw, i)
             if b == ESCAPE and len(tail) == 2 and all(t & 0x80 for t in tail):
+                if rest is not None:
+                    out += PLACEHOLDER + rest
                 offset = ((tail[0] & 0x7F) << 7) | (tail[1] & 0x7F)
                 text = self.strings.get(offset)
-                out += text if text is not None else self.unknown(offset)
+                rest = write_format(text) if text is not None else None
+                if text is None:
+                    out += self.unknown(offset)
                 i += TOKEN_BYTES
+            elif number is not None:
+                out += number[0]
+                if rest is not None:
+                    rest = write_format(rest)
+                i += number[1]
             else:
+                if rest is not None:
+                    out += PLACEHOLDER + rest
+                    rest = None
                 out.append(b)
                 i += 1
+        if rest is not None:
+            out += PLACEHOLDER + rest
         return bytes(out)

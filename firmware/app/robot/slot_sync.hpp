@@ -169,31 +169,33 @@ inline void RobotBehavior<Board>::wait_contact_open(uint32_t now) {
     }
 }
 
+// The due timers in their order, each in its own test rather than a loop over them: avr-gcc
+// would hoist every handler's constants out of the loop, worked out at each call (a moving
+// robot's every wake-up). A handler may arm a later one, seen in this pass.
 template <class Board>
 inline void RobotBehavior<Board>::on_timer(uint32_t now) {
-    // (Both loops walk the due set with a moving bit: the AVR shifts by a variable count one
-    // bit per instruction, and they run on every wake-up of a moving robot.)
-    uint8_t bit = 1;
-    for (uint8_t i = 0; i < kDueCount; ++i, bit = uint8_t(bit << 1)) {
-        if (!(due_mask_ & bit) || int32_t(now - due_[i]) < 0) continue;
-        due_mask_ &= uint8_t(~bit);
-        const uint32_t at = due_[i];
-        switch (i) {
-            case kDueWork: work(at, now); break;
-            case kDuePoll:
-                poll(now);
-                // After the poll's own work: it must not delay a stop. (Most polls find the last
-                // record still going out: the test here saves the call.)
-                if (!journal_.busy()) journal_progress();
-                break;
-            case kDueMove: move_step(at, now); break;
-            case kDueSend: try_send(now); break;
-            case kDueJournal:
-                if (journal_.pump()) arm(kDueJournal, next_journal_byte(now));
-                break;
-            case kDueLateBack: account_way_back(now); break;
-        }
+    uint32_t at;
+    if (take_due(kDueWork, now, at)) work(at, now);
+    if (take_due(kDuePoll, now, at)) {
+        poll(now);
+        // After the poll's own work: it must not delay a stop. (Most polls find the last
+        // record still going out: the test here saves the call.)
+        if (!journal_.busy()) journal_progress();
     }
+    if (take_due(kDueMove, now, at)) move_step(at, now);
+    if (take_due(kDueSend, now, at)) try_send(now);
+    if (take_due(kDueJournal, now, at) && journal_.pump()) arm(kDueJournal, next_journal_byte(now));
+    if (take_due(kDueLateBack, now, at)) account_way_back(now);
+}
+
+// Disarms `which` and gives its deadline if it is armed and due.
+template <class Board>
+__attribute__((always_inline)) inline bool RobotBehavior<Board>::take_due(uint8_t which, uint32_t now, uint32_t& at) {
+    const uint8_t bit = uint8_t(1u << which);
+    if (!(due_mask_ & bit) || int32_t(now - due_[which]) < 0) return false;
+    due_mask_ &= uint8_t(~bit);
+    at = due_[which];
+    return true;
 }
 
 template <class Board>
