@@ -171,9 +171,10 @@ inline void RobotBehavior<Board>::wait_contact_open(uint32_t now) {
 
 // The due timers in their order, each in its own test rather than a loop over them: avr-gcc
 // would hoist every handler's constants out of the loop, worked out at each call (a moving
-// robot's every wake-up). A handler may arm a later one, seen in this pass.
+// robot's every wake-up). A handler may arm a later one, seen in this pass. Inlined into
+// NodeApp::on_timer, its one caller: one save of the registers per wake-up, not two.
 template <class Board>
-inline void RobotBehavior<Board>::on_timer(uint32_t now) {
+__attribute__((always_inline)) inline void RobotBehavior<Board>::on_timer(uint32_t now) {
     uint32_t at;
     if (take_due(kDueWork, now, at)) work(at, now);
     if (take_due(kDuePoll, now, at)) {
