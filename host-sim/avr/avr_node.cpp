@@ -197,6 +197,7 @@ void AvrNode::restart(uint8_t mcucsr_flags) {
         }
     }
     clock_.anchor(now, avr_->cycle, clock_.rate());
+    ran_last_ = true;
     timer1_may_run_ = true;
     outputs_changed();   // the registers are at their reset values
     state_ = State::Running;
@@ -339,6 +340,7 @@ void AvrNode::drop_timer1_events() {
 }
 
 void AvrNode::run_until(uint64_t target_global) {
+    ran_last_ = false;
     if (!powered_) {
         off_global_ = std::max(off_global_, target_global);
         return;
@@ -346,8 +348,8 @@ void AvrNode::run_until(uint64_t target_global) {
     if (state_ != State::Running || target_global <= boot_cycle_) return;
     const avr_cycle_count_t target = clock_.local(target_global);
     if (avr_->cycle >= target) return;
-    deliver_uart_input();
-    drop_timer1_events();
+    if (!uart_input_.empty()) deliver_uart_input();   // (both tested here: every node, every quantum)
+    if (timer1_may_run_) drop_timer1_events();
     // Fast path: a sleeping CPU with no interrupt pending whose next timer lies
     // beyond the quantum has nothing to do in it; move its clock on as simavr's
     // own sleep would (its timer list is sorted by due cycle).
@@ -359,6 +361,7 @@ void AvrNode::run_until(uint64_t target_global) {
             return;
         }
     }
+    ran_last_ = true;
     timer1_may_run_ = true;
     outputs_changed();
     // A cycle timer at the quantum's end caps how far a SLEEP may jump.

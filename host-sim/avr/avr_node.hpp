@@ -55,6 +55,7 @@ public:
 
     // Runs the node until the global timeline reaches `global_cycle`.
     void run_until(uint64_t global_cycle);
+    bool ran_last() const override { return ran_last_; }
 
     State state() const { return state_; }
     const std::string& stop_reason() const { return stop_reason_; }
@@ -131,6 +132,7 @@ private:
     uint64_t sleep_cycles_ = 0;
     uint64_t max_overshoot_ = 0;
     uint64_t steps_ = 0;
+    bool ran_last_ = true;          // the last run_until ran code (not asleep through it)
     bool run_on_ = true;
     std::deque<std::pair<uint64_t, std::string>> uart_input_;
     uint8_t external_mask_[7] = {}, external_value_[7] = {};

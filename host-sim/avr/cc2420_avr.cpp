@@ -34,9 +34,12 @@ AvrCc2420::AvrCc2420(AvrNode& node) : node_(node), avr_(node.avr()) {
 
 AvrCc2420::~AvrCc2420() { avr_cycle_timer_cancel(avr_, &AvrCc2420::timer_hook, this); }
 
+// Global cycles (the timeline's clock) in ns, rounded down: 1e9 / 7372800 Hz = 78125 / 576 ns
+// per cycle, worked out in 64 bits without a 128-bit division (the model asks at every SPI byte).
 uint64_t AvrCc2420::now_ns() const {
-    const unsigned __int128 c = node_.global_cycle();
-    return uint64_t(c * 1000000000u / Timeline::kTimelineHz);   // global cycles: the timeline's clock
+    static_assert(Timeline::kTimelineHz == 7372800, "ns per cycle = 78125 / 576");
+    const uint64_t c = node_.global_cycle();
+    return c / 576 * 78125 + c % 576 * 78125 / 576;
 }
 
 void AvrCc2420::spi_hook(avr_irq_t*, uint32_t value, void* param) {

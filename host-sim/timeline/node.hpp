@@ -15,6 +15,9 @@ public:
 
     // Runs the node until the global timeline reaches `global_cycle`.
     virtual void run_until(uint64_t global_cycle) = 0;
+    // False when the last run_until found the node asleep through it, so that nothing of it but
+    // its clock changed (Timeline::ran_last_quantum leaves it out).
+    virtual bool ran_last() const { return true; }
     // The node's time on the global timeline, in CPU cycles.
     virtual uint64_t global_cycle() const = 0;
     virtual uint64_t boot_cycle() const = 0;

@@ -50,7 +50,6 @@ void Timeline::step_quantum(uint64_t until) {
         uint64_t earliest = UINT64_MAX;
         for (size_t i = 0; i < nodes_.size(); ++i) {
             if (run_from_[i] <= until) {
-                ran_.push_back(i);
                 if (Node* n = skipping_[i]) {
                     n->catch_up(prev_, now_);
                     n->run_until(until);
@@ -58,6 +57,7 @@ void Timeline::step_quantum(uint64_t until) {
                 } else {
                     nodes_[i]->run_until(until);
                 }
+                if (nodes_[i]->ran_last()) ran_.push_back(i);
             }
             earliest = std::min(earliest, run_from_[i]);
         }

@@ -41,8 +41,8 @@ public:
     // the quantum's length: the physics tick of the world model.
     std::function<void(double now_s, double dt_s)> on_quantum;
 
-    // The nodes that ran in the last quantum, in order (a node asleep through it did not: its
-    // state, its radio's included, stayed as it was).
+    // The nodes that ran in the last quantum, in order (a node asleep through it did not, skipped
+    // or not (Node::ran_last): its state, its radio's included, stayed as it was).
     const std::vector<size_t>& ran_last_quantum() const { return ran_; }
 
     Node& base(size_t i) { return *nodes_[i]; }
