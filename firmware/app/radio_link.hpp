@@ -191,8 +191,8 @@ public:
         if (!ok_) return out;
         if (sec_.on()) radio_.service(sec_.rx_hook());
         else radio_.service();
-        typename Radio::Frame f;
-        while (radio_.read(f)) {
+        for (const typename Radio::Frame* in; (in = radio_.front()) != nullptr; radio_.pop()) {
+            const typename Radio::Frame& f = *in;
             net::DataFrame d;
             const net::FrameError e = sec_.on() ? sec_.accept(f, d) : net::decode_frame(f.data, f.len, false, d);
             frame_stats_.add(e);

@@ -39,9 +39,15 @@ inline bool number_negative(uint8_t escape) { return (escape & 0x08) != 0; }
 
 // The token of a number into `out`; returns its length.
 inline uint8_t encode_number(uint32_t magnitude, bool negative, uint8_t (&out)[kMaxNumberToken]) {
+    const uint8_t escape = negative ? kNegative : kNumber;
+    if (magnitude < 0x80) {   // most numbers of a line (a shift by 7 is a loop on the AVR)
+        out[0] = uint8_t(escape + 1);
+        out[1] = uint8_t(0x80 | magnitude);
+        return 2;
+    }
     uint8_t n = 1;
     for (uint32_t rest = magnitude >> 7; rest; rest >>= 7) ++n;
-    out[0] = uint8_t((negative ? kNegative : kNumber) + n);
+    out[0] = uint8_t(escape + n);
     for (uint8_t i = n; i >= 1; --i) {   // least significant last
         out[i] = uint8_t(0x80 | (magnitude & 0x7F));
         magnitude >>= 7;

@@ -320,9 +320,15 @@ public:
     bool read(Frame& out) {
         if (!count_) return false;
         out = queue_[head_];
+        pop();
+        return true;
+    }
+    // The oldest frame in place (nullptr: none), until pop(): no copy of its bytes. service()
+    // fills only free slots, so it stays as it is until then.
+    const Frame* front() const { return count_ ? &queue_[head_] : nullptr; }
+    void pop() {
         head_ = uint8_t((head_ + 1) % kQueue);
         --count_;
-        return true;
     }
     uint8_t queued() const { return count_; }
 
