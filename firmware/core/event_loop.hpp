@@ -19,6 +19,8 @@ template <class Board>
 struct EventLoop {
     ALLEY_CHECK_BOARD(Board);
 
+    static constexpr uint8_t kNotKnown = 0xFE;   // dispatch's `first`: no timer known to be first
+
     // Handles everything pending now and reprograms the alarm for the earliest
     // remaining deadline. Returns the number of handlers run.
     template <class App>
@@ -30,18 +32,32 @@ struct EventLoop {
     // The same; `next` is the deadline the alarm is set to, 0 with no timer armed.
     template <class App>
     static uint8_t dispatch(App& app, uint32_t& next) {
+        uint8_t first = kNotKnown;
+        return dispatch(app, next, first);
+    }
+
+    // The same, with `first` the timer the last dispatch left the alarm for (or kNone), kept
+    // by the caller between dispatches: with no handler run since, the timers are as they were
+    // (only handlers change them), so the wake-up it served needs no pass over them.
+    template <class App>
+    static uint8_t dispatch(App& app, uint32_t& next, uint8_t& first) {
         uint8_t handled = 0;
         const uint8_t ev = uint8_t(Board::Events::take() & ~hal::kEventAlarm);
         if (ev) {
             app.on_events(ev);
             ++handled;
+            first = kNotKnown;
         }
         auto& timers = app.timers();
         // One pass over the timers per handler: it finds the one to run, or else the
         // deadline to sleep to (as pop_expired() until none, then earliest()).
         for (;;) {
-            int32_t late;
-            const uint8_t id = timers.first_due(Board::Clock::now(), late);
+            int32_t late = 0;
+            const uint32_t now = Board::Clock::now();
+            uint8_t id = first;
+            if (id == kNotKnown) id = timers.first_due(now, late);
+            else if (id != timers.kNone) late = int32_t(now - timers.deadline(id));
+            first = id;
             if (id == timers.kNone) {
                 Board::Clock::cancel_alarm();
                 next = 0;
@@ -52,6 +68,7 @@ struct EventLoop {
                 Board::Clock::set_alarm(next);
                 break;
             }
+            first = kNotKnown;
             timers.cancel(id);
             app.on_timer(id);
             ++handled;
@@ -71,9 +88,10 @@ struct EventLoop {
     // at every UART byte sent.
     template <class App>
     [[noreturn]] static void run_forever(App& app) {
+        uint8_t first = kNotKnown;
         for (;;) {
             uint32_t next;
-            dispatch(app, next);
+            dispatch(app, next, first);
             const bool armed = app.timers().armed_any();
             do {
                 Board::Watchdog::kick();

@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "board.hpp"
@@ -22,6 +25,48 @@ struct RecordingApp {
         if (id == 0) t.arm_at(0, t.deadline(0) + 100);  // periodic
     }
 };
+
+// Timers that re-arm each other, in ties and out of order, and events that arm and cancel.
+struct BusyApp {
+    using Timers = core::SoftTimers<4>;
+    Timers t;
+    std::vector<std::string> seen;
+    uint32_t step = 0;
+    Timers& timers() { return t; }
+    void on_events(uint8_t bits) {
+        seen.push_back("ev" + std::to_string(bits) + "@" + std::to_string(B::Clock::now()));
+        if (bits & hal::kEventRadio) t.arm_at(uint8_t(step % 4), B::Clock::now() + step % 7);
+        else t.cancel(uint8_t(step % 4));
+    }
+    void on_timer(uint8_t id) {
+        seen.push_back("t" + std::to_string(id) + "@" + std::to_string(B::Clock::now()));
+        ++step;
+        t.arm_at(id, t.deadline(id) + 3 + (step * 7 + id) % 11);
+        if (step % 5 == 0) t.arm_at(uint8_t((id + 1) % 4), B::Clock::now() + step % 3);
+    }
+};
+
+// The tickless loop as run_forever has it, to `end`: sleep to the alarm or to an event at
+// each of `events` (tick, bits), then dispatch; with the first timer kept between dispatches
+// or a fresh pass each time.
+std::vector<std::string> run_loop(Device& d, BusyApp& app, bool keep_first, uint32_t end,
+                                  const std::vector<std::pair<uint32_t, uint8_t>>& events) {
+    uint8_t first = Loop::kNotKnown;
+    size_t e = 0;
+    while (B::Clock::now() < end) {
+        uint32_t next;
+        if (keep_first) Loop::dispatch(app, next, first);
+        else Loop::dispatch(app, next);
+        const uint32_t wake = d.alarm_armed() ? d.alarm_at() : end;
+        if (e < events.size() && events[e].first <= wake) {
+            d.advance_to(std::max<uint64_t>(events[e].first, B::Clock::now()));
+            d.raise(events[e++].second);
+        } else {
+            B::Power::idle();
+        }
+    }
+    return app.seen;
+}
 }  // namespace
 
 TEST(SoftTimers, EarliestAndExpiryOrder) {
@@ -98,6 +143,25 @@ TEST(EventLoop, NoTimersMeansNoAlarm) {
     d.set_alarm(5);
     Loop::dispatch(app);
     EXPECT_FALSE(d.alarm_armed());
+}
+
+// dispatch(app, next, first), as run_forever calls it, runs what a fresh pass at each wake-up
+// runs, in the same order at the same times.
+TEST(EventLoop, TheFirstTimerKeptBetweenDispatchesRunsWhatAFreshPassRuns) {
+    std::vector<std::pair<uint32_t, uint8_t>> events;
+    for (uint32_t k = 1; k < 400; ++k) events.emplace_back(k * 37 + k % 5, k % 3 ? hal::kEventRadio : hal::kEventUartRx);
+    std::vector<std::string> runs[2];
+    for (int keep = 0; keep < 2; ++keep) {
+        Device d;
+        Device::Scope s(d);
+        BusyApp app;
+        app.t.arm_at(0, 5);
+        app.t.arm_at(1, 5);
+        app.t.arm_at(3, 2);
+        runs[keep] = run_loop(d, app, keep == 1, 15000, events);
+    }
+    EXPECT_GT(runs[0].size(), 1500u);
+    EXPECT_EQ(runs[1], runs[0]);
 }
 
 TEST(EventLoop, SeveralOverdueTimersRunInOnePass) {
