@@ -85,7 +85,7 @@ private:
         const size_t at = text.find(core::log_token::kPlaceholder);
         for (size_t i = 0; i < std::min(at, text.size()); ++i) emit(uint8_t(text[i]), started_);
         if (at == std::string::npos) return;
-        format_rest_ = text.substr(at + 2);
+        format_rest_ = text.substr(at + std::char_traits<char>::length(core::log_token::kPlaceholder));
         format_waits_ = true;
     }
     // A format still waiting for a number: its "{}" and the rest as they are.

@@ -101,9 +101,11 @@ class LogText:
                     out += PLACEHOLDER + rest
                 offset = ((tail[0] & 0x7F) << 7) | (tail[1] & 0x7F)
                 text = self.strings.get(offset)
-                rest = write_format(text) if text is not None else None
                 if text is None:
                     out += self.unknown(offset)
+                    rest = None
+                else:
+                    rest = write_format(text)
                 i += TOKEN_BYTES
             elif number is not None:
                 out += number[0]
